@@ -1,0 +1,269 @@
+// `slosh bench grid`: cost of a full Stam step against grid size on the GPU and on one CPU
+// core (same algorithm, float), the engine's wall-time overhead over GPU time, dispatches
+// per step, and the solvers' error against cost for their iteration counts.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <nlohmann/json.hpp>
+
+#include "cli.hpp"
+#include "gpu/context.hpp"
+#include "gpu/recorder.hpp"
+#include "grid/grid_fluid.hpp"
+#include "reference/grid_reference.hpp"
+#include "slosh/simulation.hpp"
+
+namespace slosh::cli {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using json = nlohmann::json;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// The benchmark scene: N x N, 4 dye layers, viscosity, 20 diffusion and 40 pressure
+// iterations, two emitters pushing the fluid round an obstacle.
+SceneConfig bench_scene(int n, Solver solver) {
+    SceneConfig s;
+    s.name = "bench-grid-" + std::to_string(n);
+    GridConfig g;
+    g.width = g.height = n;
+    g.viscosity = 1e-4f;
+    g.solver = solver;
+    g.diffusion_iterations = 20;
+    g.pressure_iterations = 40;
+    g.layers = {{"a", {0.2f, 0.5f, 1.0f}, 1e-5f}, {"b", {1.0f, 0.6f, 0.1f}, 1e-5f},
+                {"c", {0.9f, 0.8f, 0.2f}, 2e-5f}, {"d", {0.9f, 0.2f, 0.6f}, 1e-5f}};
+    Obstacle o;
+    o.shape = Obstacle::Shape::Circle;
+    o.center = {0.5f, 0.5f};
+    o.radius = 0.1f;
+    g.obstacles = {o};
+    Emitter e1{{0.15f, 0.5f}, 0.04f, 0, 2.0f, {3.0f, 0.5f}};
+    Emitter e2{{0.5f, 0.12f}, 0.04f, 1, 2.0f, {0.0f, 3.0f}};
+    g.emitters = {e1, e2};
+    s.grid = g;
+    s.time.dt = 1.0f / 60.0f;
+    return s;
+}
+
+json bench_size(int n, const BenchOptions& o) {
+    const SceneConfig scene = bench_scene(n, Solver::Jacobi);
+    SimulationOptions so;
+    so.device = o.device;
+    so.profile = true;
+    so.validation = validation_from_env();
+    auto sim = Simulation::create(scene, so);
+    if (!sim) throw std::runtime_error(sim.error());
+    Simulation& s = **sim;
+    for (int k = 0; k < 3; ++k) s.advance(false);   // warm-up: pipelines, caches
+    s.finish();
+    const auto t0 = Clock::now();
+    for (int k = 0; k < o.steps; ++k) s.advance(false);
+    s.finish();
+    const double wall_ms = 1e3 * seconds_since(t0) / o.steps;
+    const Profile p = s.profile();
+    json r;
+    r["n"] = n;
+    r["cells"] = n * n;
+    r["wall_ms_per_step"] = wall_ms;
+    r["gpu_ms_per_step"] = p.median_gpu_ms;
+    r["overhead"] = p.median_gpu_ms > 0 ? wall_ms / p.median_gpu_ms - 1.0 : 0.0;
+    r["dispatches_per_step"] = p.median_dispatches;
+    r["device_bytes"] = s.device_bytes();
+    for (const PassProfile& pp : p.passes) r["passes"][pp.name] = {{"ms", pp.median_ms}, {"dispatches", pp.median_dispatches}};
+    if (s.blowup()) r["blowup"] = s.blowup()->message();
+
+    if (o.cpu && n <= o.cpu_max_size) {
+        reference::GridSolver<float> cpu(*scene.grid, scene.time.dt);
+        cpu.step();   // warm-up
+        const int steps = std::max(2, int(double(o.steps) * 128.0 * 128.0 / (double(n) * n)));
+        const auto c0 = Clock::now();
+        for (int k = 0; k < steps; ++k) cpu.step();
+        r["cpu_ms_per_step"] = 1e3 * seconds_since(c0) / steps;
+        r["cpu_steps"] = steps;
+    }
+    std::fprintf(stderr, "bench grid N=%4d: wall %8.2f ms/step, GPU %8.2f ms/step, overhead %+5.1f%%, %3.0f dispatches%s\n",
+                 n, wall_ms, p.median_gpu_ms, 100.0 * r["overhead"].get<double>(), p.median_dispatches,
+                 r.contains("cpu_ms_per_step")
+                     ? (", CPU " + std::to_string(r["cpu_ms_per_step"].get<double>()) + " ms/step").c_str()
+                     : "");
+    return r;
+}
+
+// --- error against cost --------------------------------------------------------------
+
+using reference::Plane;
+
+// A smooth velocity field with both a divergent and a rotational part.
+void test_velocity(const reference::Grid<double>& g, Plane<double>& u, Plane<double>& v) {
+    const double pi = std::numbers::pi;
+    u.assign(std::size_t(g.cells()), 0.0);
+    v.assign(std::size_t(g.cells()), 0.0);
+    for (int j = 1; j <= g.H; ++j)
+        for (int i = 1; i <= g.W; ++i) {
+            if (g.is_solid(i, j)) continue;
+            const double x = (i - 0.5) * g.h, y = (j - 0.5) * g.h;
+            u[std::size_t(g.idx(i, j))] = std::sin(pi * x) * std::cos(2 * pi * y) + 0.5 * std::sin(3 * pi * x) * std::sin(pi * y);
+            v[std::size_t(g.idx(i, j))] = std::cos(pi * x) * std::sin(2 * pi * y) - 0.3 * std::cos(2 * pi * x) * std::sin(3 * pi * y);
+        }
+}
+
+double rel_l2(const std::vector<float>& gpu, std::size_t offset, const Plane<double>& ref) {
+    double num = 0, den = 0;
+    for (std::size_t k = 0; k < ref.size(); ++k) {
+        const double d = double(gpu[offset + k]) - ref[k];
+        num += d * d;
+        den += ref[k] * ref[k];
+    }
+    return std::sqrt(num / std::max(den, 1e-300));
+}
+
+// Runs `record` on the GPU and returns its GPU time in ms, first to last timestamp.
+double timed_once(gpu::Context& ctx, const std::function<void(gpu::Recorder&)>& record, const gpu::Buffer& status) {
+    gpu::TimestampPool pool(ctx, 64);
+    std::uint32_t stamps = 0;
+    ctx.run_now([&](VkCommandBuffer cmd) {
+        gpu::Recorder rec(cmd, &pool);
+        rec.status = status.address();
+        rec.pass("timed");
+        record(rec);
+        rec.finish();
+        stamps = rec.timestamps_written();
+    });
+    return pool.read(stamps).back() * 1e-6;
+}
+
+json tradeoff(const BenchOptions& o, int n) {
+    json out = json::array();
+    auto ctx_r = gpu::Context::create({o.device, validation_from_env()});
+    if (!ctx_r) throw std::runtime_error(ctx_r.error());
+    gpu::Context& ctx = **ctx_r;
+    gpu::Buffer status(ctx, 16, gpu::Memory::Readback);
+
+    for (Solver solver : {Solver::Jacobi, Solver::RedBlackGaussSeidel}) {
+        SceneConfig scene = bench_scene(n, solver);
+        GridConfig cfg = *scene.grid;
+        const reference::Grid<double> g(cfg);
+        Plane<double> u0, v0;
+        test_velocity(g, u0, v0);
+        Plane<double> div0(u0.size());
+        reference::divergence(g, u0, v0, div0);
+        const double div0_norm = reference::fluid_norm(g, div0);
+        // Converged reference: red-black GS in double until the update stalls.
+        Plane<double> uc = u0, vc = v0;
+        reference::project(g, uc, vc, 8 * n * n / 16 + 4000, Solver::RedBlackGaussSeidel);
+
+        // Diffusion: a sharp dye blob with a = k dt / h^2 = 4 (a stiff implicit solve).
+        Plane<double> d0(u0.size(), 0.0);
+        for (int j = 1; j <= g.H; ++j)
+            for (int i = 1; i <= g.W; ++i)
+                if (!g.is_solid(i, j)) d0[std::size_t(g.idx(i, j))] = (std::abs(i - n / 4) < n / 8 && std::abs(j - n / 3) < n / 8) ? 1.0 : 0.0;
+        const double a = 4.0;
+        Plane<double> dc(d0.size());
+        reference::diffuse(g, reference::PlaneKind::Scalar, dc, d0, a, 4000, Solver::RedBlackGaussSeidel);
+
+        for (int iters : {5, 10, 20, 40, 80, 160, 320, 640}) {
+            cfg.pressure_iterations = iters;
+            cfg.diffusion_iterations = iters;
+            cfg.layers.resize(1);
+            cfg.layers[0].diffusion = float(a * double(g.h) * double(g.h) / double(scene.time.dt));
+            grid::GridFluid fluid(ctx, cfg, scene.time.dt, scene.render);
+            std::vector<float> vel;
+            for (const Plane<double>* p : {&u0, &v0})
+                for (double x : *p) vel.push_back(float(x));
+            fluid.upload(grid::FieldId::Velocity, vel);
+            // The first run of a pipeline pays for its compilation (lavapipe compiles lazily):
+            // time a second run from the same input.
+            timed_once(ctx, [&](gpu::Recorder& rec) { fluid.record_project(rec, 0); }, status);
+            fluid.upload(grid::FieldId::Velocity, vel);
+            const double project_ms = timed_once(ctx, [&](gpu::Recorder& rec) { fluid.record_project(rec, 0); }, status);
+            const std::vector<float> vp = fluid.download(grid::FieldId::Velocity);
+            Plane<double> up(uc.size()), vpp(vc.size()), divp(uc.size());
+            for (std::size_t k = 0; k < up.size(); ++k) {
+                up[k] = vp[k];
+                vpp[k] = vp[up.size() + k];
+            }
+            reference::divergence(g, up, vpp, divp);
+            const double vel_err = 0.5 * (rel_l2(vp, 0, uc) + rel_l2(vp, uc.size(), vc));
+
+            std::vector<float> dye(d0.begin(), d0.end());
+            fluid.upload(grid::FieldId::Dye, dye);
+            std::array<float, 8> c;
+            c.fill(-1.0f);
+            c[0] = float(1.0 / a);
+            auto diffuse = [&](gpu::Recorder& rec) { fluid.record_diffuse(rec, fluid.dye(), c, iters); };
+            timed_once(ctx, diffuse, status);
+            fluid.upload(grid::FieldId::Dye, dye);
+            const double diffuse_ms = timed_once(ctx, diffuse, status);
+            const double dye_err = rel_l2(fluid.download(grid::FieldId::Dye), 0, dc);
+
+            json row;
+            row["n"] = n;
+            row["solver"] = solver == Solver::Jacobi ? "jacobi" : "rbgs";
+            row["iterations"] = iters;
+            row["project_gpu_ms"] = project_ms;
+            row["divergence_left"] = reference::fluid_norm(g, divp) / div0_norm;
+            row["project_error_vs_converged"] = vel_err;
+            row["diffuse_gpu_ms"] = diffuse_ms;
+            row["diffuse_error_vs_converged"] = dye_err;
+            std::fprintf(stderr, "tradeoff N=%d %-6s it=%4d: project %7.2f ms, div left %.2e, err %.2e | diffuse %7.2f ms, err %.2e\n",
+                         n, row["solver"].get<std::string>().c_str(), iters, project_ms,
+                         row["divergence_left"].get<double>(), vel_err, diffuse_ms, dye_err);
+            out.push_back(row);
+        }
+    }
+    if (ctx.validation_message_count()) throw std::runtime_error("Vulkan validation messages during the benchmark");
+    return out;
+}
+
+std::string today() {
+    const std::time_t t = std::time(nullptr);
+    char text[32];
+    std::strftime(text, sizeof(text), "%Y-%m-%d", std::gmtime(&t));
+    return text;
+}
+
+}  // namespace
+
+int run_bench(const BenchOptions& o) {
+    if (std::filesystem::exists(o.out) && !o.overwrite) {
+        std::fprintf(stderr, "slosh: --out %s: the file exists; allowed: a new file, or pass --overwrite\n", o.out.c_str());
+        return 1;
+    }
+    for (int n : o.sizes)
+        if (n < 8 || n > kMaxGridSide) {
+            std::fprintf(stderr, "slosh: --sizes: %d is out of range; allowed: 8..%d\n", n, kMaxGridSide);
+            return 1;
+        }
+    try {
+        json doc;
+        auto devices = list_devices();
+        auto probe = gpu::Context::create({o.device, false});
+        if (!probe) throw std::runtime_error(probe.error());
+        doc["device"] = (*probe)->info().name;
+        doc["device_type"] = (*probe)->info().type;
+        doc["driver"] = (*probe)->info().driver;
+        probe.value().reset();
+        doc["date"] = today();
+        doc["steps"] = o.steps;
+        doc["config"] = "4 dye layers, viscosity, Jacobi, 20 diffusion + 40 pressure iterations, dt 1/60";
+        for (int n : o.sizes) doc["sizes"].push_back(bench_size(n, o));
+        doc["tradeoff"] = tradeoff(o, std::min(128, o.sizes.front()));
+        const std::string tmp = o.out + ".tmp";
+        std::ofstream(tmp) << doc.dump(2) << "\n";
+        std::filesystem::rename(tmp, o.out);
+        std::fprintf(stderr, "bench: wrote %s\n", o.out.c_str());
+        return 0;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "slosh: bench: %s\n", e.what());
+        return 1;
+    }
+}
+
+}  // namespace slosh::cli

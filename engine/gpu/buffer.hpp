@@ -1,0 +1,60 @@
+#pragma once
+#include <vulkan/vulkan.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace slosh::gpu {
+
+class Context;
+
+enum class Memory {
+    Device,     // device-local: fields, particles
+    Readback,   // host-visible, cached, persistently mapped: frames, status words
+};
+
+// A storage buffer with its own memory and a device address (kernels reach buffers
+// through addresses in push constants, so there are no descriptor sets to churn).
+class Buffer {
+public:
+    Buffer() = default;
+    Buffer(Context& ctx, std::size_t bytes, Memory memory = Memory::Device);
+    ~Buffer();
+    Buffer(Buffer&& other) noexcept;
+    Buffer& operator=(Buffer&& other) noexcept;
+    Buffer(const Buffer&) = delete;
+    Buffer& operator=(const Buffer&) = delete;
+
+    VkBuffer handle() const { return buffer_; }
+    VkDeviceAddress address() const { return address_; }
+    std::size_t size() const { return bytes_; }
+    void* mapped() const { return mapped_; }   // Readback only
+    explicit operator bool() const { return buffer_ != VK_NULL_HANDLE; }
+
+    // Blocking copies through a temporary staging buffer: setup, tests and --dump only.
+    void upload(const void* data, std::size_t bytes, std::size_t offset = 0);
+    void download(void* data, std::size_t bytes, std::size_t offset = 0) const;
+    template <class T>
+    void upload(const std::vector<T>& v, std::size_t offset = 0) { upload(v.data(), v.size() * sizeof(T), offset); }
+    template <class T>
+    std::vector<T> download_as(std::size_t offset = 0, std::size_t count = 0) const {
+        std::vector<T> v(count ? count : (bytes_ - offset) / sizeof(T));
+        download(v.data(), v.size() * sizeof(T), offset);
+        return v;
+    }
+    // Makes device writes visible to the host (non-coherent readback memory).
+    void invalidate() const;
+
+private:
+    void release();
+    Context* ctx_ = nullptr;
+    VkBuffer buffer_ = VK_NULL_HANDLE;
+    VkDeviceMemory memory_ = VK_NULL_HANDLE;
+    VkDeviceAddress address_ = 0;
+    std::size_t bytes_ = 0;
+    void* mapped_ = nullptr;
+    bool coherent_ = true;
+};
+
+}  // namespace slosh::gpu

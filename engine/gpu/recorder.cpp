@@ -1,0 +1,90 @@
+#include "gpu/recorder.hpp"
+
+#include "gpu/context.hpp"
+
+namespace slosh::gpu {
+
+TimestampPool::TimestampPool(Context& ctx, std::uint32_t capacity) : ctx_(ctx), capacity_(capacity) {
+    VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
+    qi.queryCount = capacity;
+    SLOSH_VK(vkCreateQueryPool(ctx.device(), &qi, nullptr, &pool_));
+    vkResetQueryPool(ctx.device(), pool_, 0, capacity);
+}
+
+TimestampPool::~TimestampPool() { vkDestroyQueryPool(ctx_.device(), pool_, nullptr); }
+
+std::vector<double> TimestampPool::read(std::uint32_t count) const {
+    std::vector<std::uint64_t> raw(count);
+    if (count)
+        SLOSH_VK(vkGetQueryPoolResults(ctx_.device(), pool_, 0, count, count * sizeof(std::uint64_t),
+                                       raw.data(), sizeof(std::uint64_t),
+                                       VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+    std::vector<double> ns(count);
+    for (std::uint32_t k = 0; k < count; ++k)
+        ns[k] = double(raw[k] - raw[0]) * ctx_.timestamp_period_ns();
+    return ns;
+}
+
+Recorder::Recorder(VkCommandBuffer cmd, TimestampPool* timestamps) : cmd_(cmd), timestamps_(timestamps) {
+    if (timestamps_) vkCmdResetQueryPool(cmd_, timestamps_->handle(), 0, timestamps_->capacity());
+}
+
+void Recorder::stamp() {
+    if (!timestamps_ || stamps_ >= timestamps_->capacity()) return;
+    vkCmdWriteTimestamp(cmd_, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, timestamps_->handle(), stamps_++);
+}
+
+void Recorder::pass(std::string name, int step) {
+    stamp();
+    passes_.push_back({std::move(name), step, 0});
+}
+
+void Recorder::finish() { stamp(); }
+
+void Recorder::barrier() {
+    VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+    mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT |
+                       VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+    const VkPipelineStageFlags stages = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT;
+    vkCmdPipelineBarrier(cmd_, stages, stages, 0, 1, &mb, 0, nullptr, 0, nullptr);
+}
+
+void Recorder::dispatch_raw(const Kernel& k, std::uint32_t tx, std::uint32_t ty, const void* push,
+                            std::uint32_t bytes) {
+    if (tx == 0 || ty == 0) return;
+    vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, k.pipeline());
+    vkCmdPushConstants(cmd_, k.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, bytes, push);
+    vkCmdDispatch(cmd_, (tx + k.local_x() - 1) / k.local_x(), (ty + k.local_y() - 1) / k.local_y(), 1);
+    ++dispatches_;
+    if (!passes_.empty()) ++passes_.back().dispatches;
+    barrier();
+}
+
+void Recorder::fill(const Buffer& b, std::uint32_t value) {
+    vkCmdFillBuffer(cmd_, b.handle(), 0, VK_WHOLE_SIZE, value);
+    barrier();
+}
+
+void Recorder::update(const Buffer& b, const void* data, std::uint32_t bytes) {
+    vkCmdUpdateBuffer(cmd_, b.handle(), 0, bytes, data);
+    barrier();
+}
+
+void Recorder::copy(const Buffer& src, const Buffer& dst, std::size_t bytes, std::size_t src_offset,
+                    std::size_t dst_offset) {
+    VkBufferCopy region{src_offset, dst_offset, bytes};
+    vkCmdCopyBuffer(cmd_, src.handle(), dst.handle(), 1, &region);
+    barrier();
+}
+
+void Recorder::to_host() {
+    VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+    mb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+    vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                         VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
+}
+
+}  // namespace slosh::gpu

@@ -1,0 +1,86 @@
+#pragma once
+// Records a frame's work into one command buffer as a sequence of named passes.
+// Every command is followed by one global memory barrier (compute and transfer writes ->
+// compute and transfer reads/writes): passes form a chain, each reading what the
+// previous wrote. A pass opens with a GPU timestamp, so per-pass time is measured.
+#include <vulkan/vulkan.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gpu/buffer.hpp"
+#include "gpu/kernel.hpp"
+
+namespace slosh::gpu {
+
+class Context;
+
+// GPU timestamp queries (RAII).
+class TimestampPool {
+public:
+    TimestampPool(Context& ctx, std::uint32_t capacity);
+    ~TimestampPool();
+    TimestampPool(const TimestampPool&) = delete;
+    TimestampPool& operator=(const TimestampPool&) = delete;
+    VkQueryPool handle() const { return pool_; }
+    std::uint32_t capacity() const { return capacity_; }
+    // Waits for `count` results; returns nanoseconds since the first.
+    std::vector<double> read(std::uint32_t count) const;
+
+private:
+    Context& ctx_;
+    VkQueryPool pool_ = VK_NULL_HANDLE;
+    std::uint32_t capacity_;
+};
+
+struct PassMark {
+    std::string name;
+    int step = 0;                 // step within the frame
+    std::uint32_t dispatches = 0;
+};
+
+class Recorder {
+public:
+    // `timestamps` may be null (no profiling).
+    Recorder(VkCommandBuffer cmd, TimestampPool* timestamps);
+
+    // Opens a named pass; the tag (its sequence number in this recorder) is what kernels
+    // write into the status word when they produce a non-finite value.
+    void pass(std::string name, int step = 0);
+    std::uint32_t tag() const { return std::uint32_t(passes_.size()) - 1; }
+
+    template <class Push>
+    void dispatch(const Kernel& k, std::uint32_t threads_x, std::uint32_t threads_y, const Push& push) {
+        static_assert(sizeof(Push) <= 128, "push constants are limited to 128 bytes");
+        dispatch_raw(k, threads_x, threads_y, &push, sizeof(Push));
+    }
+    void fill(const Buffer& b, std::uint32_t value);
+    void update(const Buffer& b, const void* data, std::uint32_t bytes);   // bytes <= 65536
+    void copy(const Buffer& src, const Buffer& dst, std::size_t bytes, std::size_t src_offset = 0,
+              std::size_t dst_offset = 0);
+    // Makes everything recorded so far visible to host reads after the fence.
+    void to_host();
+    // Writes the closing timestamp.
+    void finish();
+
+    // The frame's status word (kernels/common.glsl Status) the passes report into.
+    VkDeviceAddress status = 0;
+
+    VkCommandBuffer command_buffer() const { return cmd_; }
+    const std::vector<PassMark>& passes() const { return passes_; }
+    std::uint32_t dispatch_count() const { return dispatches_; }
+    std::uint32_t timestamps_written() const { return stamps_; }
+
+private:
+    void dispatch_raw(const Kernel& k, std::uint32_t tx, std::uint32_t ty, const void* push, std::uint32_t bytes);
+    void barrier();
+    void stamp();
+    VkCommandBuffer cmd_;
+    TimestampPool* timestamps_;
+    std::vector<PassMark> passes_;
+    std::uint32_t dispatches_ = 0;
+    std::uint32_t stamps_ = 0;
+};
+
+}  // namespace slosh::gpu

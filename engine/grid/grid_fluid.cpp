@@ -1,0 +1,291 @@
+#include "grid/grid_fluid.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "gpu/context.hpp"
+#include "grid/push.hpp"
+#include "grid/solid_mask.hpp"
+
+namespace slosh::grid {
+
+namespace {
+constexpr std::uint32_t kLocal = 16;   // 16x16 workgroups for every grid kernel
+
+bool any_diffusion(const GridConfig& cfg) {
+    return std::any_of(cfg.layers.begin(), cfg.layers.end(), [](const DyeLayer& l) { return l.diffusion > 0; });
+}
+}  // namespace
+
+GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const RenderConfig& render)
+    : ctx_(ctx), cfg_(cfg), dt_(dt), splat_done_(cfg.splats.size(), false) {
+    const std::vector<std::uint8_t> mask = solid_mask(cfg);
+    std::vector<std::uint32_t> mask32(mask.begin(), mask.end());
+    solid_ = gpu::Buffer(ctx, mask32.size() * 4);
+    solid_.upload(mask32);
+
+    if (cfg.has_velocity()) {
+        velocity_ = make_field(2, cfg.viscosity > 0, true, kU | (kV << 2));
+        pressure_field_ = make_field(1, false, false, kScalar);
+        divergence_field_ = make_field(1, false, false, kScalar);
+        divergence_field_.buffers.resize(1);
+    }
+    if (!cfg.layers.empty()) dye_ = make_field(int(cfg.layers.size()), any_diffusion(cfg), cfg.has_velocity(), kScalar);
+
+    RenderParams params{};
+    for (int k = 0; k < 3; ++k) {
+        params.background[k] = render.background[k];
+        params.obstacle[k] = render.obstacle_color[k];
+    }
+    for (std::size_t l = 0; l < cfg.layers.size(); ++l)
+        for (int k = 0; k < 3; ++k) params.colors[l][k] = cfg.layers[l].color[k];
+    params.exposure = render.exposure;
+    render_params_ = gpu::Buffer(ctx, sizeof(params));
+    render_params_.upload(&params, sizeof(params));
+
+    add_source_ = std::make_unique<gpu::Kernel>(ctx, "add_source", sizeof(AddSourcePush), kLocal, kLocal);
+    render_ = std::make_unique<gpu::Kernel>(ctx, "render_grid", sizeof(RenderPush), kLocal, kLocal,
+                                            std::vector<std::uint32_t>{std::uint32_t(dye_.planes)});
+    if (velocity_) {
+        divergence_ = std::make_unique<gpu::Kernel>(ctx, "divergence", sizeof(DivergencePush), kLocal, kLocal);
+        pressure_ = std::make_unique<gpu::Kernel>(ctx, "pressure", sizeof(PressurePush), kLocal, kLocal);
+        subtract_gradient_ =
+            std::make_unique<gpu::Kernel>(ctx, "subtract_gradient", sizeof(SubtractGradientPush), kLocal, kLocal);
+    }
+}
+
+GridFluid::~GridFluid() = default;
+
+Field GridFluid::make_field(int planes, bool diffuses, bool advects, std::uint32_t kinds) {
+    Field f;
+    f.planes = planes;
+    const std::vector<std::uint32_t> constants{std::uint32_t(planes), kinds};
+    if (diffuses) f.diffuse = std::make_unique<gpu::Kernel>(ctx_, "diffuse", sizeof(DiffusePush), kLocal, kLocal, constants);
+    if (advects)
+        f.advect = std::make_unique<gpu::Kernel>(ctx_, "advect", sizeof(AdvectPush), kLocal, kLocal,
+                                                 std::vector<std::uint32_t>{std::uint32_t(planes)});
+    // Jacobi diffusion needs x0 and two iterates; everything else ping-pongs between two.
+    const bool three = diffuses && cfg_.solver == Solver::Jacobi;
+    const std::size_t bytes = std::size_t(planes) * std::size_t(cells()) * sizeof(float);
+    for (int k = 0; k < (three ? 3 : 2); ++k) f.buffers.emplace_back(ctx_, bytes);
+    ctx_.run_now([&](VkCommandBuffer cmd) {
+        for (const gpu::Buffer& b : f.buffers) vkCmdFillBuffer(cmd, b.handle(), 0, VK_WHOLE_SIZE, 0);
+    });
+    return f;
+}
+
+std::size_t GridFluid::device_bytes() const {
+    std::size_t total = solid_.size() + render_params_.size();
+    for (const Field* f : {&velocity_, &dye_, &pressure_field_, &divergence_field_})
+        for (const gpu::Buffer& b : f->buffers) total += b.size();
+    return total;
+}
+
+GridHeader GridFluid::header(const gpu::Recorder& rec) const {
+    return {solid_.address(), rec.status, cfg_.width, cfg_.height, cfg_.h(), rec.tag()};
+}
+
+std::array<float, 8> GridFluid::dye_coefficients() const {
+    std::array<float, 8> c;
+    c.fill(-1.0f);
+    const float h = cfg_.h();
+    for (std::size_t l = 0; l < cfg_.layers.size(); ++l) {
+        const float a = cfg_.layers[l].diffusion * dt_ / (h * h);
+        if (a > 0) c[l] = 1.0f / a;
+    }
+    return c;
+}
+
+std::vector<std::string> GridFluid::step_pass_names() const {
+    std::vector<std::string> names{"sources"};
+    if (velocity_) {
+        if (cfg_.viscosity > 0) names.push_back("diffuse_velocity");
+        for (const char* n : {"divergence", "pressure", "subtract_gradient", "advect_velocity", "divergence",
+                              "pressure", "subtract_gradient"})
+            names.push_back(n);
+    }
+    if (dye_) {
+        if (any_diffusion(cfg_)) names.push_back("diffuse_dye");
+        if (velocity_) names.push_back("advect_dye");
+    }
+    return names;
+}
+
+// --- the step, as Stam wrote it ------------------------------------------------------
+
+void GridFluid::record_step(gpu::Recorder& rec, double t, int step) {
+    record_sources(rec, t, step);
+    if (velocity_) record_velocity_step(rec, step);
+    if (dye_) record_density_step(rec, step);
+}
+
+void GridFluid::record_velocity_step(gpu::Recorder& rec, int step) {
+    if (cfg_.viscosity > 0) {
+        rec.pass("diffuse_velocity", step);
+        const float a = cfg_.viscosity * dt_ / (cfg_.h() * cfg_.h());
+        record_diffuse(rec, velocity_, {1.0f / a, 1.0f / a}, cfg_.diffusion_iterations);
+    }
+    record_project(rec, step);
+    rec.pass("advect_velocity", step);
+    record_advect(rec, velocity_, velocity_);
+    record_project(rec, step);
+}
+
+void GridFluid::record_density_step(gpu::Recorder& rec, int step) {
+    if (any_diffusion(cfg_)) {
+        rec.pass("diffuse_dye", step);
+        record_diffuse(rec, dye_, dye_coefficients(), cfg_.diffusion_iterations);
+    }
+    if (velocity_) {
+        rec.pass("advect_dye", step);
+        record_advect(rec, dye_, velocity_);
+    }
+}
+
+// --- the passes ----------------------------------------------------------------------
+
+void GridFluid::record_sources(gpu::Recorder& rec, double t, int step) {
+    struct Source { glm::vec2 pos; float radius; int layer; float amount; glm::vec2 dv; };
+    std::vector<Source> due;
+    for (std::size_t k = 0; k < cfg_.splats.size(); ++k) {
+        const Splat& s = cfg_.splats[k];
+        if (splat_done_[k] || double(s.time) > t) continue;
+        splat_done_[k] = true;
+        due.push_back({s.position, s.radius, s.layer, s.amount, s.velocity});
+    }
+    for (const Emitter& e : cfg_.emitters)
+        if (double(e.start) <= t && t < double(e.stop))
+            due.push_back({e.position, e.radius, e.layer, e.rate * dt_, e.force * dt_});
+    if (due.empty()) return;
+
+    rec.pass("sources", step);
+    const float h = cfg_.h();
+    for (const Source& s : due) {
+        const bool moves = velocity_ && (s.dv.x != 0.0f || s.dv.y != 0.0f);
+        if (!moves && (s.layer < 0 || !dye_)) continue;
+        // Cells whose centres ((i-0.5)h) can lie within 3r of the centre.
+        const int lo_x = std::max(1, int(std::floor((s.pos.x - 3 * s.radius) / h + 0.5f)));
+        const int lo_y = std::max(1, int(std::floor((s.pos.y - 3 * s.radius) / h + 0.5f)));
+        const int hi_x = std::min(cfg_.width, int(std::ceil((s.pos.x + 3 * s.radius) / h + 0.5f)));
+        const int hi_y = std::min(cfg_.height, int(std::ceil((s.pos.y + 3 * s.radius) / h + 0.5f)));
+        if (hi_x < lo_x || hi_y < lo_y) continue;
+        AddSourcePush p{header(rec),
+                        dye_ && s.layer >= 0 ? dye_.current().address() : 0,
+                        moves ? velocity_.current().address() : 0,
+                        {lo_x, lo_y},
+                        {s.pos.x, s.pos.y},
+                        {s.dv.x, s.dv.y},
+                        s.radius,
+                        s.amount,
+                        dye_ ? s.layer : -1,
+                        moves ? 1u : 0u};
+        rec.dispatch(*add_source_, std::uint32_t(hi_x - lo_x + 1), std::uint32_t(hi_y - lo_y + 1), p);
+    }
+}
+
+void GridFluid::record_diffuse(gpu::Recorder& rec, Field& f, const std::array<float, 8>& c, int iterations) {
+    const auto W = std::uint32_t(cfg_.width), H = std::uint32_t(cfg_.height);
+    DiffusePush p{};
+    p.g = header(rec);
+    std::copy(c.begin(), c.end(), p.c);
+    const int x0 = f.cur;
+    p.x0 = f.buffers[std::size_t(x0)].address();
+    if (cfg_.solver == Solver::Jacobi) {
+        // x^0 = x0; ping-pong between the two scratch buffers.
+        int in = x0, out = (x0 + 1) % 3;
+        for (int k = 0; k < iterations; ++k) {
+            p.x_in = f.buffers[std::size_t(in)].address();
+            p.x_out = f.buffers[std::size_t(out)].address();
+            p.parity = kJacobi;
+            rec.dispatch(*f.diffuse, W, H, p);
+            in = out;
+            out = 3 - x0 - out;   // the buffer that is neither x0 nor the one just written
+        }
+        f.cur = in;
+    } else {
+        // x^0 = x0, then red and black half-sweeps in place.
+        const int x = (x0 + 1) % 2;
+        rec.copy(f.buffers[std::size_t(x0)], f.buffers[std::size_t(x)], f.buffers[std::size_t(x0)].size());
+        p.x_in = p.x_out = f.buffers[std::size_t(x)].address();
+        for (int k = 0; k < iterations; ++k)
+            for (std::uint32_t parity : {0u, 1u}) {
+                p.parity = parity;
+                rec.dispatch(*f.diffuse, W, H, p);
+            }
+        f.cur = x;
+    }
+}
+
+void GridFluid::record_project(gpu::Recorder& rec, int step) {
+    const auto W = std::uint32_t(cfg_.width), H = std::uint32_t(cfg_.height);
+    rec.pass("divergence", step);
+    rec.dispatch(*divergence_, W, H,
+                 DivergencePush{header(rec), velocity_.current().address(), divergence_field_.current().address()});
+
+    rec.pass("pressure", step);
+    PressurePush p{header(rec), 0, 0, divergence_field_.current().address(), kJacobi};
+    const gpu::Buffer* in = &pressure_field_.buffers[0];
+    const gpu::Buffer* out = &pressure_field_.buffers[1];
+    rec.fill(*in, 0);   // p^0 = 0, as Stam
+    for (int k = 0; k < cfg_.pressure_iterations; ++k) {
+        if (cfg_.solver == Solver::Jacobi) {
+            p.p_in = in->address();
+            p.p_out = out->address();
+            rec.dispatch(*pressure_, W, H, p);
+            std::swap(in, out);
+        } else {
+            p.p_in = p.p_out = in->address();
+            for (std::uint32_t parity : {0u, 1u}) {
+                p.parity = parity;
+                rec.dispatch(*pressure_, W, H, p);
+            }
+        }
+    }
+    pressure_field_.cur = in == &pressure_field_.buffers[0] ? 0 : 1;
+
+    rec.pass("subtract_gradient", step);
+    rec.dispatch(*subtract_gradient_, W, H,
+                 SubtractGradientPush{header(rec), velocity_.current().address(), in->address()});
+}
+
+void GridFluid::record_advect(gpu::Recorder& rec, Field& f, const Field& by) {
+    const int dst = (f.cur + 1) % int(f.buffers.size());
+    // Self-advection traces with the field itself (its current buffer), as Stam's
+    // advect(u, u0, u0, v0).
+    AdvectPush p{header(rec), f.buffers[std::size_t(dst)].address(), f.current().address(),
+                 by.current().address(), dt_};
+    rec.dispatch(*f.advect, std::uint32_t(cfg_.width), std::uint32_t(cfg_.height), p);
+    f.cur = dst;
+}
+
+void GridFluid::record_render(gpu::Recorder& rec, const gpu::Buffer& image, int out_w, int out_h) const {
+    RenderPush p{header(rec), dye_ ? dye_.current().address() : 0, image.address(), render_params_.address(),
+                 out_w, out_h};
+    rec.dispatch(*render_, std::uint32_t(out_w), std::uint32_t(out_h), p);
+}
+
+// --- host access ---------------------------------------------------------------------
+
+const Field& GridFluid::field(FieldId id) const {
+    switch (id) {
+    case FieldId::Velocity: return velocity_;
+    case FieldId::Dye: return dye_;
+    case FieldId::Pressure: return pressure_field_;
+    case FieldId::Divergence: return divergence_field_;
+    }
+    return dye_;
+}
+
+std::vector<float> GridFluid::download(FieldId id) const {
+    const Field& f = field(id);
+    if (!f) return {};
+    return f.current().download_as<float>();
+}
+
+void GridFluid::upload(FieldId id, const std::vector<float>& values) {
+    Field& f = const_cast<Field&>(field(id));
+    if (!f) return;
+    f.buffers[std::size_t(f.cur)].upload(values);
+}
+
+}  // namespace slosh::grid

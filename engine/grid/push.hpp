@@ -1,0 +1,86 @@
+#pragma once
+// Push constants of the grid kernels, mirrored member by member from kernels/*.comp
+// (the GLSL blocks start with GRID_HEADER from kernels/common.glsl).
+#include <vulkan/vulkan.h>
+
+#include <cstddef>
+#include <cstdint>
+
+namespace slosh::grid {
+
+struct GridHeader {
+    VkDeviceAddress solid;
+    VkDeviceAddress status;
+    std::int32_t W, H;
+    float h;
+    std::uint32_t tag;
+};
+static_assert(sizeof(GridHeader) == 32);
+
+struct AddSourcePush {
+    GridHeader g;
+    VkDeviceAddress dye, velocity;
+    std::int32_t lo[2];
+    float center[2];
+    float dv[2];
+    float radius, amount;
+    std::int32_t layer;
+    std::uint32_t has_velocity;
+};
+static_assert(offsetof(AddSourcePush, lo) == 48 && sizeof(AddSourcePush) == 88);
+
+enum PlaneKind : std::uint32_t { kScalar = 0, kU = 1, kV = 2 };
+inline constexpr std::uint32_t kJacobi = 2;   // parity value for a Jacobi sweep
+
+struct DiffusePush {
+    GridHeader g;
+    VkDeviceAddress x_out, x_in, x0;
+    std::uint32_t parity, unused;
+    float c[8];   // per plane 1/a, or -1: the plane does not diffuse
+};
+static_assert(offsetof(DiffusePush, c) == 64 && sizeof(DiffusePush) == 96);
+
+struct DivergencePush {
+    GridHeader g;
+    VkDeviceAddress velocity, div;
+};
+static_assert(sizeof(DivergencePush) == 48);
+
+struct PressurePush {
+    GridHeader g;
+    VkDeviceAddress p_out, p_in, div;
+    std::uint32_t parity;
+};
+static_assert(offsetof(PressurePush, parity) == 56);
+
+struct SubtractGradientPush {
+    GridHeader g;
+    VkDeviceAddress velocity, p;
+};
+static_assert(sizeof(SubtractGradientPush) == 48);
+
+struct AdvectPush {
+    GridHeader g;
+    VkDeviceAddress dst, src, velocity;
+    float dt;
+};
+static_assert(offsetof(AdvectPush, dt) == 56);
+
+struct RenderPush {
+    GridHeader g;
+    VkDeviceAddress dye, image, params;
+    std::int32_t out_w, out_h;
+};
+static_assert(offsetof(RenderPush, out_h) == 60);
+
+// std430 block RenderParams in kernels/render_grid.comp.
+struct RenderParams {
+    float background[4];
+    float obstacle[4];
+    float colors[8][4];
+    float exposure;
+    float pad[3];
+};
+static_assert(sizeof(RenderParams) == 176);
+
+}  // namespace slosh::grid

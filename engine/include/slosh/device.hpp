@@ -1,0 +1,24 @@
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "slosh/result.hpp"
+
+namespace slosh {
+
+struct DeviceInfo {
+    int index = -1;                 // position in the Vulkan enumeration (for --device N)
+    std::string name;
+    std::string type;               // "discrete", "integrated", "virtual", "cpu", "other"
+    std::string api_version;
+    std::string driver;
+    bool usable = false;            // meets slosh's requirements
+    std::string refusal;            // why not, when !usable
+    std::uint64_t device_local_bytes = 0;
+};
+
+// Every Vulkan device on this machine, usable or not (with the reason).
+Result<std::vector<DeviceInfo>> list_devices();
+
+}  // namespace slosh

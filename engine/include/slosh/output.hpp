@@ -1,0 +1,56 @@
+#pragma once
+// Writing results: PNG frame sequences (on a worker thread, so the GPU is not idle while
+// images are encoded) and NumPy .npy arrays for --dump.
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <filesystem>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "slosh/result.hpp"
+#include "slosh/simulation.hpp"
+
+namespace slosh {
+
+// "<dir>/frame_00042.png"
+std::filesystem::path frame_path(const std::filesystem::path& dir, int frame);
+
+// Checks that `dir` can take a new frame sequence: creates it if missing; if it already
+// holds frames (frame_*.png or dump files) fails unless `overwrite`, in which case those
+// files are removed. Nothing else in the folder is touched.
+Result<bool> prepare_output_dir(const std::filesystem::path& dir, bool overwrite);
+
+class FrameWriter {
+public:
+    explicit FrameWriter(std::filesystem::path dir, std::size_t max_queued = 4);
+    ~FrameWriter();   // drains the queue
+    // Queues an image; blocks while `max_queued` are waiting (back-pressure, bounded memory).
+    void write(Image image);
+    // Waits until every queued frame is on disk; returns the first error, if any.
+    Result<int> close();
+
+private:
+    void run();
+    std::filesystem::path dir_;
+    std::size_t max_queued_;
+    std::mutex mutex_;
+    std::condition_variable changed_;
+    std::deque<Image> queue_;
+    bool closing_ = false;
+    int written_ = 0;
+    std::string error_;
+    std::thread worker_;
+};
+
+// Writes a little-endian float32 C-order array (NumPy format 1.0). Writes to a temporary
+// name and renames, so a reader never sees half a file.
+Result<bool> write_npy(const std::filesystem::path& path, const float* data,
+                       const std::vector<std::size_t>& shape);
+
+// Writes every field of the snapshot as "<dir>/<stem>_<field>.npy", shape (H+2, W+2).
+Result<bool> dump_grid(const std::filesystem::path& dir, const std::string& stem, const GridSnapshot& s);
+
+}  // namespace slosh

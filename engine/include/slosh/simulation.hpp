@@ -1,0 +1,94 @@
+#pragma once
+// The engine's public face: build a simulation from a scene, advance it frame by frame,
+// collect rendered frames. One command buffer per frame; frames are pipelined (the CPU
+// records frame n+1 while the GPU runs frame n) and read back only when rendered.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "slosh/device.hpp"
+#include "slosh/result.hpp"
+#include "slosh/scene.hpp"
+
+namespace slosh {
+
+struct SimulationOptions {
+    std::string device;          // "" = best device; index or part of a name
+    bool validation = false;     // Vulkan validation layers with a message counter
+    bool profile = false;        // GPU timestamps per pass
+    int render_width = 0;        // 0 = the scene's render size
+    int render_height = 0;
+};
+
+struct Image {
+    int frame = 0;
+    int width = 0, height = 0;
+    std::vector<std::uint8_t> rgba;   // row 0 on top
+};
+
+struct PassProfile {
+    std::string name;
+    double median_ms = 0;        // per frame, median over profiled frames
+    double median_dispatches = 0;
+};
+
+struct Profile {
+    int frames = 0;
+    std::vector<PassProfile> passes;   // in first-recorded order
+    double median_gpu_ms = 0;          // whole frame, from timestamps
+    double median_dispatches = 0;
+};
+
+// Raw fields of the grid for --dump (planes of (W+2)*(H+2) floats, j-major, border ring included).
+struct GridSnapshot {
+    int width = 0, height = 0;
+    std::vector<float> u, v, pressure;
+    std::vector<std::vector<float>> dye;
+};
+
+// A numerical blow-up: the first pass that wrote a non-finite value.
+struct Blowup {
+    int frame = 0;
+    int step = 0;                // global step index
+    std::string pass;
+    std::uint32_t values = 0;    // how many non-finite values that frame produced
+    std::string message() const;
+};
+
+class Simulation {
+public:
+    static Result<std::unique_ptr<Simulation>> create(const SceneConfig& scene,
+                                                      const SimulationOptions& options = {});
+    ~Simulation();
+
+    // Records and submits one frame (scene.time.steps_per_frame steps); renders it when
+    // `render`. Returns false once a blow-up has been detected (see blowup()).
+    bool advance(bool render);
+    // The next rendered frame that has finished on the GPU, in order; waits when `wait`.
+    std::optional<Image> take_image(bool wait);
+    // Waits for every frame in flight.
+    void finish();
+
+    const std::optional<Blowup>& blowup() const;
+    int frames_submitted() const;
+    double time() const;                       // simulated seconds
+    // The passes one step records (with every source active), and the render pass.
+    std::vector<std::string> step_passes() const;
+    std::uint32_t dispatches_per_step() const; // measured on the last recorded frame
+    Profile profile() const;
+    GridSnapshot snapshot();                   // blocking
+    const DeviceInfo& device() const;
+    std::size_t device_bytes() const;
+    std::size_t validation_messages() const;
+    std::vector<std::string> validation_message_texts() const;
+    const SceneConfig& scene() const;
+
+    struct Impl;
+private:
+    explicit Simulation(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace slosh

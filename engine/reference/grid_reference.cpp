@@ -1,0 +1,288 @@
+// CPU reference of the grid fluid: Stam, "Real-Time Fluid Dynamics for Games" (GDC 2003),
+// with the boundary rule, solvers and step order of docs/kernels.md. Plain loops on purpose:
+// this is what the GPU kernels are checked against, cell by cell.
+#include "reference/grid_reference.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "grid/solid_mask.hpp"
+
+namespace slosh::reference {
+
+template <class T>
+Grid<T>::Grid(int w, int h_cells, T cell)
+    : W(w), H(h_cells), h(cell), solid(std::size_t(w + 2) * std::size_t(h_cells + 2), 0) {
+    for (int j = 0; j < H + 2; ++j)
+        for (int i = 0; i < W + 2; ++i)
+            if (i == 0 || j == 0 || i == W + 1 || j == H + 1) solid[idx(i, j)] = 1;
+}
+
+template <class T>
+Grid<T>::Grid(const GridConfig& cfg)
+    : W(cfg.width), H(cfg.height), h(T(cfg.h())), solid(grid::solid_mask(cfg)) {}
+
+namespace {
+
+// docs/kernels.md "Boundary rule": what a stencil centred on fluid cell c reads for its
+// neighbour n. A solid neighbour gives a ghost built from x_c (Stam's set_bnd, per
+// neighbour): +x_c for scalars, and -x_c for the velocity component normal to that wall.
+template <class T>
+T ghosted(const Grid<T>& g, PlaneKind kind, const Plane<T>& x, int c, int n, bool horizontal) {
+    if (!g.solid[n]) return x[n];
+    const bool normal = (kind == PlaneKind::U && horizontal) || (kind == PlaneKind::V && !horizontal);
+    return normal ? -x[c] : x[c];
+}
+
+template <class T>
+T east(const Grid<T>& g, PlaneKind k, const Plane<T>& x, int c) { return ghosted(g, k, x, c, c + 1, true); }
+template <class T>
+T west(const Grid<T>& g, PlaneKind k, const Plane<T>& x, int c) { return ghosted(g, k, x, c, c - 1, true); }
+template <class T>
+T north(const Grid<T>& g, PlaneKind k, const Plane<T>& x, int c) { return ghosted(g, k, x, c, c + g.stride(), false); }
+template <class T>
+T south(const Grid<T>& g, PlaneKind k, const Plane<T>& x, int c) { return ghosted(g, k, x, c, c - g.stride(), false); }
+
+template <class T>
+T neighbour_sum(const Grid<T>& g, PlaneKind k, const Plane<T>& x, int c) {
+    return east(g, k, x, c) + west(g, k, x, c) + north(g, k, x, c) + south(g, k, x, c);
+}
+
+// Relaxes x_c = (b_c + a·Σ x̃_n) / denom on the fluid cells, starting from the x given
+// (Stam's lin_solve, shared by diffuse and project). Jacobi reads only the previous
+// iterate; red-black Gauss-Seidel updates in place, cells with i+j even first.
+template <class T>
+void lin_solve(const Grid<T>& g, PlaneKind kind, Plane<T>& x, const Plane<T>& b, T a, T denom,
+               int iterations, Solver solver) {
+    if (solver == Solver::Jacobi) {
+        Plane<T> next = x;
+        for (int k = 0; k < iterations; ++k) {
+            for (int j = 1; j <= g.H; ++j)
+                for (int i = 1; i <= g.W; ++i) {
+                    const int c = g.idx(i, j);
+                    if (!g.solid[c]) next[c] = (b[c] + a * neighbour_sum(g, kind, x, c)) / denom;
+                }
+            std::swap(x, next);
+        }
+        return;
+    }
+    for (int k = 0; k < iterations; ++k)
+        for (int parity = 0; parity < 2; ++parity)
+            for (int j = 1; j <= g.H; ++j)
+                for (int i = 1; i <= g.W; ++i) {
+                    const int c = g.idx(i, j);
+                    if ((i + j) % 2 == parity && !g.solid[c])
+                        x[c] = (b[c] + a * neighbour_sum(g, kind, x, c)) / denom;
+                }
+}
+
+}  // namespace
+
+template <class T>
+void add_source(const Grid<T>& g, Plane<T>& x, glm::dvec2 pos, T radius, T amount) {
+    const T px = T(pos.x), py = T(pos.y), r2 = radius * radius, cutoff2 = 9 * r2;   // d <= 3r
+    for (int j = 1; j <= g.H; ++j)
+        for (int i = 1; i <= g.W; ++i) {
+            const int c = g.idx(i, j);
+            const T dx = (T(i) - T(0.5)) * g.h - px, dy = (T(j) - T(0.5)) * g.h - py;
+            const T d2 = dx * dx + dy * dy;
+            if (!g.solid[c] && d2 <= cutoff2) x[c] += std::exp(-d2 / r2) * amount;
+        }
+}
+
+template <class T>
+void diffuse(const Grid<T>& g, PlaneKind kind, Plane<T>& x, const Plane<T>& x0, T a,
+             int iterations, Solver solver) {
+    x = x0;   // the initial iterate, and the result when a = 0
+    if (a == 0) return;
+    lin_solve(g, kind, x, x0, a, 1 + 4 * a, iterations, solver);
+}
+
+template <class T>
+void advect(const Grid<T>& g, Plane<T>& dst, const Plane<T>& src, const Plane<T>& u,
+            const Plane<T>& v, T dt) {
+    dst.assign(std::size_t(g.cells()), T(0));
+    for (int j = 1; j <= g.H; ++j)
+        for (int i = 1; i <= g.W; ++i) {
+            const int c = g.idx(i, j);
+            if (g.solid[c]) continue;
+            // Trace back in cell units, clamped to the interior's outer cell centres ± 0.5.
+            const T x = std::clamp(T(i) - dt * u[c] / g.h, T(0.5), T(g.W) + T(0.5));
+            const T y = std::clamp(T(j) - dt * v[c] / g.h, T(0.5), T(g.H) + T(0.5));
+            const int i0 = int(std::floor(x)), j0 = int(std::floor(y));
+            const T s = x - T(i0), t = y - T(j0);
+            // Bilinear taps; solid ones are dropped and the fluid weights renormalised.
+            T value = 0, weight = 0;
+            auto tap = [&](int ti, int tj, T w) {
+                const int n = g.idx(ti, tj);
+                if (g.solid[n]) return;
+                value += w * src[n];
+                weight += w;
+            };
+            tap(i0, j0, (1 - s) * (1 - t));
+            tap(i0 + 1, j0, s * (1 - t));
+            tap(i0, j0 + 1, (1 - s) * t);
+            tap(i0 + 1, j0 + 1, s * t);
+            dst[c] = weight < T(1e-6) ? src[c] : value / weight;
+        }
+}
+
+template <class T>
+void divergence(const Grid<T>& g, const Plane<T>& u, const Plane<T>& v, Plane<T>& div) {
+    using K = PlaneKind;
+    div.assign(std::size_t(g.cells()), T(0));
+    for (int j = 1; j <= g.H; ++j)
+        for (int i = 1; i <= g.W; ++i) {
+            const int c = g.idx(i, j);
+            if (g.solid[c]) continue;
+            div[c] = (east(g, K::U, u, c) - west(g, K::U, u, c) + north(g, K::V, v, c) -
+                      south(g, K::V, v, c)) / (2 * g.h);
+        }
+}
+
+template <class T>
+void pressure_solve(const Grid<T>& g, const Plane<T>& div, Plane<T>& p, int iterations,
+                    Solver solver) {
+    // ∇²p = div: p_c = (Σ p̃_n − h²·div_c) / 4, from p = 0.
+    Plane<T> rhs(std::size_t(g.cells()), T(0));
+    for (int c = 0; c < g.cells(); ++c) rhs[c] = -(g.h * g.h * div[c]);
+    p.assign(std::size_t(g.cells()), T(0));
+    lin_solve(g, PlaneKind::Scalar, p, rhs, T(1), T(4), iterations, solver);
+}
+
+template <class T>
+void subtract_gradient(const Grid<T>& g, Plane<T>& u, Plane<T>& v, const Plane<T>& p) {
+    using K = PlaneKind;
+    for (int j = 1; j <= g.H; ++j)
+        for (int i = 1; i <= g.W; ++i) {
+            const int c = g.idx(i, j);
+            if (g.solid[c]) continue;
+            u[c] -= (east(g, K::Scalar, p, c) - west(g, K::Scalar, p, c)) / (2 * g.h);
+            v[c] -= (north(g, K::Scalar, p, c) - south(g, K::Scalar, p, c)) / (2 * g.h);
+        }
+}
+
+template <class T>
+void project(const Grid<T>& g, Plane<T>& u, Plane<T>& v, int iterations, Solver solver) {
+    Plane<T> div, p;
+    divergence(g, u, v, div);
+    pressure_solve(g, div, p, iterations, solver);
+    subtract_gradient(g, u, v, p);
+}
+
+template <class T>
+void vel_step(const Grid<T>& g, Plane<T>& u, Plane<T>& v, T viscosity, T dt,
+              int diffusion_iterations, int pressure_iterations, Solver solver) {
+    const T a = viscosity * dt / (g.h * g.h);
+    if (a != 0) {
+        const Plane<T> u0 = u, v0 = v;
+        diffuse(g, PlaneKind::U, u, u0, a, diffusion_iterations, solver);
+        diffuse(g, PlaneKind::V, v, v0, a, diffusion_iterations, solver);
+    }
+    project(g, u, v, pressure_iterations, solver);
+    const Plane<T> u0 = u, v0 = v;   // both components traced with the old velocity
+    advect(g, u, u0, u0, v0, dt);
+    advect(g, v, v0, u0, v0, dt);
+    project(g, u, v, pressure_iterations, solver);
+}
+
+template <class T>
+void dens_step(const Grid<T>& g, Plane<T>& x, const Plane<T>& u, const Plane<T>& v,
+               T diffusion, T dt, int diffusion_iterations, Solver solver, bool moving) {
+    const T a = diffusion * dt / (g.h * g.h);
+    if (a != 0) {
+        const Plane<T> x0 = x;
+        diffuse(g, PlaneKind::Scalar, x, x0, a, diffusion_iterations, solver);
+    }
+    if (moving) {
+        const Plane<T> x0 = x;
+        advect(g, x, x0, u, v, dt);
+    }
+}
+
+template <class T>
+GridSolver<T>::GridSolver(const GridConfig& cfg, T dt)
+    : cfg_(cfg), g_(cfg), moving_(cfg.has_velocity()), dt_(dt),
+      splat_done_(cfg.splats.size(), false) {
+    u.assign(std::size_t(g_.cells()), T(0));
+    v.assign(std::size_t(g_.cells()), T(0));
+    dye.assign(cfg.layers.size(), Plane<T>(std::size_t(g_.cells()), T(0)));
+}
+
+template <class T>
+void GridSolver<T>::add_sources(glm::vec2 pos, float radius, int layer, T amount,
+                                glm::dvec2 velocity) {
+    if (layer >= 0) add_source(g_, dye[std::size_t(layer)], glm::dvec2(pos), T(radius), amount);
+    if (moving_) {
+        add_source(g_, u, glm::dvec2(pos), T(radius), T(velocity.x));
+        add_source(g_, v, glm::dvec2(pos), T(radius), T(velocity.y));
+    }
+}
+
+template <class T>
+void GridSolver<T>::step() {
+    // 1. Sources: splats now due (once each), emitters active at t (start <= t < stop).
+    for (std::size_t k = 0; k < cfg_.splats.size(); ++k) {
+        const Splat& s = cfg_.splats[k];
+        if (splat_done_[k] || T(s.time) > t_) continue;
+        add_sources(s.position, s.radius, s.layer, T(s.amount), glm::dvec2(s.velocity));
+        splat_done_[k] = true;
+    }
+    for (const Emitter& e : cfg_.emitters) {
+        if (!(T(e.start) <= t_ && t_ < T(e.stop))) continue;
+        add_sources(e.position, e.radius, e.layer, T(e.rate) * dt_,
+                    glm::dvec2(T(e.force.x) * dt_, T(e.force.y) * dt_));
+    }
+    // 2. Velocity step, only when the scene can move fluid.
+    if (moving_)
+        vel_step(g_, u, v, T(cfg_.viscosity), dt_, cfg_.diffusion_iterations,
+                 cfg_.pressure_iterations, cfg_.solver);
+    // 3. Density step per layer, advected by the new velocity.
+    for (std::size_t l = 0; l < dye.size(); ++l)
+        dens_step(g_, dye[l], u, v, T(cfg_.layers[l].diffusion), dt_, cfg_.diffusion_iterations,
+                  cfg_.solver, moving_);
+    ++steps_;
+    t_ = T(steps_) * dt_;
+}
+
+template <class T>
+T fluid_norm(const Grid<T>& g, const Plane<T>& x) {
+    T sum = 0;
+    for (int c = 0; c < g.cells(); ++c)
+        if (!g.solid[c]) sum += x[c] * x[c];
+    return std::sqrt(sum);
+}
+
+template <class T>
+T fluid_sum(const Grid<T>& g, const Plane<T>& x) {
+    T sum = 0;
+    for (int c = 0; c < g.cells(); ++c)
+        if (!g.solid[c]) sum += x[c];
+    return sum;
+}
+
+#define SLOSH_REFERENCE_INSTANTIATE(T)                                                        \
+    template struct Grid<T>;                                                                  \
+    template class GridSolver<T>;                                                             \
+    template void add_source<T>(const Grid<T>&, Plane<T>&, glm::dvec2, T, T);                 \
+    template void diffuse<T>(const Grid<T>&, PlaneKind, Plane<T>&, const Plane<T>&, T, int,    \
+                             Solver);                                                         \
+    template void advect<T>(const Grid<T>&, Plane<T>&, const Plane<T>&, const Plane<T>&,       \
+                            const Plane<T>&, T);                                              \
+    template void divergence<T>(const Grid<T>&, const Plane<T>&, const Plane<T>&, Plane<T>&);  \
+    template void pressure_solve<T>(const Grid<T>&, const Plane<T>&, Plane<T>&, int, Solver);  \
+    template void subtract_gradient<T>(const Grid<T>&, Plane<T>&, Plane<T>&, const Plane<T>&); \
+    template void project<T>(const Grid<T>&, Plane<T>&, Plane<T>&, int, Solver);               \
+    template void vel_step<T>(const Grid<T>&, Plane<T>&, Plane<T>&, T, T, int, int, Solver);   \
+    template void dens_step<T>(const Grid<T>&, Plane<T>&, const Plane<T>&, const Plane<T>&, T, \
+                               T, int, Solver, bool);                                         \
+    template T fluid_norm<T>(const Grid<T>&, const Plane<T>&);                                \
+    template T fluid_sum<T>(const Grid<T>&, const Plane<T>&);
+
+SLOSH_REFERENCE_INSTANTIATE(float)
+SLOSH_REFERENCE_INSTANTIATE(double)
+
+#undef SLOSH_REFERENCE_INSTANTIATE
+
+}  // namespace slosh::reference

@@ -1,0 +1,99 @@
+#pragma once
+// CPU twin of the grid kernels (docs/kernels.md), written from Stam 2003 and that page,
+// independently of the GLSL. Templated on the scalar: double for tests (the reference),
+// float for the benchmark's single-thread CPU baseline.
+#include <cstdint>
+#include <vector>
+
+#include "slosh/scene.hpp"
+
+namespace slosh::reference {
+
+enum class PlaneKind : std::uint8_t { Scalar, U, V };
+
+template <class T>
+struct Grid {
+    int W = 0, H = 0;
+    T h = 1;
+    std::vector<std::uint8_t> solid;   // (W+2)*(H+2); border ring always 1
+    Grid(int w, int h_cells, T cell);  // border ring solid, interior fluid
+    explicit Grid(const GridConfig& cfg); // size, h and obstacles (grid::solid_mask)
+    int stride() const { return W + 2; }
+    int cells() const { return (W + 2) * (H + 2); }
+    int idx(int i, int j) const { return i + (W + 2) * j; }
+    bool is_solid(int i, int j) const { return solid[idx(i, j)] != 0; }
+};
+
+template <class T>
+using Plane = std::vector<T>;   // (W+2)*(H+2) values, solid cells 0
+
+// All functions leave solid cells at 0 and follow docs/kernels.md exactly.
+// Output planes must be distinct objects from the input planes.
+template <class T>
+void add_source(const Grid<T>& g, Plane<T>& x, glm::dvec2 pos, T radius, T amount);
+
+// Solves (I - a·∇²_h) x = x0 (a = κ·dt/h²) with `iterations` sweeps from x = x0.
+template <class T>
+void diffuse(const Grid<T>& g, PlaneKind kind, Plane<T>& x, const Plane<T>& x0, T a,
+             int iterations, Solver solver);
+
+// Advects one plane: dst = src traced back along the velocity (u, v) over dt. A field of
+// several planes (u and v, or dye layers) calls this per plane with the same (u, v).
+template <class T>
+void advect(const Grid<T>& g, Plane<T>& dst, const Plane<T>& src, const Plane<T>& u,
+            const Plane<T>& v, T dt);
+
+template <class T>
+void divergence(const Grid<T>& g, const Plane<T>& u, const Plane<T>& v, Plane<T>& div);
+
+template <class T>
+void pressure_solve(const Grid<T>& g, const Plane<T>& div, Plane<T>& p, int iterations,
+                    Solver solver);   // p starts at 0
+
+template <class T>
+void subtract_gradient(const Grid<T>& g, Plane<T>& u, Plane<T>& v, const Plane<T>& p);
+
+template <class T>
+void project(const Grid<T>& g, Plane<T>& u, Plane<T>& v, int iterations, Solver solver);
+
+// Stam's vel_step without sources: diffuse(u, v; viscosity) -> project -> advect(u, v by
+// the pre-advection u, v) -> project. Diffusion is skipped when viscosity is 0.
+template <class T>
+void vel_step(const Grid<T>& g, Plane<T>& u, Plane<T>& v, T viscosity, T dt,
+              int diffusion_iterations, int pressure_iterations, Solver solver);
+
+// Stam's dens_step without sources for one dye plane: diffuse (skipped when diffusion is 0),
+// then, when `moving`, advect by (u, v).
+template <class T>
+void dens_step(const Grid<T>& g, Plane<T>& x, const Plane<T>& u, const Plane<T>& v,
+               T diffusion, T dt, int diffusion_iterations, Solver solver, bool moving);
+
+// A whole Stam step on a scene's grid (sources, velocity step, density step) as
+// docs/kernels.md "The steps" orders it. Holds its own fields.
+template <class T>
+class GridSolver {
+public:
+    GridSolver(const GridConfig& cfg, T dt);
+    void step();                 // one time step; advances time by dt
+    T time() const { return t_; }
+    const Grid<T>& grid() const { return g_; }
+    Plane<T> u, v;
+    std::vector<Plane<T>> dye;   // one per layer
+private:
+    void add_sources(glm::vec2 pos, float radius, int layer, T amount, glm::dvec2 velocity);
+
+    GridConfig cfg_;
+    Grid<T> g_;
+    bool moving_;                // cfg.has_velocity(): velocity step and dye advection run
+    T dt_, t_ = 0;
+    long steps_ = 0;             // t = steps·dt, not a running sum, so splat times don't drift
+    std::vector<bool> splat_done_;
+};
+
+// Over the fluid cells: the L2 norm sqrt(Σ x²), and the sum.
+template <class T>
+T fluid_norm(const Grid<T>& g, const Plane<T>& x);
+template <class T>
+T fluid_sum(const Grid<T>& g, const Plane<T>& x);
+
+}  // namespace slosh::reference

@@ -1,0 +1,140 @@
+#include "slosh/output.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <system_error>
+
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#define STBI_WRITE_NO_STDIO_EXTRA
+#include <stb_image_write.h>
+
+namespace slosh {
+
+namespace fs = std::filesystem;
+
+fs::path frame_path(const fs::path& dir, int frame) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%05d.png", frame);
+    return dir / name;
+}
+
+namespace {
+bool is_output_file(const fs::path& p) {
+    const std::string name = p.filename().string();
+    return (name.rfind("frame_", 0) == 0 && (p.extension() == ".png" || p.extension() == ".npy"));
+}
+}  // namespace
+
+Result<bool> prepare_output_dir(const fs::path& dir, bool overwrite) {
+    std::error_code ec;
+    if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+        return Result<bool>::failure(dir.string() + ": exists and is not a folder; allowed: a folder for the frames");
+    fs::create_directories(dir, ec);
+    if (ec) return Result<bool>::failure(dir.string() + ": cannot create the folder (" + ec.message() + ")");
+    std::vector<fs::path> old;
+    for (const fs::directory_entry& e : fs::directory_iterator(dir, ec))
+        if (e.is_regular_file() && is_output_file(e.path())) old.push_back(e.path());
+    if (!old.empty() && !overwrite)
+        return Result<bool>::failure(dir.string() + ": already holds " + std::to_string(old.size()) +
+                                     " frame file(s) (e.g. " + old.front().filename().string() +
+                                     "); allowed: an empty folder, or pass --overwrite to replace them");
+    for (const fs::path& p : old) fs::remove(p, ec);
+    return true;
+}
+
+FrameWriter::FrameWriter(fs::path dir, std::size_t max_queued)
+    : dir_(std::move(dir)), max_queued_(max_queued), worker_([this] { run(); }) {}
+
+FrameWriter::~FrameWriter() { close(); }
+
+void FrameWriter::write(Image image) {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [&] { return queue_.size() < max_queued_; });
+    queue_.push_back(std::move(image));
+    changed_.notify_all();
+}
+
+void FrameWriter::run() {
+    for (;;) {
+        Image img;
+        {
+            std::unique_lock lock(mutex_);
+            changed_.wait(lock, [&] { return closing_ || !queue_.empty(); });
+            if (queue_.empty()) return;
+            img = std::move(queue_.front());
+            queue_.pop_front();
+            changed_.notify_all();
+        }
+        const fs::path final_path = frame_path(dir_, img.frame);
+        const fs::path tmp = fs::path(final_path.string() + ".tmp");
+        const bool ok = stbi_write_png(tmp.c_str(), img.width, img.height, 4, img.rgba.data(), img.width * 4) != 0;
+        std::error_code ec;
+        if (ok) fs::rename(tmp, final_path, ec);
+        std::lock_guard lock(mutex_);
+        if (!ok || ec) {
+            if (error_.empty()) error_ = final_path.string() + ": cannot write the PNG" + (ec ? " (" + ec.message() + ")" : "");
+            fs::remove(tmp, ec);
+        } else {
+            ++written_;
+        }
+    }
+}
+
+Result<int> FrameWriter::close() {
+    {
+        std::lock_guard lock(mutex_);
+        closing_ = true;
+        changed_.notify_all();
+    }
+    if (worker_.joinable()) worker_.join();
+    if (!error_.empty()) return Result<int>::failure(error_);
+    return written_;
+}
+
+Result<bool> write_npy(const fs::path& path, const float* data, const std::vector<std::size_t>& shape) {
+    std::string dims;
+    std::size_t count = 1;
+    for (std::size_t d : shape) {
+        dims += std::to_string(d) + ",";
+        count *= d;
+    }
+    if (shape.size() > 1) dims.pop_back();
+    std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': (" + dims + "), }";
+    // magic(6) + version(2) + header length(2) + header, padded with spaces to 64 bytes, ending in '\n'.
+    const std::size_t total = 10 + header.size() + 1;
+    header.append((64 - total % 64) % 64, ' ');
+    header += '\n';
+    const fs::path tmp = fs::path(path.string() + ".tmp");
+    {
+        std::ofstream out(tmp, std::ios::binary);
+        const char magic[8] = {'\x93', 'N', 'U', 'M', 'P', 'Y', 1, 0};
+        out.write(magic, 8);
+        const std::uint16_t len = std::uint16_t(header.size());
+        const char len_bytes[2] = {char(len & 0xff), char(len >> 8)};
+        out.write(len_bytes, 2);
+        out.write(header.data(), std::streamsize(header.size()));
+        out.write(reinterpret_cast<const char*>(data), std::streamsize(count * sizeof(float)));
+        if (!out) return Result<bool>::failure(path.string() + ": cannot write the .npy file");
+    }
+    std::error_code ec;
+    fs::rename(tmp, path, ec);
+    if (ec) return Result<bool>::failure(path.string() + ": cannot write the .npy file (" + ec.message() + ")");
+    return true;
+}
+
+Result<bool> dump_grid(const fs::path& dir, const std::string& stem, const GridSnapshot& s) {
+    const std::vector<std::size_t> shape{std::size_t(s.height + 2), std::size_t(s.width + 2)};
+    auto one = [&](const std::string& field, const std::vector<float>& v) -> Result<bool> {
+        if (v.empty()) return true;
+        return write_npy(dir / (stem + "_" + field + ".npy"), v.data(), shape);
+    };
+    for (auto [name, field] : {std::pair<const char*, const std::vector<float>*>{"u", &s.u},
+                               {"v", &s.v},
+                               {"pressure", &s.pressure}})
+        if (auto r = one(name, *field); !r) return r;
+    for (std::size_t l = 0; l < s.dye.size(); ++l)
+        if (auto r = one("dye" + std::to_string(l), s.dye[l]); !r) return r;
+    return true;
+}
+
+}  // namespace slosh

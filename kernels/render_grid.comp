@@ -1,0 +1,65 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
+// Composites the dye layers into an RGBA8 image (row 0 at the top): each layer's colour
+// weighted by its amount, opacity 1 - exp(-exposure * total), obstacles drawn with
+// anti-aliased edges from the bilinear solid mask, sRGB-ish gamma.
+#include "common.glsl"
+layout(local_size_x_id = 0, local_size_y_id = 1) in;
+layout(constant_id = 2) const uint LAYERS = 1u;
+
+layout(buffer_reference, std430, buffer_reference_align = 16) buffer RenderParams {
+    vec4 background;
+    vec4 obstacle;
+    vec4 colors[8];
+    float exposure;
+};
+
+layout(push_constant) uniform Push {
+    GRID_HEADER
+    Floats dye;
+    Uints image;
+    RenderParams params;
+    int out_w;
+    int out_h;
+} pc;
+#include "grid.glsl"
+
+float bilinear_solid(vec2 g) {
+    ivec2 i0 = ivec2(floor(g));
+    vec2 f = g - vec2(i0);
+    int c = idx(i0);
+    float s00 = float(is_solid(c)), s10 = float(is_solid(c + 1));
+    float s01 = float(is_solid(c + stride())), s11 = float(is_solid(c + stride() + 1));
+    return mix(mix(s00, s10, f.x), mix(s01, s11, f.x), f.y);
+}
+
+float bilinear(int base, vec2 g) {
+    ivec2 i0 = ivec2(floor(g));
+    vec2 f = g - vec2(i0);
+    int c = base + idx(i0);
+    return mix(mix(pc.dye.v[c], pc.dye.v[c + 1], f.x), mix(pc.dye.v[c + stride()], pc.dye.v[c + stride() + 1], f.x), f.y);
+}
+
+void main() {
+    ivec2 px = ivec2(gl_GlobalInvocationID.xy);
+    if (px.x >= pc.out_w || px.y >= pc.out_h) return;
+    // Cell-centred grid coordinates: cell i has its centre at i.
+    vec2 g = vec2((float(px.x) + 0.5) / float(pc.out_w) * float(pc.W) + 0.5,
+                  (float(pc.out_h - px.y) - 0.5) / float(pc.out_h) * float(pc.H) + 0.5);
+    vec2 gs = clamp(g, vec2(0.0), vec2(pc.W + 1, pc.H + 1) - 1e-3);
+    vec2 gd = clamp(g, vec2(1.0), vec2(pc.W, pc.H) - 1e-3);
+    vec3 colour = vec3(0.0);
+    float total = 0.0;
+    [[unroll]] for (uint k = 0u; k < LAYERS; ++k) {
+        float d = max(bilinear(int(k) * cells(), gd), 0.0);
+        colour += d * pc.params.colors[k].rgb;
+        total += d;
+    }
+    vec3 rgb = pc.params.background.rgb;
+    if (total > 1e-6) rgb = mix(rgb, colour / total, 1.0 - exp(-pc.params.exposure * total));
+    float solid = smoothstep(0.35, 0.65, bilinear_solid(gs));
+    rgb = mix(rgb, pc.params.obstacle.rgb, solid);
+    rgb = pow(clamp(rgb, 0.0, 1.0), vec3(1.0 / 2.2));
+    pc.image.v[px.x + px.y * pc.out_w] = packUnorm4x8(vec4(rgb, 1.0));
+}

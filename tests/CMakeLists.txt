@@ -1,0 +1,13 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(slosh_tests ${TEST_SOURCES})
+target_link_libraries(slosh_tests PRIVATE slosh_engine slosh_engine_internal Catch2::Catch2 nlohmann_json::nlohmann_json)
+target_compile_definitions(slosh_tests PRIVATE SLOSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SLOSH_CLI="$<TARGET_FILE:slosh>")
+add_dependencies(slosh_tests slosh)
+# Tests are discovered by running the binary at build time: no Vulkan objects in static
+# initialisers. Slow tests carry the [slow] tag and the CTest label "slow":
+# `ctest -LE slow` runs the fast set while working.
+catch_discover_tests(slosh_tests TEST_SPEC "~[slow]" TEST_LIST slosh_fast_tests)
+catch_discover_tests(slosh_tests TEST_SPEC "[slow]" TEST_LIST slosh_slow_tests
+  PROPERTIES LABELS slow)

@@ -1,0 +1,261 @@
+// Every grid kernel against the double-precision CPU reference (engine/reference), cell by
+// cell, on small grids with obstacles so that every boundary rule is exercised.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "gpu_fixture.hpp"
+#include "grid/grid_fluid.hpp"
+#include "reference/grid_reference.hpp"
+
+using namespace slosh;
+using reference::Plane;
+
+namespace {
+
+// A 24x20 grid, cell 1/20 m, with a box and a circle in it; one emitter with a force so
+// the velocity field exists; two dye layers with different rates.
+GridConfig small_config(Solver solver) {
+    GridConfig g;
+    g.width = 24;
+    g.height = 20;
+    g.solver = solver;
+    g.viscosity = 2e-3f;
+    g.diffusion_iterations = 9;
+    g.pressure_iterations = 13;
+    g.layers = {{"a", {1, 0, 0}, 1e-3f}, {"b", {0, 0, 1}, 0.0f}, {"c", {0, 1, 0}, 4e-3f}};
+    Obstacle box;
+    box.min = {0.30f, 0.30f};
+    box.max = {0.45f, 0.55f};
+    Obstacle circle;
+    circle.shape = Obstacle::Shape::Circle;
+    circle.center = {0.85f, 0.6f};
+    circle.radius = 0.12f;
+    g.obstacles = {box, circle};
+    Emitter e;
+    e.position = {0.2f, 0.2f};
+    e.radius = 0.05f;
+    e.force = {1.0f, 0.0f};
+    g.emitters = {e};
+    return g;
+}
+
+// Random values on fluid cells, 0 on solid ones.
+Plane<double> random_plane(const reference::Grid<double>& g, std::mt19937& rng, double lo, double hi) {
+    std::uniform_real_distribution<double> d(lo, hi);
+    Plane<double> x(std::size_t(g.cells()), 0.0);
+    for (int j = 1; j <= g.H; ++j)
+        for (int i = 1; i <= g.W; ++i)
+            if (!g.is_solid(i, j)) x[std::size_t(g.idx(i, j))] = d(rng);
+    return x;
+}
+
+std::vector<float> to_float(std::initializer_list<const Plane<double>*> planes) {
+    std::vector<float> out;
+    for (const Plane<double>* p : planes)
+        for (double v : *p) out.push_back(float(v));
+    return out;
+}
+
+// max |gpu - ref| over plane `plane` of a downloaded field.
+double max_diff(const std::vector<float>& gpu, int plane, const Plane<double>& ref) {
+    double worst = 0;
+    const std::size_t n = ref.size();
+    for (std::size_t k = 0; k < n; ++k) worst = std::max(worst, std::abs(double(gpu[std::size_t(plane) * n + k]) - ref[k]));
+    return worst;
+}
+
+struct Setup {
+    GridConfig cfg;
+    reference::Grid<double> g;
+    float dt = 0.05f;
+    explicit Setup(Solver s) : cfg(small_config(s)), g(cfg) {}
+};
+
+}  // namespace
+
+TEST_CASE_METHOD(test::GpuFixture, "diffuse matches the reference for scalar and velocity planes", "[kernels][grid]") {
+    const Solver solver = GENERATE(Solver::Jacobi, Solver::RedBlackGaussSeidel);
+    Setup s(solver);
+    grid::GridFluid fluid(*ctx, s.cfg, s.dt, {});
+    std::mt19937 rng(7);
+    const double h = s.g.h;
+
+    // Dye: three layers, one of them not diffusing.
+    std::vector<Plane<double>> dye0;
+    for (int l = 0; l < 3; ++l) dye0.push_back(random_plane(s.g, rng, 0.0, 2.0));
+    fluid.upload(grid::FieldId::Dye, to_float({&dye0[0], &dye0[1], &dye0[2]}));
+    // Velocity: u and v with their own ghost rules.
+    const Plane<double> u0 = random_plane(s.g, rng, -1, 1), v0 = random_plane(s.g, rng, -1, 1);
+    fluid.upload(grid::FieldId::Velocity, to_float({&u0, &v0}));
+
+    const double a_visc = double(s.cfg.viscosity) * s.dt / (h * h);
+    run([&](gpu::Recorder& rec) {
+        std::array<float, 8> c;
+        c.fill(-1);
+        for (int l = 0; l < 3; ++l) {
+            const double a = double(s.cfg.layers[std::size_t(l)].diffusion) * s.dt / (h * h);
+            if (a > 0) c[std::size_t(l)] = float(1.0 / a);
+        }
+        fluid.record_diffuse(rec, fluid.dye(), c, s.cfg.diffusion_iterations);
+        fluid.record_diffuse(rec, fluid.velocity(), {float(1 / a_visc), float(1 / a_visc)}, s.cfg.diffusion_iterations);
+    });
+    const std::vector<float> dye = fluid.download(grid::FieldId::Dye);
+    const std::vector<float> vel = fluid.download(grid::FieldId::Velocity);
+
+    for (int l = 0; l < 3; ++l) {
+        const double a = double(s.cfg.layers[std::size_t(l)].diffusion) * s.dt / (h * h);
+        Plane<double> ref(dye0[0].size());
+        reference::diffuse(s.g, reference::PlaneKind::Scalar, ref, dye0[std::size_t(l)], a, s.cfg.diffusion_iterations, solver);
+        // Float against double over 9 iterations of an averaging stencil: 1e-5 of the range.
+        CHECK(max_diff(dye, l, ref) < 2e-5);
+    }
+    Plane<double> u(u0.size()), v(v0.size());
+    reference::diffuse(s.g, reference::PlaneKind::U, u, u0, a_visc, s.cfg.diffusion_iterations, solver);
+    reference::diffuse(s.g, reference::PlaneKind::V, v, v0, a_visc, s.cfg.diffusion_iterations, solver);
+    CHECK(max_diff(vel, 0, u) < 1e-5);
+    CHECK(max_diff(vel, 1, v) < 1e-5);
+}
+
+TEST_CASE_METHOD(test::GpuFixture, "advect matches the reference, through walls and obstacles", "[kernels][grid]") {
+    Setup s(Solver::Jacobi);
+    grid::GridFluid fluid(*ctx, s.cfg, s.dt, {});
+    std::mt19937 rng(11);
+    // Velocities up to 4 m/s with dt 0.05 and h 0.05: traces of up to 4 cells, so many
+    // land on walls and obstacles and get clamped or renormalised.
+    const Plane<double> u0 = random_plane(s.g, rng, -4, 4), v0 = random_plane(s.g, rng, -4, 4);
+    std::vector<Plane<double>> dye0;
+    for (int l = 0; l < 3; ++l) dye0.push_back(random_plane(s.g, rng, 0.0, 1.0));
+    fluid.upload(grid::FieldId::Velocity, to_float({&u0, &v0}));
+    fluid.upload(grid::FieldId::Dye, to_float({&dye0[0], &dye0[1], &dye0[2]}));
+    run([&](gpu::Recorder& rec) {
+        fluid.record_advect(rec, fluid.dye(), fluid.velocity());      // dye by the velocity
+        fluid.record_advect(rec, fluid.velocity(), fluid.velocity()); // then self-advection
+    });
+    const std::vector<float> dye = fluid.download(grid::FieldId::Dye);
+    const std::vector<float> vel = fluid.download(grid::FieldId::Velocity);
+    for (int l = 0; l < 3; ++l) {
+        Plane<double> ref(u0.size());
+        reference::advect(s.g, ref, dye0[std::size_t(l)], u0, v0, double(s.dt));
+        CHECK(max_diff(dye, l, ref) < 1e-5);   // bilinear weights in float: ~1e-6 of the range
+    }
+    Plane<double> u(u0.size()), v(v0.size());
+    reference::advect(s.g, u, u0, u0, v0, double(s.dt));
+    reference::advect(s.g, v, v0, u0, v0, double(s.dt));
+    CHECK(max_diff(vel, 0, u) < 4e-5);
+    CHECK(max_diff(vel, 1, v) < 4e-5);
+}
+
+TEST_CASE_METHOD(test::GpuFixture, "divergence, pressure and gradient match the reference", "[kernels][grid]") {
+    const Solver solver = GENERATE(Solver::Jacobi, Solver::RedBlackGaussSeidel);
+    Setup s(solver);
+    grid::GridFluid fluid(*ctx, s.cfg, s.dt, {});
+    std::mt19937 rng(5);
+    const Plane<double> u0 = random_plane(s.g, rng, -1, 1), v0 = random_plane(s.g, rng, -1, 1);
+    fluid.upload(grid::FieldId::Velocity, to_float({&u0, &v0}));
+    run([&](gpu::Recorder& rec) { fluid.record_project(rec, 0); });
+
+    Plane<double> div(u0.size()), p(u0.size()), u = u0, v = v0;
+    reference::divergence(s.g, u0, v0, div);
+    reference::pressure_solve(s.g, div, p, s.cfg.pressure_iterations, solver);
+    reference::subtract_gradient(s.g, u, v, p);
+
+    const std::vector<float> gdiv = fluid.download(grid::FieldId::Divergence);
+    const std::vector<float> gp = fluid.download(grid::FieldId::Pressure);
+    const std::vector<float> gvel = fluid.download(grid::FieldId::Velocity);
+    // |div| ~ 1/h = 20: float rounding of the two differences is ~2e-6 of that.
+    CHECK(max_diff(gdiv, 0, div) < 1e-4);
+    CHECK(max_diff(gp, 0, p) < 1e-5);      // |p| ~ h^2 |div| ~ 0.05
+    CHECK(max_diff(gvel, 0, u) < 1e-4);
+    CHECK(max_diff(gvel, 1, v) < 1e-4);
+}
+
+TEST_CASE_METHOD(test::GpuFixture, "sources match the reference add_source", "[kernels][grid]") {
+    Setup s(Solver::Jacobi);
+    Splat splat;
+    splat.position = {0.6f, 0.25f};
+    splat.radius = 0.07f;
+    splat.layer = 2;
+    splat.amount = 3.0f;
+    splat.velocity = {-0.5f, 2.0f};
+    s.cfg.splats = {splat};
+    s.cfg.emitters[0].layer = 0;
+    s.cfg.emitters[0].rate = 2.0f;
+    grid::GridFluid fluid(*ctx, s.cfg, s.dt, {});
+    run([&](gpu::Recorder& rec) { fluid.record_sources(rec, 0.0, 0); });
+
+    const Emitter& e = s.cfg.emitters[0];
+    const auto n = std::size_t(s.g.cells());
+    Plane<double> dye0(n, 0.0), dye2(n, 0.0), u(n, 0.0), v(n, 0.0);
+    const double dt = s.dt;
+    reference::add_source(s.g, dye0, glm::dvec2(e.position), double(e.radius), double(e.rate) * dt);
+    reference::add_source(s.g, u, glm::dvec2(e.position), double(e.radius), double(e.force.x) * dt);
+    reference::add_source(s.g, dye2, glm::dvec2(splat.position), double(splat.radius), double(splat.amount));
+    reference::add_source(s.g, u, glm::dvec2(splat.position), double(splat.radius), double(splat.velocity.x));
+    reference::add_source(s.g, v, glm::dvec2(splat.position), double(splat.radius), double(splat.velocity.y));
+
+    const std::vector<float> dye = fluid.download(grid::FieldId::Dye);
+    const std::vector<float> vel = fluid.download(grid::FieldId::Velocity);
+    CHECK(reference::fluid_sum(s.g, dye2) > 1.0);   // the splat did land on fluid cells
+    CHECK(max_diff(dye, 0, dye0) < 1e-6);
+    CHECK(max_diff(dye, 1, Plane<double>(n, 0.0)) == 0.0);
+    CHECK(max_diff(dye, 2, dye2) < 1e-5);
+    CHECK(max_diff(vel, 0, u) < 1e-5);
+    CHECK(max_diff(vel, 1, v) < 1e-5);
+}
+
+TEST_CASE_METHOD(test::GpuFixture, "whole steps match the reference GridSolver", "[kernels][grid]") {
+    const Solver solver = GENERATE(Solver::Jacobi, Solver::RedBlackGaussSeidel);
+    Setup s(solver);
+    s.cfg.emitters[0].layer = 0;
+    s.cfg.emitters[0].rate = 4.0f;
+    s.cfg.emitters[0].force = {6.0f, 2.0f};
+    Splat splat;
+    splat.time = 0.2f;   // lands on step 4 (t = 0.2 = 4 dt exactly in double and float*double)
+    splat.position = {0.7f, 0.3f};
+    splat.radius = 0.08f;
+    splat.layer = 2;
+    splat.amount = 2.0f;
+    splat.velocity = {-3.0f, 1.5f};
+    s.cfg.splats = {splat};
+    s.dt = 0.05f;
+
+    grid::GridFluid fluid(*ctx, s.cfg, s.dt, {});
+    reference::GridSolver<double> ref(s.cfg, double(s.dt));
+    const int steps = 12;
+    run([&](gpu::Recorder& rec) {
+        for (int k = 0; k < steps; ++k) fluid.record_step(rec, double(k) * double(s.dt), k);
+    });
+    for (int k = 0; k < steps; ++k) ref.step();
+
+    const std::vector<float> dye = fluid.download(grid::FieldId::Dye);
+    const std::vector<float> vel = fluid.download(grid::FieldId::Velocity);
+    double peak_u = 0;
+    for (double x : ref.u) peak_u = std::max(peak_u, std::abs(x));
+    REQUIRE(peak_u > 0.1);   // the flow is real, not a trivially zero comparison
+    // 12 steps of float arithmetic through every pass: 1e-4 of the field's scale.
+    CHECK(max_diff(vel, 0, ref.u) < 1e-4 * std::max(1.0, peak_u));
+    CHECK(max_diff(vel, 1, ref.v) < 1e-4 * std::max(1.0, peak_u));
+    for (int l = 0; l < 3; ++l) CHECK(max_diff(dye, l, ref.dye[std::size_t(l)]) < 2e-4);
+}
+
+TEST_CASE_METHOD(test::GpuFixture, "solid cells stay exactly zero on the GPU", "[kernels][grid]") {
+    Setup s(Solver::Jacobi);
+    s.cfg.emitters[0].layer = 0;
+    s.cfg.emitters[0].rate = 4.0f;
+    grid::GridFluid fluid(*ctx, s.cfg, s.dt, {});
+    run([&](gpu::Recorder& rec) {
+        for (int k = 0; k < 6; ++k) fluid.record_step(rec, double(k) * double(s.dt), k);
+    });
+    const std::vector<float> dye = fluid.download(grid::FieldId::Dye);
+    const std::vector<float> vel = fluid.download(grid::FieldId::Velocity);
+    const auto n = std::size_t(s.g.cells());
+    int nonzero = 0;
+    for (std::size_t c = 0; c < n; ++c)
+        if (s.g.solid[c]) {
+            for (int p = 0; p < 3; ++p) nonzero += dye[std::size_t(p) * n + c] != 0.0f;
+            for (int p = 0; p < 2; ++p) nonzero += vel[std::size_t(p) * n + c] != 0.0f;
+        }
+    CHECK(nonzero == 0);
+}
