@@ -1,6 +1,7 @@
 // `slosh bench grid`: cost of a full Stam step against grid size on the GPU and on one CPU
 // core (same algorithm, float), the engine's wall-time overhead over GPU time, dispatches
 // per step, and the solvers' error against cost for their iteration counts.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -100,17 +101,21 @@ json bench_size(int n, const BenchOptions& o) {
 
 using reference::Plane;
 
-// A smooth velocity field with both a divergent and a rotational part.
+// A smooth velocity field with a divergent part grad(cos(pi x) cos(pi y)) (no normal flow at
+// the walls) and a rotational Taylor-Green part. A field with normal flow at the walls would
+// hit the floor of Stam's collocated projection (docs/kernels.md) and hide the solver's
+// convergence behind a discretisation error.
 void test_velocity(const reference::Grid<double>& g, Plane<double>& u, Plane<double>& v) {
     const double pi = std::numbers::pi;
     u.assign(std::size_t(g.cells()), 0.0);
     v.assign(std::size_t(g.cells()), 0.0);
+    const double L = double(g.W) * g.h;
     for (int j = 1; j <= g.H; ++j)
         for (int i = 1; i <= g.W; ++i) {
             if (g.is_solid(i, j)) continue;
-            const double x = (i - 0.5) * g.h, y = (j - 0.5) * g.h;
-            u[std::size_t(g.idx(i, j))] = std::sin(pi * x) * std::cos(2 * pi * y) + 0.5 * std::sin(3 * pi * x) * std::sin(pi * y);
-            v[std::size_t(g.idx(i, j))] = std::cos(pi * x) * std::sin(2 * pi * y) - 0.3 * std::cos(2 * pi * x) * std::sin(3 * pi * y);
+            const double x = (i - 0.5) * g.h / L, y = (j - 0.5) * g.h / L;
+            u[std::size_t(g.idx(i, j))] = -pi * std::sin(pi * x) * std::cos(pi * y) + std::sin(pi * x) * std::cos(pi * y);
+            v[std::size_t(g.idx(i, j))] = -pi * std::cos(pi * x) * std::sin(pi * y) - std::cos(pi * x) * std::sin(pi * y);
         }
 }
 
@@ -149,6 +154,7 @@ json tradeoff(const BenchOptions& o, int n) {
     for (Solver solver : {Solver::Jacobi, Solver::RedBlackGaussSeidel}) {
         SceneConfig scene = bench_scene(n, solver);
         GridConfig cfg = *scene.grid;
+        cfg.obstacles.clear();   // the test field is wall-compatible only on the bare box
         const reference::Grid<double> g(cfg);
         Plane<double> u0, v0;
         test_velocity(g, u0, v0);
@@ -168,7 +174,7 @@ json tradeoff(const BenchOptions& o, int n) {
         Plane<double> dc(d0.size());
         reference::diffuse(g, reference::PlaneKind::Scalar, dc, d0, a, 4000, Solver::RedBlackGaussSeidel);
 
-        for (int iters : {5, 10, 20, 40, 80, 160, 320, 640}) {
+        for (int iters : {5, 10, 20, 40, 80, 160, 320, 640, 1280, 2560}) {
             cfg.pressure_iterations = iters;
             cfg.diffusion_iterations = iters;
             cfg.layers.resize(1);
@@ -254,7 +260,7 @@ int run_bench(const BenchOptions& o) {
         doc["steps"] = o.steps;
         doc["config"] = "4 dye layers, viscosity, Jacobi, 20 diffusion + 40 pressure iterations, dt 1/60";
         for (int n : o.sizes) doc["sizes"].push_back(bench_size(n, o));
-        doc["tradeoff"] = tradeoff(o, std::min(128, o.sizes.front()));
+        doc["tradeoff"] = tradeoff(o, std::min(64, *std::min_element(o.sizes.begin(), o.sizes.end())));
         const std::string tmp = o.out + ".tmp";
         std::ofstream(tmp) << doc.dump(2) << "\n";
         std::filesystem::rename(tmp, o.out);

@@ -32,13 +32,15 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
     }
     if (!cfg.layers.empty()) dye_ = make_field(int(cfg.layers.size()), any_diffusion(cfg), cfg.has_velocity(), kScalar);
 
+    // Scene colours are sRGB (what a user picks); the kernel composites in linear light.
+    auto linear = [](float srgb) { return std::pow(srgb, 2.2f); };
     RenderParams params{};
     for (int k = 0; k < 3; ++k) {
-        params.background[k] = render.background[k];
-        params.obstacle[k] = render.obstacle_color[k];
+        params.background[k] = linear(render.background[k]);
+        params.obstacle[k] = linear(render.obstacle_color[k]);
     }
     for (std::size_t l = 0; l < cfg.layers.size(); ++l)
-        for (int k = 0; k < 3; ++k) params.colors[l][k] = cfg.layers[l].color[k];
+        for (int k = 0; k < 3; ++k) params.colors[l][k] = linear(cfg.layers[l].color[k]);
     params.exposure = render.exposure;
     render_params_ = gpu::Buffer(ctx, sizeof(params));
     render_params_.upload(&params, sizeof(params));

@@ -85,8 +85,8 @@ struct TimeConfig {
 
 struct RenderConfig {
     int width = 512, height = 512;        // output pixels
-    glm::vec3 background{0.05f, 0.06f, 0.09f};
-    glm::vec3 obstacle_color{0.55f, 0.55f, 0.6f};
+    glm::vec3 background{0.06f, 0.07f, 0.10f};      // sRGB, like every colour in a scene
+    glm::vec3 obstacle_color{0.32f, 0.34f, 0.38f};
     float exposure = 1.0f;                // opacity per unit dye
 };
 
