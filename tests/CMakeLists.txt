@@ -4,7 +4,7 @@ file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(slosh_tests ${TEST_SOURCES})
 target_link_libraries(slosh_tests PRIVATE slosh_engine slosh_engine_internal Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_compile_definitions(slosh_tests PRIVATE SLOSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SLOSH_CLI="$<TARGET_FILE:slosh>")
-add_dependencies(slosh_tests slosh)
+add_dependencies(slosh_tests slosh slosh_game_loop)
 # Tests are discovered by running the binary at build time: no Vulkan objects in static
 # initialisers. Slow tests carry the [slow] tag and the CTest label "slow":
 # `ctest -LE slow` runs the fast set while working.

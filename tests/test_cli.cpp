@@ -592,3 +592,18 @@ TEST_CASE("cli: a numerical blow-up fails the run and names the pass and step", 
             CHECK((name == frame_name(0) || name == frame_name(1)));
         }
 }
+
+// Everything that can be wrong with the input is checked before anything is written: a run
+// refused because --dump already holds frames leaves no --out folder behind.
+TEST_CASE("cli: a run refused for its --dump folder does not create --out", "[cli]") {
+    TempDir dir;
+    const fs::path scene = write_small_scene(dir);
+    const fs::path dump = dir / "dump";
+    fs::create_directories(dump);
+    write_text(dump / "frame_00000_u.npy", "old");
+    const Outcome o = slosh({"run", scene.string(), "--frames", "1", "--out", "new_out", "--dump", dump.string()}, dir);
+    REPORT(o);
+    CHECK(o.rc != 0);
+    CHECK(o.err.find("--overwrite") != std::string::npos);
+    CHECK(!fs::exists(dir / "new_out"));
+}

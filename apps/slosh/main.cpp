@@ -77,6 +77,9 @@ int run(const RunOptions& o) {
     const int frames = o.frames > 0 ? o.frames : scene->time.frames;
     auto sim = Simulation::create(*scene, so);
     if (!sim) return fail(sim.error());
+    if (auto r = check_output_dir(o.out, o.overwrite); !r) return fail(r.error());
+    if (!o.dump.empty())
+        if (auto r = check_output_dir(o.dump, o.overwrite); !r) return fail(r.error());
     if (auto r = prepare_output_dir(o.out, o.overwrite); !r) return fail(r.error());
     if (!o.dump.empty())
         if (auto r = prepare_output_dir(o.dump, o.overwrite); !r) return fail(r.error());

@@ -1,5 +1,6 @@
 #include "slosh/output.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <system_error>
@@ -25,20 +26,34 @@ bool is_output_file(const fs::path& p) {
 }
 }  // namespace
 
-Result<bool> prepare_output_dir(const fs::path& dir, bool overwrite) {
+std::vector<fs::path> old_frames(const fs::path& dir) {
+    std::vector<fs::path> old;
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) return old;
+    for (const fs::directory_entry& e : fs::directory_iterator(dir, ec))
+        if (e.is_regular_file() && is_output_file(e.path())) old.push_back(e.path());
+    std::sort(old.begin(), old.end());
+    return old;
+}
+
+Result<bool> check_output_dir(const fs::path& dir, bool overwrite) {
     std::error_code ec;
     if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
         return Result<bool>::failure(dir.string() + ": exists and is not a folder; allowed: a folder for the frames");
-    fs::create_directories(dir, ec);
-    if (ec) return Result<bool>::failure(dir.string() + ": cannot create the folder (" + ec.message() + ")");
-    std::vector<fs::path> old;
-    for (const fs::directory_entry& e : fs::directory_iterator(dir, ec))
-        if (e.is_regular_file() && is_output_file(e.path())) old.push_back(e.path());
+    const std::vector<fs::path> old = old_frames(dir);
     if (!old.empty() && !overwrite)
         return Result<bool>::failure(dir.string() + ": already holds " + std::to_string(old.size()) +
                                      " frame file(s) (e.g. " + old.front().filename().string() +
                                      "); allowed: an empty folder, or pass --overwrite to replace them");
-    for (const fs::path& p : old) fs::remove(p, ec);
+    return true;
+}
+
+Result<bool> prepare_output_dir(const fs::path& dir, bool overwrite) {
+    if (auto r = check_output_dir(dir, overwrite); !r) return r;
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) return Result<bool>::failure(dir.string() + ": cannot create the folder (" + ec.message() + ")");
+    for (const fs::path& p : old_frames(dir)) fs::remove(p, ec);
     return true;
 }
 

@@ -18,9 +18,11 @@ namespace slosh {
 // "<dir>/frame_00042.png"
 std::filesystem::path frame_path(const std::filesystem::path& dir, int frame);
 
-// Checks that `dir` can take a new frame sequence: creates it if missing; if it already
-// holds frames (frame_*.png or dump files) fails unless `overwrite`, in which case those
-// files are removed. Nothing else in the folder is touched.
+// Checks, without changing anything, that `dir` can take a new frame sequence: it is missing
+// or a folder, and holds no frames (frame_*.png or dump files) unless `overwrite`.
+Result<bool> check_output_dir(const std::filesystem::path& dir, bool overwrite);
+// check_output_dir, then creates the folder and removes the old frames it holds. Nothing
+// else in the folder is touched.
 Result<bool> prepare_output_dir(const std::filesystem::path& dir, bool overwrite);
 
 class FrameWriter {
