@@ -9,6 +9,7 @@
 #include "gpu/context.hpp"
 #include "gpu/recorder.hpp"
 #include "grid/grid_fluid.hpp"
+#include "sph/particle_fluid.hpp"
 
 namespace slosh {
 
@@ -30,6 +31,9 @@ std::string gib(double bytes) {
     std::snprintf(text, sizeof(text), "%.2f GiB", bytes / (1024.0 * 1024.0 * 1024.0));
     return text;
 }
+
+constexpr std::size_t kStatusHeader = 32;      // kernels/common.glsl Status, before killed_index[]
+constexpr std::size_t kBytesPerParticle = 48;  // the SoA buffers of engine/sph
 
 // Device memory the grid will allocate, before allocating it.
 std::size_t grid_bytes_estimate(const GridConfig& g) {
@@ -66,6 +70,7 @@ struct Simulation::Impl {
     SimulationOptions options;
     std::unique_ptr<gpu::Context> ctx;
     std::unique_ptr<grid::GridFluid> grid;
+    std::unique_ptr<sph::ParticleFluid> particles;
     std::array<Slot, kSlots> slots;
     std::deque<int> order;                   // slots in flight, oldest first
     std::deque<Image> ready;
@@ -86,6 +91,7 @@ struct Simulation::Impl {
             if (s.cmd) vkFreeCommandBuffers(ctx->device(), ctx->pool(), 1, &s.cmd);
         }
         grid.reset();
+        particles.reset();
         for (Slot& s : slots) s = Slot{};
     }
 
@@ -100,6 +106,7 @@ struct Simulation::Impl {
             blowup = Blowup{s.frame, s.first_step + p.step, p.name, status[1]};
         }
         if (blowup) return;   // no frame after a blow-up is delivered
+        if (particles) particles->harvest(s.frame, s.status.mapped());
         if (s.timestamps) collect_profile(s);
         if (s.rendered) {
             s.image_readback.invalidate();
@@ -147,7 +154,7 @@ struct Simulation::Impl {
         SLOSH_VK(vkBeginCommandBuffer(s.cmd, &bi));
         gpu::Recorder rec(s.cmd, s.timestamps.get());
         rec.status = s.status.address();
-        const std::uint32_t clear[2] = {kNoTag, 0};
+        const std::uint32_t clear[8] = {kNoTag, 0, 0, 0, 0, 0, 0, 0};
         rec.update(s.status, clear, sizeof(clear));
 
         s.frame = frames;
@@ -155,6 +162,7 @@ struct Simulation::Impl {
         for (int k2 = 0; k2 < scene.time.steps_per_frame; ++k2) {
             const double t = double(steps) * double(scene.time.dt);
             if (grid) grid->record_step(rec, t, k2);
+            if (particles) particles->record_step(rec, frames, t, double(scene.time.dt), k2);
             ++steps;
         }
         s.rendered = render;
@@ -166,7 +174,8 @@ struct Simulation::Impl {
                 s.image_readback = gpu::Buffer(*ctx, bytes, gpu::Memory::Readback);
             }
             if (grid) grid->record_render(rec, s.image, out_w, out_h);
-            else rec.fill(s.image, 0xff000000u);
+            if (particles) particles->record_render(rec, s.image, out_w, out_h, /*clear=*/!grid);
+            if (!grid && !particles) rec.fill(s.image, 0xff000000u);
             rec.copy(s.image, s.image_readback, s.image.size());
         }
         rec.to_host();
@@ -212,6 +221,22 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const SceneConfig& scene,
                               gib(double(have)));
         impl->grid = std::make_unique<grid::GridFluid>(c, *scene.grid, scene.time.dt, scene.render);
     }
+    if (scene.particles) {
+        const ParticleConfig& pc = *scene.particles;
+        glm::vec2 domain = pc.domain;
+        if ((domain.x <= 0 || domain.y <= 0) && scene.grid)
+            domain = glm::vec2(float(scene.grid->width), float(scene.grid->height)) * scene.grid->h();
+        if (domain.x <= 0 || domain.y <= 0)
+            return R::failure(scene.name + ": particles.domain: not set and there is no grid to take it from; "
+                                           "allowed: [width, height] in metres, both > 0");
+        const std::size_t need = std::size_t(pc.capacity) * kBytesPerParticle;
+        const std::size_t have = c.info().device_local_bytes;
+        if (have && double(need) > 0.5 * double(have))
+            return R::failure(scene.name + ": particles.capacity: " + std::to_string(pc.capacity) + " needs " +
+                              gib(double(need)) + " of device memory; allowed: at most half of " + c.info().name +
+                              "'s " + gib(double(have)));
+        impl->particles = std::make_unique<sph::ParticleFluid>(c, pc, domain, scene.render);
+    }
 
     for (Impl::Slot& s : impl->slots) {
         VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
@@ -221,7 +246,8 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const SceneConfig& scene,
         SLOSH_VK(vkAllocateCommandBuffers(c.device(), &ai, &s.cmd));
         VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
         SLOSH_VK(vkCreateFence(c.device(), &fi, nullptr, &s.fence));
-        s.status = gpu::Buffer(c, 16, gpu::Memory::Readback);
+        s.status = gpu::Buffer(c, impl->particles ? impl->particles->status_bytes() : kStatusHeader,
+                               gpu::Memory::Readback);
         if (options.profile) s.timestamps = std::make_unique<gpu::TimestampPool>(c, kMaxTimestamps);
     }
     return R(std::unique_ptr<Simulation>(new Simulation(std::move(impl))));
@@ -251,6 +277,8 @@ std::uint32_t Simulation::dispatches_per_step() const {
 std::vector<std::string> Simulation::step_passes() const {
     std::vector<std::string> names;
     if (impl_->grid) names = impl_->grid->step_pass_names();
+    if (impl_->particles)
+        for (const std::string& n : impl_->particles->step_pass_names()) names.push_back(n);
     return names;
 }
 
@@ -284,8 +312,29 @@ GridSnapshot Simulation::snapshot() {
     return s;
 }
 
+ParticleSnapshot Simulation::particle_snapshot() {
+    finish();
+    ParticleSnapshot s;
+    if (!impl_->particles) return s;
+    const sph::ParticleData d = impl_->particles->download();
+    for (std::size_t i = 0; i < d.m.size(); ++i) {
+        if (d.m[i] <= 0) continue;
+        s.rows.insert(s.rows.end(), {d.x[i].x, d.x[i].y, d.v[i].x, d.v[i].y, d.m[i], float(d.fluid[i]), d.rho[i], d.p[i]});
+        ++s.count;
+    }
+    return s;
+}
+
+std::optional<ParticleStats> Simulation::particle_stats() const {
+    if (!impl_->particles) return std::nullopt;
+    const sph::ParticleFluid& p = *impl_->particles;
+    return ParticleStats{p.alive(), p.refused(), p.last_substeps()};
+}
+
 const DeviceInfo& Simulation::device() const { return impl_->ctx->info(); }
-std::size_t Simulation::device_bytes() const { return impl_->grid ? impl_->grid->device_bytes() : 0; }
+std::size_t Simulation::device_bytes() const {
+    return (impl_->grid ? impl_->grid->device_bytes() : 0) + (impl_->particles ? impl_->particles->device_bytes() : 0);
+}
 std::size_t Simulation::validation_messages() const { return impl_->ctx->validation_message_count(); }
 std::vector<std::string> Simulation::validation_message_texts() const { return impl_->ctx->validation_messages(); }
 const SceneConfig& Simulation::scene() const { return impl_->scene; }

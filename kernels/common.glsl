@@ -7,6 +7,11 @@ layout(buffer_reference, std430, buffer_reference_align = 4) buffer Uints { uint
 layout(buffer_reference, std430, buffer_reference_align = 4) buffer Status {
     uint first_tag;   // smallest pass tag that wrote a non-finite value (0xffffffff: none)
     uint count;       // how many values were non-finite
+    uint max_speed;   // SPH: float bits of max |v| this frame (non-negative floats order as uints)
+    uint max_accel;   // SPH: float bits of max |a|
+    uint killed;      // SPH: particles removed by kill zones this frame (their indices follow)
+    uint pad0, pad1, pad2;
+    uint killed_index[];
 };
 
 // The first members of every grid kernel's push constants (mirrored by

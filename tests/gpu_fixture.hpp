@@ -17,7 +17,8 @@ public:
         auto r = gpu::Context::create({"", /*validation=*/true});
         if (!r) FAIL("cannot create a Vulkan context: " << r.error());
         ctx = std::move(r.value());
-        status = gpu::Buffer(*ctx, 16, gpu::Memory::Readback);
+        // The Status header (kernels/common.glsl) and room for 4096 killed particles.
+        status = gpu::Buffer(*ctx, 32 + 4 * 4096, gpu::Memory::Readback);
         clear_status();
     }
     ~GpuFixture() {
@@ -37,7 +38,7 @@ public:
     }
 
     void clear_status() {
-        const std::uint32_t none[4] = {0xffffffffu, 0, 0, 0};
+        const std::uint32_t none[8] = {0xffffffffu, 0, 0, 0, 0, 0, 0, 0};
         status.upload(none, sizeof(none));
     }
     std::uint32_t first_bad_tag() const { return status.download_as<std::uint32_t>(0, 1)[0]; }

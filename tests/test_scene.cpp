@@ -1,6 +1,7 @@
 // Scene parsing and validation (engine/scene/scene.cpp, docs/scenes.md).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -30,6 +31,18 @@ SceneConfig load(const std::string& name) {
 // A scene whose grid holds `grid_body` after the size, for grid-level errors.
 std::string grid_scene(const std::string& grid_body) {
     return R"({"grid": {"size": [100, 50], )" + grid_body + "}}";
+}
+
+// The blocks' particle count as the parser's capacity check counts it: ceil(w/s) x ceil(h/s) per
+// block, an upper bound on what the engine places (docs/scenes.md "How particles are placed").
+double block_particles(const ParticleConfig& p) {
+    const auto points = [&](double length) {
+        const double ratio = length / p.lattice();
+        return std::max(1.0, std::abs(ratio - std::round(ratio)) <= 1e-3 ? std::round(ratio) : std::ceil(ratio));
+    };
+    double n = 0.0;
+    for (const Block& b : p.blocks) n += points(double(b.max.x) - b.min.x) * points(double(b.max.y) - b.min.y);
+    return n;
 }
 
 const std::string kTwoLayers =
@@ -119,14 +132,15 @@ TEST_CASE("a valid scene parses with the right values", "[scene]") {
 }
 
 TEST_CASE("defaults are applied to keys the scene leaves out", "[scene]") {
-    SECTION("an empty scene has no grid and the default time and render") {
-        const auto r = parse_scene("{}", "empty.json");
+    SECTION("a scene with only a grid size has the default time and render, and no particles") {
+        const auto r = parse_scene(R"({"grid": {"size": [2, 2]}})", "small.json");
         REQUIRE(r.ok());
         const SceneConfig& s = r.value();
         const SceneConfig d;
         CHECK(s.name == d.name);
         CHECK(s.seed == d.seed);
-        CHECK_FALSE(s.grid);
+        CHECK(s.grid);
+        CHECK_FALSE(s.particles);
         CHECK(s.time.dt == d.time.dt);
         CHECK(s.time.steps_per_frame == d.time.steps_per_frame);
         CHECK(s.time.frames == d.time.frames);
@@ -310,13 +324,21 @@ TEST_CASE("every scene in scenes/ parses", "[scene]") {
         INFO(entry.path().string());
         const auto r = load_scene(entry.path());
         INFO(r.error());
-        CHECK(r.ok());
-        CHECK(r->grid);
-        CHECK(r->grid->width <= 256);
-        CHECK(r->grid->height <= 256);
+        REQUIRE(r.ok());
+        CHECK((r->grid || r->particles));
+        if (r->grid) {
+            CHECK(r->grid->width <= 256);
+            CHECK(r->grid->height <= 256);
+        }
+        if (r->particles) {
+            // Small enough for CI: at most ~6000 particles ever.
+            CHECK(r->particles->capacity <= 6144);
+            CHECK(block_particles(*r->particles) <= double(r->particles->capacity));
+        }
+        CHECK(r->time.frames <= 300);
         ++count;
     }
-    CHECK(count >= 5);
+    CHECK(count >= 11);
     CHECK(load("many_layers.json").grid->layers.size() == std::size_t(kMaxDyeLayers));
 }
 
@@ -423,4 +445,500 @@ TEST_CASE("has_velocity() is true exactly when a force or splat velocity exists"
     g.splats[0].velocity = {0.0f, 0.0f};
     g.emitters[0].force = {0.2f, 0.0f};
     CHECK(g.has_velocity());
+}
+
+// ---- Particle fluid (SPH) ----------------------------------------------------
+
+namespace {
+
+// A particle scene in a 1 m x 0.5 m domain (so h <= 0.125) with fluids water and oil,
+// and `body` after them, for errors inside "particles".
+std::string sph_scene(const std::string& body = "") {
+    return R"({"particles": {"domain": [1, 0.5], "fluids": [{"name": "water"}, {"name": "oil"}])" +
+           (body.empty() ? std::string() : ", " + body) + "}}";
+}
+
+SceneConfig parse_ok(const std::string& json) {
+    const auto r = parse_scene(json, "ok.json");
+    INFO(json);
+    INFO(r.error());
+    REQUIRE(r.ok());
+    return r.value();
+}
+
+}  // namespace
+
+TEST_CASE("the particle keys parse with the right values", "[scene][sph]") {
+    const SceneConfig s = parse_ok(R"({
+      "particles": {
+        "domain": [2, 1], "h": 0.05, "spacing": 0.02, "capacity": 5000, "eos": "tait",
+        "gravity": [0.5, -5], "interface_tension": 0.7, "restitution": 0.3, "friction": 0.6,
+        "substeps": 12, "cfl": 0.25,
+        "fluids": [
+          {"name": "water", "color": [0, 0.5, 1], "rest_density": 1000, "stiffness": 800,
+           "viscosity": 1.5, "surface_tension": 0.02, "interface_color": -0.5},
+          {"name": "oil", "rest_density": 800}
+        ],
+        "obstacles": [{"type": "circle", "center": [1, 0.5], "radius": 0.1},
+                      {"type": "box", "min": [0.2, 0.1], "max": [0.3, 0.2]}],
+        "blocks": [{"min": [0, 0], "max": [0.5, 0.4], "fluid": "oil", "velocity": [1, 0]},
+                   {"min": [1.5, 0], "max": [2, 0.2], "fluid": 0}],
+        "hoses": [{"position": [0.1, 0.9], "direction": [3, -4], "speed": 2, "rate": 250,
+                   "width": 0.08, "fluid": "water", "start": 1, "stop": 4}],
+        "bursts": [{"time": 0.5, "position": [1, 0.8], "radius": 0.07, "count": 300, "speed": 0.4,
+                    "velocity": [0, -1], "fluid": 1}],
+        "kill_zones": [{"min": [1.9, -1], "max": [3, 0.05]}]
+      }
+    })");
+    CHECK_FALSE(s.grid);
+    REQUIRE(s.particles);
+    const ParticleConfig& p = *s.particles;
+    CHECK(p.domain == glm::vec2(2.0f, 1.0f));
+    CHECK(p.h == 0.05f);
+    CHECK(p.spacing == 0.02f);
+    CHECK(p.lattice() == 0.02f);
+    CHECK(p.capacity == 5000);
+    CHECK(p.eos == EquationOfState::Tait);
+    CHECK(p.gravity == glm::vec2(0.5f, -5.0f));
+    CHECK(p.interface_tension == 0.7f);
+    CHECK(p.restitution == 0.3f);
+    CHECK(p.friction == 0.6f);
+    CHECK(p.substeps == 12);
+    CHECK(p.cfl == 0.25f);
+
+    REQUIRE(p.fluids.size() == 2);
+    const FluidType& w = p.fluids[0];
+    CHECK(w.name == "water");
+    CHECK(w.color == glm::vec3(0.0f, 0.5f, 1.0f));
+    CHECK(w.rest_density == 1000.0f);
+    CHECK(w.stiffness == 800.0f);
+    CHECK(w.viscosity == 1.5f);
+    CHECK(w.surface_tension == 0.02f);
+    CHECK(w.interface_color == -0.5f);
+    const FluidType& o = p.fluids[1];
+    const FluidType d;
+    CHECK(o.name == "oil");
+    CHECK(o.rest_density == 800.0f);
+    CHECK(o.color == d.color);
+    CHECK(o.stiffness == d.stiffness);
+    CHECK(o.viscosity == d.viscosity);
+    CHECK(o.surface_tension == d.surface_tension);
+    CHECK(o.interface_color == 1.0f);  // its index
+
+    REQUIRE(p.obstacles.size() == 2);
+    CHECK(p.obstacles[0].shape == Obstacle::Shape::Circle);
+    CHECK(p.obstacles[0].center == glm::vec2(1.0f, 0.5f));
+    CHECK(p.obstacles[0].radius == 0.1f);
+    CHECK(p.obstacles[1].shape == Obstacle::Shape::Box);
+    CHECK(p.obstacles[1].min == glm::vec2(0.2f, 0.1f));
+    CHECK(p.obstacles[1].max == glm::vec2(0.3f, 0.2f));
+
+    REQUIRE(p.blocks.size() == 2);
+    CHECK(p.blocks[0].min == glm::vec2(0.0f, 0.0f));
+    CHECK(p.blocks[0].max == glm::vec2(0.5f, 0.4f));
+    CHECK(p.blocks[0].fluid == 1);
+    CHECK(p.blocks[0].velocity == glm::vec2(1.0f, 0.0f));
+    CHECK(p.blocks[1].fluid == 0);
+    CHECK(p.blocks[1].velocity == glm::vec2(0.0f));
+
+    REQUIRE(p.hoses.size() == 1);
+    const Hose& h = p.hoses[0];
+    CHECK(h.position == glm::vec2(0.1f, 0.9f));
+    CHECK(h.direction.x == Approx(0.6));
+    CHECK(h.direction.y == Approx(-0.8));
+    CHECK(h.speed == 2.0f);
+    CHECK(h.rate == 250.0f);
+    CHECK(h.width == 0.08f);
+    CHECK(h.fluid == 0);
+    CHECK(h.start == 1.0f);
+    CHECK(h.stop == 4.0f);
+
+    REQUIRE(p.bursts.size() == 1);
+    const Burst& b = p.bursts[0];
+    CHECK(b.time == 0.5f);
+    CHECK(b.position == glm::vec2(1.0f, 0.8f));
+    CHECK(b.radius == 0.07f);
+    CHECK(b.count == 300);
+    CHECK(b.speed == 0.4f);
+    CHECK(b.velocity == glm::vec2(0.0f, -1.0f));
+    CHECK(b.fluid == 1);
+
+    REQUIRE(p.kill_zones.size() == 1);
+    CHECK(p.kill_zones[0].min == glm::vec2(1.9f, -1.0f));
+    CHECK(p.kill_zones[0].max == glm::vec2(3.0f, 0.05f));
+}
+
+TEST_CASE("particle keys left out take their defaults", "[scene][sph]") {
+    const ParticleConfig d;
+    SECTION("a particle system with only a domain and one fluid") {
+        const SceneConfig s = parse_ok(R"({"particles": {"domain": [1, 0.6], "fluids": [{"name": "w"}]}})");
+        REQUIRE(s.particles);
+        const ParticleConfig& p = *s.particles;
+        CHECK(p.domain == glm::vec2(1.0f, 0.6f));
+        CHECK(p.h == d.h);
+        CHECK(p.spacing == 0.0f);
+        CHECK(p.lattice() == 0.5f * p.h);
+        CHECK(p.capacity == d.capacity);
+        CHECK(p.eos == EquationOfState::Clamped);
+        CHECK(p.gravity == glm::vec2(0.0f, -9.81f));
+        CHECK(p.interface_tension == 0.0f);
+        CHECK(p.restitution == d.restitution);
+        CHECK(p.friction == d.friction);
+        CHECK(p.substeps == 0);
+        CHECK(p.cfl == d.cfl);
+        REQUIRE(p.fluids.size() == 1);
+        const FluidType f;
+        CHECK(p.fluids[0].name == "w");
+        CHECK(p.fluids[0].color == f.color);
+        CHECK(p.fluids[0].rest_density == f.rest_density);
+        CHECK(p.fluids[0].stiffness == f.stiffness);
+        CHECK(p.fluids[0].viscosity == f.viscosity);
+        CHECK(p.fluids[0].surface_tension == 0.0f);
+        CHECK(p.fluids[0].interface_color == 0.0f);
+        CHECK(p.obstacles.empty());
+        CHECK(p.blocks.empty());
+        CHECK(p.hoses.empty());
+        CHECK(p.bursts.empty());
+        CHECK(p.kill_zones.empty());
+        CHECK_FALSE(s.grid);
+    }
+    SECTION("sources with only their required keys") {
+        const SceneConfig s = parse_ok(sph_scene(R"("blocks": [{"min": [0, 0], "max": [0.1, 0.1]}],
+            "hoses": [{"position": [0.5, 0.4]}], "bursts": [{"position": [0.5, 0.4]}])"));
+        const ParticleConfig& p = *s.particles;
+        const Block& b = p.blocks.at(0);
+        CHECK(b.fluid == 0);
+        CHECK(b.velocity == glm::vec2(0.0f));
+        const Hose& h = p.hoses.at(0);
+        const Hose hd;
+        CHECK(h.direction == glm::vec2(1.0f, 0.0f));
+        CHECK(h.speed == hd.speed);
+        CHECK(h.rate == hd.rate);
+        CHECK(h.width == hd.width);
+        CHECK(h.fluid == 0);
+        CHECK(h.start == 0.0f);
+        CHECK(std::isinf(h.stop));
+        const Burst& u = p.bursts.at(0);
+        const Burst ud;
+        CHECK(u.time == 0.0f);
+        CHECK(u.radius == ud.radius);
+        CHECK(u.count == ud.count);
+        CHECK(u.speed == ud.speed);
+        CHECK(u.velocity == glm::vec2(0.0f));
+        CHECK(u.fluid == 0);
+        CHECK(p.fluids.at(1).interface_color == 1.0f);
+    }
+    SECTION("with a grid the domain defaults to the grid's extent") {
+        const SceneConfig s = parse_ok(R"({"grid": {"size": [100, 50], "cell_size": 0.02},
+            "particles": {"fluids": [{"name": "w"}]}})");
+        REQUIRE(s.grid);
+        REQUIRE(s.particles);
+        CHECK(s.particles->domain.x == Approx(2.0));
+        CHECK(s.particles->domain.y == Approx(1.0));
+    }
+    SECTION("with a grid a domain equal to its extent within 1e-6 relative is accepted") {
+        const SceneConfig s = parse_ok(R"({"grid": {"size": [100, 50]},
+            "particles": {"domain": [2.0000005, 1], "fluids": [{"name": "w"}]}})");
+        CHECK(s.particles->domain == glm::vec2(2.0f, 1.0f));
+    }
+    SECTION("the edges of each range are accepted") {
+        const SceneConfig s = parse_ok(R"({"particles": {"domain": [1, 0.5], "h": 0.125, "spacing": 0.125,
+            "capacity": 4194304, "restitution": 1, "friction": 0, "substeps": 1000, "cfl": 2,
+            "fluids": [{"name": "1"}, {"name": "2"}, {"name": "3"}, {"name": "4"},
+                       {"name": "5"}, {"name": "6"}, {"name": "7"}, {"name": "8", "viscosity": 0}],
+            "bursts": [{"position": [1, 0.5], "count": 1000000, "speed": 0}],
+            "hoses": [{"position": [0, 0], "speed": 0}]}})");
+        CHECK(s.particles->h == 0.125f);
+        CHECK(s.particles->fluids.size() == std::size_t(kMaxFluidTypes));
+        CHECK(s.particles->fluids[7].interface_color == 7.0f);
+    }
+    SECTION("a grid and particles together") {
+        const SceneConfig s = load("mixed.json");
+        CHECK(s.grid);
+        CHECK(s.particles);
+    }
+}
+
+TEST_CASE("the blocks' particle count is checked against capacity", "[scene][sph]") {
+    // 0.3 / 0.015 is 20 lattice points, not 21, even though it is not exact in floating point.
+    const std::string blocks = R"("spacing": 0.015, "blocks": [{"min": [0, 0], "max": [0.3, 0.3]}])";
+    const SceneConfig s = parse_ok(sph_scene(R"("capacity": 400, )" + blocks));
+    CHECK(block_particles(*s.particles) == 400.0);
+    const std::string message = error_of(sph_scene(R"("capacity": 399, )" + blocks), "cap.json");
+    CHECK_THAT(message, Catch::StartsWith("cap.json: particles.blocks: the blocks place 400 particles at "
+                                          "spacing 0.015 m, more than capacity 399; allowed: at most capacity (399)"));
+
+    // ceil(0.25 / 0.02) x ceil(0.1 / 0.02) = 13 x 5, summed over the blocks.
+    const std::string two = R"("spacing": 0.02, "blocks": [{"min": [0, 0], "max": [0.25, 0.1]},
+                                                           {"min": [0.5, 0], "max": [0.75, 0.1]}])";
+    CHECK(parse_scene(sph_scene(R"("capacity": 130, )" + two), "x.json").ok());
+    CHECK_THAT(error_of(sph_scene(R"("capacity": 129, )" + two)),
+               Catch::Contains("particles.blocks: the blocks place 130 particles"));
+}
+
+TEST_CASE("bad particle input gives an error naming file, key path, value and allowed range", "[scene][sph]") {
+    const std::string kFluid = R"("fluids": [{"name": "w"}])";
+    const std::vector<BadCase> cases = {
+        // The scene and the particle object.
+        {"neither grid nor particles", "{}",
+         {"(top level): the scene has neither \"grid\" nor \"particles\"",
+          "allowed: an object with a \"grid\" object, a \"particles\" object, or both"}},
+        {"only time and render", R"({"time": {"dt": 0.01}, "render": {"size": [8, 8]}})",
+         {"(top level): the scene has neither \"grid\" nor \"particles\""}},
+        {"particles not an object", R"({"particles": [1]})",
+         {"particles: expected an object, got array [1]", "allowed: an object with keys domain, h"}},
+        {"an unknown particle key", sph_scene(R"("viscosity": 1)"),
+         {"particles.viscosity: unknown key; allowed: domain, h, spacing, capacity, eos, gravity, "
+          "interface_tension, restitution, friction, substeps, cfl, fluids, obstacles, blocks, hoses, "
+          "bursts, kill_zones"}},
+        // domain
+        {"no domain and no grid", R"({"particles": {)" + kFluid + "}}",
+         {"particles.domain: required key is missing",
+          "allowed: [w, h] in m, each a number > 0 (required when there is no grid)"}},
+        {"a zero domain side", R"({"particles": {"domain": [0, 1], )" + kFluid + "}}",
+         {"particles.domain[0]: 0 is out of range", "allowed: a number > 0"}},
+        {"a domain of the wrong length", R"({"particles": {"domain": [1, 1, 1], )" + kFluid + "}}",
+         {"particles.domain: expected 2 entries, got 3", "allowed: [w, h] in m"}},
+        {"a domain that is not the grid's extent", R"({"grid": {"size": [100, 50]}, "particles": {"domain": [2, 1.1], )" + kFluid + "}}",
+         {"particles.domain: [2,1.1] is not the grid's extent",
+          "allowed: the grid's extent [2, 1] (W*h x H*h, within 1e-6 relative), or leave domain out"}},
+        {"a domain off the grid's extent by 1e-5", R"({"grid": {"size": [100, 50]}, "particles": {"domain": [2.00002, 1], )" + kFluid + "}}",
+         {"particles.domain: [2.00002,1] is not the grid's extent", "allowed: the grid's extent [2, 1]"}},
+        // h, spacing, capacity, eos
+        {"h zero", sph_scene(R"("h": 0)"), {"particles.h: 0 is out of range", "allowed: a number in (0, 0.125]"}},
+        {"h above min(domain)/4", sph_scene(R"("h": 0.13)"),
+         {"particles.h: 0.13 is out of range", "allowed: a number in (0, 0.125]"}},
+        {"the default h too large for the domain", R"({"particles": {"domain": [0.1, 0.12], )" + kFluid + "}}",
+         {"particles.h: the default 0.04 is too large for the domain [0.1, 0.12]",
+          "allowed: a number in (0, 0.025] (min(domain) / 4)"}},
+        {"spacing above h", sph_scene(R"("h": 0.04, "spacing": 0.05)"),
+         {"particles.spacing: 0.05 is out of range", "allowed: a number in (0, 0.04]"}},
+        {"spacing zero", sph_scene(R"("spacing": 0)"),
+         {"particles.spacing: 0 is out of range", "allowed: a number in (0, 0.04]"}},
+        {"capacity zero", sph_scene(R"("capacity": 0)"),
+         {"particles.capacity: 0 is out of range", "allowed: an integer in [1, 4194304]"}},
+        {"capacity too large", sph_scene(R"("capacity": 4194305)"),
+         {"particles.capacity: 4194305 is out of range", "allowed: an integer in [1, 4194304]"}},
+        {"capacity not an integer", sph_scene(R"("capacity": 100.5)"),
+         {"particles.capacity: expected an integer, got number 100.5", "allowed: an integer in [1, 4194304]"}},
+        {"an unknown equation of state", sph_scene(R"("eos": "ideal")"),
+         {"particles.eos: \"ideal\" is not a known equation of state", "allowed: \"linear\", \"clamped\" or \"tait\""}},
+        {"an equation of state of the wrong type", sph_scene(R"("eos": 7)"),
+         {"particles.eos: expected a string, got number 7", "allowed: \"linear\", \"clamped\" or \"tait\""}},
+        // the other scalars
+        {"gravity of the wrong length", sph_scene(R"("gravity": [0, -9.81, 0])"),
+         {"particles.gravity: expected 2 entries, got 3", "allowed: [gx, gy] in m/s^2"}},
+        {"gravity not a number", sph_scene(R"("gravity": [0, "down"])"),
+         {"particles.gravity[1]: expected a number, got string \"down\"", "allowed: a number"}},
+        {"negative interface tension", sph_scene(R"("interface_tension": -1)"),
+         {"particles.interface_tension: -1 is out of range", "allowed: a number >= 0"}},
+        {"restitution above 1", sph_scene(R"("restitution": 1.5)"),
+         {"particles.restitution: 1.5 is out of range", "allowed: a number in [0, 1]"}},
+        {"negative friction", sph_scene(R"("friction": -0.1)"),
+         {"particles.friction: -0.1 is out of range", "allowed: a number in [0, 1]"}},
+        {"substeps too many", sph_scene(R"("substeps": 1001)"),
+         {"particles.substeps: 1001 is out of range", "allowed: an integer in [0, 1000]"}},
+        {"negative substeps", sph_scene(R"("substeps": -1)"),
+         {"particles.substeps: -1 is out of range", "allowed: an integer in [0, 1000]"}},
+        {"cfl zero", sph_scene(R"("cfl": 0)"), {"particles.cfl: 0 is out of range", "allowed: a number in (0, 2]"}},
+        {"cfl above 2", sph_scene(R"("cfl": 2.5)"), {"particles.cfl: 2.5 is out of range", "allowed: a number in (0, 2]"}},
+        // fluids
+        {"no fluids key", R"({"particles": {"domain": [1, 1]}})",
+         {"particles.fluids: required key is missing", "allowed: an array of 1 to 8 fluid objects"}},
+        {"an empty fluid list", R"({"particles": {"domain": [1, 1], "fluids": []}})",
+         {"particles.fluids: no fluids are defined", "allowed: an array of 1 to 8 fluid objects"}},
+        {"too many fluids", R"({"particles": {"domain": [1, 1], "fluids": [{"name": "1"}, {"name": "2"}, {"name": "3"},
+            {"name": "4"}, {"name": "5"}, {"name": "6"}, {"name": "7"}, {"name": "8"}, {"name": "9"}]}})",
+         {"particles.fluids: 9 entries are too many", "allowed: an array of 1 to 8 fluid objects"}},
+        {"a fluid without a name", R"({"particles": {"domain": [1, 1], "fluids": [{"rest_density": 1000}]}})",
+         {"particles.fluids[0].name: required key is missing", "allowed: a non-empty string unique among the fluids"}},
+        {"an empty fluid name", R"({"particles": {"domain": [1, 1], "fluids": [{"name": ""}]}})",
+         {"particles.fluids[0].name: the name is empty", "allowed: a non-empty string"}},
+        {"duplicate fluid names", R"({"particles": {"domain": [1, 1], "fluids": [{"name": "w"}, {"name": "o"}, {"name": "w"}]}})",
+         {"particles.fluids[2].name: \"w\" is already the name of particles.fluids[0]", "allowed: a non-empty string unique"}},
+        {"an unknown fluid key", R"({"particles": {"domain": [1, 1], "fluids": [{"name": "w", "density": 1000}]}})",
+         {"particles.fluids[0].density: unknown key; allowed: name, color, rest_density, stiffness, viscosity, "
+          "surface_tension, interface_color"}},
+        {"a fluid colour out of range", R"({"particles": {"domain": [1, 1], "fluids": [{"name": "w", "color": [0, 0, 2]}]}})",
+         {"particles.fluids[0].color[2]: 2 is out of range", "allowed: a number in [0, 1]"}},
+        {"a zero rest density", R"({"particles": {"domain": [1, 1], "fluids": [{"name": "w", "rest_density": 0}]}})",
+         {"particles.fluids[0].rest_density: 0 is out of range", "allowed: a number > 0"}},
+        {"a negative stiffness", R"({"particles": {"domain": [1, 1], "fluids": [{"name": "w", "stiffness": -200}]}})",
+         {"particles.fluids[0].stiffness: -200 is out of range", "allowed: a number > 0"}},
+        {"a negative viscosity", R"({"particles": {"domain": [1, 1], "fluids": [{"name": "w", "viscosity": -1}]}})",
+         {"particles.fluids[0].viscosity: -1 is out of range", "allowed: a number >= 0"}},
+        {"a negative surface tension", R"({"particles": {"domain": [1, 1], "fluids": [{"name": "w", "surface_tension": -0.1}]}})",
+         {"particles.fluids[0].surface_tension: -0.1 is out of range", "allowed: a number >= 0"}},
+        {"a non-finite interface colour", R"({"particles": {"domain": [1, 1], "fluids": [{"name": "w", "interface_color": 1e39}]}})",
+         {"particles.fluids[0].interface_color: 1e+39 does not fit a 32-bit float", "allowed: a number"}},
+        {"an interface colour of the wrong type", R"({"particles": {"domain": [1, 1], "fluids": [{"name": "w", "interface_color": "red"}]}})",
+         {"particles.fluids[0].interface_color: expected a number, got string \"red\"", "allowed: a number"}},
+        // obstacles
+        {"an unknown obstacle shape", sph_scene(R"("obstacles": [{"type": "wedge"}])"),
+         {"particles.obstacles[0].type: \"wedge\" is not a known shape", "allowed: \"box\" or \"circle\""}},
+        {"an obstacle box with min >= max", sph_scene(R"("obstacles": [{"type": "box", "min": [0.5, 0.1], "max": [0.4, 0.2]}])"),
+         {"particles.obstacles[0].max: [0.4,0.2] is not above min [0.5,0.1]", "allowed: max[0] > min[0] and max[1] > min[1]"}},
+        // blocks
+        {"a block outside the domain", sph_scene(R"("blocks": [{"min": [-0.1, 0], "max": [0.5, 0.2]}])"),
+         {"particles.blocks[0].min: [-0.1,0] is outside the domain", "allowed: [x, y] in m, inside the domain [0, 1] x [0, 0.5]"}},
+        {"a block past the top", sph_scene(R"("blocks": [{"min": [0, 0], "max": [0.5, 0.6]}])"),
+         {"particles.blocks[0].max: [0.5,0.6] is outside the domain", "allowed: [x, y] in m, inside the domain [0, 1] x [0, 0.5]"}},
+        {"a block with min >= max", sph_scene(R"("blocks": [{"min": [0.2, 0.2], "max": [0.5, 0.2]}])"),
+         {"particles.blocks[0].max: [0.5,0.2] is not above min [0.2,0.2]", "allowed: max[0] > min[0] and max[1] > min[1]"}},
+        {"a block without min", sph_scene(R"("blocks": [{"max": [0.5, 0.2]}])"),
+         {"particles.blocks[0].min: required key is missing", "allowed: [x, y] in m, inside the domain"}},
+        {"a block of an unknown fluid", sph_scene(R"("blocks": [{"min": [0, 0], "max": [0.5, 0.2], "fluid": "honey"}])"),
+         {"particles.blocks[0].fluid: unknown fluid \"honey\"", "allowed: a fluid name (water, oil) or an index in [0, 1]"}},
+        {"a block fluid index out of range", sph_scene(R"("blocks": [{"min": [0, 0], "max": [0.5, 0.2], "fluid": 2}])"),
+         {"particles.blocks[0].fluid: 2 is out of range", "allowed: a fluid name (water, oil) or an index in [0, 1]"}},
+        {"a block velocity of the wrong type", sph_scene(R"("blocks": [{"min": [0, 0], "max": [0.5, 0.2], "velocity": 1}])"),
+         {"particles.blocks[0].velocity: expected an array, got number 1", "allowed: [vx, vy] in m/s"}},
+        {"an unknown block key", sph_scene(R"("blocks": [{"min": [0, 0], "max": [0.5, 0.2], "layer": 0}])"),
+         {"particles.blocks[0].layer: unknown key; allowed: min, max, fluid, velocity"}},
+        {"blocks over capacity", sph_scene(R"("capacity": 100, "h": 0.04, "blocks": [{"min": [0, 0], "max": [1, 0.5]}])"),
+         {"particles.blocks: the blocks place 1250 particles at spacing 0.02 m, more than capacity 100",
+          "allowed: at most capacity (100) particles in all blocks together"}},
+        // hoses
+        {"a hose without a position", sph_scene(R"("hoses": [{"rate": 10}])"),
+         {"particles.hoses[0].position: required key is missing", "allowed: [x, y] in m, inside the domain [0, 1] x [0, 0.5]"}},
+        {"a hose outside the domain", sph_scene(R"("hoses": [{"position": [0.5, 0.7]}])"),
+         {"particles.hoses[0].position: [0.5,0.7] is outside the domain", "allowed: [x, y] in m, inside the domain [0, 1] x [0, 0.5]"}},
+        {"a hose with no direction", sph_scene(R"("hoses": [{"position": [0.5, 0.4], "direction": [0, 0]}])"),
+         {"particles.hoses[0].direction: [0,0] has no direction", "allowed: [dx, dy], a non-zero vector"}},
+        {"a negative hose speed", sph_scene(R"("hoses": [{"position": [0.5, 0.4], "speed": -1}])"),
+         {"particles.hoses[0].speed: -1 is out of range", "allowed: a number >= 0"}},
+        {"a zero hose rate", sph_scene(R"("hoses": [{"position": [0.5, 0.4], "rate": 0}])"),
+         {"particles.hoses[0].rate: 0 is out of range", "allowed: a number > 0"}},
+        {"a zero hose width", sph_scene(R"("hoses": [{"position": [0.5, 0.4], "width": 0}])"),
+         {"particles.hoses[0].width: 0 is out of range", "allowed: a number > 0"}},
+        {"a negative hose start", sph_scene(R"("hoses": [{"position": [0.5, 0.4], "start": -1}])"),
+         {"particles.hoses[0].start: -1 is out of range", "allowed: a number >= 0"}},
+        {"a hose stop == start", sph_scene(R"("hoses": [{"position": [0.5, 0.4], "start": 3, "stop": 3}])"),
+         {"particles.hoses[0].stop: 3 is out of range", "allowed: a number > 3"}},
+        {"a hose of an unknown fluid", sph_scene(R"("hoses": [{"position": [0.5, 0.4], "fluid": "milk"}])"),
+         {"particles.hoses[0].fluid: unknown fluid \"milk\"", "allowed: a fluid name (water, oil)"}},
+        {"an unknown hose key", sph_scene(R"("hoses": [{"position": [0.5, 0.4], "radius": 0.1}])"),
+         {"particles.hoses[0].radius: unknown key; allowed: position, direction, speed, rate, width, fluid, start, stop"}},
+        // bursts
+        {"a negative burst time", sph_scene(R"("bursts": [{"time": -1, "position": [0.5, 0.4]}])"),
+         {"particles.bursts[0].time: -1 is out of range", "allowed: a number >= 0"}},
+        {"a burst without a position", sph_scene(R"("bursts": [{"count": 10}])"),
+         {"particles.bursts[0].position: required key is missing", "allowed: [x, y] in m, inside the domain"}},
+        {"a burst outside the domain", sph_scene(R"("bursts": [{"position": [1.5, 0.4]}])"),
+         {"particles.bursts[0].position: [1.5,0.4] is outside the domain", "allowed: [x, y] in m, inside the domain [0, 1] x [0, 0.5]"}},
+        {"a zero burst radius", sph_scene(R"("bursts": [{"position": [0.5, 0.4], "radius": 0}])"),
+         {"particles.bursts[0].radius: 0 is out of range", "allowed: a number > 0"}},
+        {"a zero burst count", sph_scene(R"("bursts": [{"position": [0.5, 0.4], "count": 0}])"),
+         {"particles.bursts[0].count: 0 is out of range", "allowed: an integer in [1, 1000000]"}},
+        {"a burst count too large", sph_scene(R"("bursts": [{"position": [0.5, 0.4], "count": 1000001}])"),
+         {"particles.bursts[0].count: 1000001 is out of range", "allowed: an integer in [1, 1000000]"}},
+        {"a negative burst speed", sph_scene(R"("bursts": [{"position": [0.5, 0.4], "speed": -0.5}])"),
+         {"particles.bursts[0].speed: -0.5 is out of range", "allowed: a number >= 0"}},
+        {"a burst velocity of the wrong length", sph_scene(R"("bursts": [{"position": [0.5, 0.4], "velocity": [1]}])"),
+         {"particles.bursts[0].velocity: expected 2 entries, got 1", "allowed: [vx, vy] in m/s"}},
+        {"a burst fluid index out of range", sph_scene(R"("bursts": [{"position": [0.5, 0.4], "fluid": -1}])"),
+         {"particles.bursts[0].fluid: -1 is out of range", "allowed: a fluid name (water, oil) or an index in [0, 1]"}},
+        // kill zones
+        {"a kill zone with min >= max", sph_scene(R"("kill_zones": [{"min": [0.5, 0.1], "max": [0.5, 0.2]}])"),
+         {"particles.kill_zones[0].max: [0.5,0.2] is not above min [0.5,0.1]", "allowed: max[0] > min[0] and max[1] > min[1]"}},
+        {"a kill zone without max", sph_scene(R"("kill_zones": [{"min": [0.5, 0.1]}])"),
+         {"particles.kill_zones[0].max: required key is missing", "allowed: [x, y] in m"}},
+        {"a kill zone outside the domain", sph_scene(R"("kill_zones": [{"min": [1, 0], "max": [2, 0.5]}])"),
+         {"particles.kill_zones[0]: min [1,0] and max [2,0.5] do not overlap the domain [0, 1] x [0, 0.5]",
+          "allowed: a box that overlaps the domain [0, 1] x [0, 0.5]"}},
+        {"an unknown kill zone key", sph_scene(R"("kill_zones": [{"min": [0, 0], "max": [1, 0.1], "fluid": 0}])"),
+         {"particles.kill_zones[0].fluid: unknown key; allowed: min, max"}},
+    };
+    for (const BadCase& c : cases) {
+        INFO(c.what << "\n" << c.json);
+        const std::string message = error_of(c.json, "scenes/bad.json");
+        INFO(message);
+        CHECK(message.rfind("scenes/bad.json: ", 0) == 0);
+        CHECK(message.find("; allowed: ") != std::string::npos);
+        for (const std::string& part : c.expected) CHECK_THAT(message, Catch::Contains(part));
+    }
+}
+
+TEST_CASE("the particle example scenes are what their names say", "[scene][sph]") {
+    const auto water_like = [](const FluidType& f) {
+        CHECK(f.rest_density >= 800.0f);
+        CHECK(f.rest_density <= 1400.0f);
+        CHECK(f.stiffness >= 200.0f);
+        CHECK(f.stiffness <= 1000.0f);
+    };
+    // Weakly compressible: the sound speed sqrt(k) at least 10x the speed of gravity waves
+    // sqrt(g * depth), with the depth bounded by the domain height.
+    const auto stiff_enough = [&](const ParticleConfig& p) {
+        const double g = std::hypot(double(p.gravity.x), double(p.gravity.y));
+        for (const FluidType& f : p.fluids) {
+            INFO(f.name);
+            CHECK(std::sqrt(double(f.stiffness)) >= 10.0 * std::sqrt(g * double(p.domain.y)) - 1e-9);
+            water_like(f);
+        }
+    };
+    for (const char* name : {"pool.json", "dam_break.json", "hose.json", "splash.json", "beaker.json", "mixed.json"}) {
+        INFO(name);
+        const SceneConfig s = load(name);
+        REQUIRE(s.particles);
+        stiff_enough(*s.particles);
+        CHECK(s.time.dt == Approx(1.0 / 60.0));
+        CHECK(s.time.frames >= 120);
+        CHECK(s.time.frames <= 300);
+        CHECK(s.particles->kill_zones.empty());
+    }
+
+    const ParticleConfig pool = *load("pool.json").particles;
+    CHECK(pool.domain == glm::vec2(1.0f, 0.6f));
+    CHECK(pool.h == 0.03f);
+    REQUIRE(pool.blocks.size() == 1);
+    CHECK(pool.blocks[0].min == glm::vec2(0.0f));
+    CHECK(pool.blocks[0].max.x == Approx(1.0));
+    CHECK(pool.blocks[0].max.y == Approx(0.2));  // the bottom third
+    CHECK(pool.hoses.empty());
+    CHECK(pool.bursts.empty());
+
+    const ParticleConfig dam = *load("dam_break.json").particles;
+    CHECK(dam.domain == glm::vec2(1.6f, 0.8f));
+    REQUIRE(dam.blocks.size() == 1);
+    CHECK(dam.blocks[0].min.x == 0.0f);
+    CHECK(dam.blocks[0].max.x < 0.5f * dam.domain.x);
+    CHECK(dam.blocks[0].max.y - dam.blocks[0].min.y > dam.blocks[0].max.x - dam.blocks[0].min.x);  // a column
+
+    const ParticleConfig hose = *load("hose.json").particles;
+    CHECK(hose.blocks.empty());
+    REQUIRE(hose.hoses.size() == 1);
+    CHECK(hose.hoses[0].position.x < 0.25f * hose.domain.x);
+    CHECK(hose.hoses[0].position.y > 0.75f * hose.domain.y);
+    CHECK(double(hose.capacity) >= 8.0 * hose.hoses[0].rate);
+
+    const ParticleConfig splash = *load("splash.json").particles;
+    CHECK(splash.blocks.size() == 1);
+    REQUIRE(splash.bursts.size() == 1);
+    CHECK(splash.bursts[0].position.y > splash.blocks[0].max.y + splash.bursts[0].radius);
+    CHECK(block_particles(splash) + splash.bursts[0].count <= double(splash.capacity));
+
+    const ParticleConfig beaker = *load("beaker.json").particles;
+    CHECK(beaker.fluids.size() >= 3);
+    CHECK(beaker.fluids.size() <= 4);
+    CHECK(beaker.interface_tension > 0.0f);
+    for (std::size_t a = 0; a < beaker.fluids.size(); ++a)
+        for (std::size_t b = a + 1; b < beaker.fluids.size(); ++b) {
+            CHECK(beaker.fluids[a].color != beaker.fluids[b].color);
+            CHECK(beaker.fluids[a].rest_density != beaker.fluids[b].rest_density);
+        }
+    // Layers stacked in the wrong order: each block is denser than the one below it.
+    REQUIRE(beaker.blocks.size() == beaker.fluids.size());
+    for (std::size_t k = 1; k < beaker.blocks.size(); ++k) {
+        const Block &below = beaker.blocks[k - 1], &above = beaker.blocks[k];
+        CHECK(above.min.y >= below.max.y - 1e-6f);
+        CHECK(beaker.fluids[above.fluid].rest_density > beaker.fluids[below.fluid].rest_density);
+    }
+
+    const SceneConfig mixed = load("mixed.json");
+    REQUIRE(mixed.grid);
+    CHECK(mixed.grid->width == 128);
+    CHECK(mixed.grid->height == 128);
+    CHECK(mixed.grid->layers.size() >= 1);
+    CHECK(mixed.particles->domain == glm::vec2(1.0f, 1.0f));
+    CHECK(mixed.particles->blocks.size() >= 1);
 }

@@ -95,8 +95,10 @@ int run(const RunOptions& o) {
         if (!o.dump.empty()) {
             char stem[32];
             std::snprintf(stem, sizeof(stem), "frame_%05d", f);
-            const GridSnapshot snap = s.snapshot();
-            if (auto r = dump_grid(o.dump, stem, snap); !r) return fail(r.error());
+            if (scene->grid)
+                if (auto r = dump_grid(o.dump, stem, s.snapshot()); !r) return fail(r.error());
+            if (scene->particles)
+                if (auto r = dump_particles(o.dump, stem, s.particle_snapshot()); !r) return fail(r.error());
         }
         while (auto img = s.take_image(false)) {
             writer.write(std::move(*img));
@@ -115,6 +117,10 @@ int run(const RunOptions& o) {
     const int steps = done * scene->time.steps_per_frame;
     std::fprintf(stderr, "slosh: %d frames written, %d steps, %.2f ms/step, %.2f ms/frame\n", *written, steps,
                  steps ? 1e3 * seconds / steps : 0.0, done ? 1e3 * seconds / done : 0.0);
+    if (auto ps = s.particle_stats())
+        std::fprintf(stderr, "slosh: %u particles alive, %d substeps per step at the end, %llu emissions refused "
+                             "(capacity %d)\n", ps->alive, ps->substeps, (unsigned long long)ps->refused,
+                     scene->particles->capacity);
     if (o.profile) {
         const Profile p = s.profile();
         std::fprintf(stderr, "profile: %d frames, GPU %.3f ms/frame (median), %.0f dispatches/frame\n", p.frames,

@@ -17,11 +17,20 @@ Buffer::Buffer(Context& ctx, std::size_t bytes, Memory memory) : ctx_(&ctx), byt
 
     VkMemoryRequirements req;
     vkGetBufferMemoryRequirements(ctx.device(), buffer_, &req);
-    const std::uint32_t type =
-        memory == Memory::Device
-            ? ctx.memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT)
-            : ctx.memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT,
-                              VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
+    std::uint32_t type = 0;
+    switch (memory) {
+    case Memory::Device:
+        type = ctx.memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+        break;
+    case Memory::Readback:
+        type = ctx.memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT,
+                               VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
+        break;
+    case Memory::Upload:
+        type = ctx.memory_type(req.memoryTypeBits,
+                               VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
+        break;
+    }
     coherent_ = ctx.memory().memoryTypes[type].propertyFlags & VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
     VkMemoryAllocateFlagsInfo flags{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_FLAGS_INFO};
     flags.flags = VK_MEMORY_ALLOCATE_DEVICE_ADDRESS_BIT;
@@ -31,7 +40,7 @@ Buffer::Buffer(Context& ctx, std::size_t bytes, Memory memory) : ctx_(&ctx), byt
     ai.memoryTypeIndex = type;
     SLOSH_VK(vkAllocateMemory(ctx.device(), &ai, nullptr, &memory_));
     SLOSH_VK(vkBindBufferMemory(ctx.device(), buffer_, memory_, 0));
-    if (memory == Memory::Readback) SLOSH_VK(vkMapMemory(ctx.device(), memory_, 0, VK_WHOLE_SIZE, 0, &mapped_));
+    if (memory != Memory::Device) SLOSH_VK(vkMapMemory(ctx.device(), memory_, 0, VK_WHOLE_SIZE, 0, &mapped_));
 
     VkBufferDeviceAddressInfo ad{VK_STRUCTURE_TYPE_BUFFER_DEVICE_ADDRESS_INFO};
     ad.buffer = buffer_;

@@ -12,6 +12,7 @@ class Context;
 enum class Memory {
     Device,     // device-local: fields, particles
     Readback,   // host-visible, cached, persistently mapped: frames, status words
+    Upload,     // host-visible, coherent, persistently mapped: imports written by the host
 };
 
 // A storage buffer with its own memory and a device address (kernels reach buffers
@@ -29,7 +30,7 @@ public:
     VkBuffer handle() const { return buffer_; }
     VkDeviceAddress address() const { return address_; }
     std::size_t size() const { return bytes_; }
-    void* mapped() const { return mapped_; }   // Readback only
+    void* mapped() const { return mapped_; }   // Readback and Upload only
     explicit operator bool() const { return buffer_ != VK_NULL_HANDLE; }
 
     // Blocking copies through a temporary staging buffer: setup, tests and --dump only.

@@ -152,4 +152,8 @@ Result<bool> dump_grid(const fs::path& dir, const std::string& stem, const GridS
     return true;
 }
 
+Result<bool> dump_particles(const fs::path& dir, const std::string& stem, const ParticleSnapshot& s) {
+    return write_npy(dir / (stem + "_particles.npy"), s.rows.data(), {s.count, 8});
+}
+
 }  // namespace slosh

@@ -39,6 +39,8 @@ struct ParseError {
 // ---- Formatting --------------------------------------------------------------
 
 std::string format_number(double v) {
+    // Whole numbers in full ("4194304", not "4.1943e+06"), others to 6 significant digits.
+    if (v == std::floor(v) && std::abs(v) < 1e15) return std::to_string(static_cast<long long>(v));
     std::ostringstream s;
     s << v;
     return s.str();
@@ -219,6 +221,30 @@ std::pair<int, int> read_size(const Reader& r, int lo, int hi, const std::string
     return {wh[0].integer(lo, hi), wh[1].integer(lo, hi)};
 }
 
+std::string show_vec2(glm::vec2 v) {
+    return "[" + format_number(v.x) + ", " + format_number(v.y) + "]";
+}
+
+std::string domain_text(glm::vec2 size) {
+    return "[0, " + format_number(size.x) + "] x [0, " + format_number(size.y) + "]";
+}
+
+// A point in [0, size.x] x [0, size.y] (edges included).
+glm::vec2 read_inside(const Reader& r, glm::vec2 size) {
+    const std::string allowed = "[x, y] in m, inside the domain " + domain_text(size);
+    const glm::vec2 p = read_vec2(r, allowed);
+    if (p.x < 0.0f || p.y < 0.0f || p.x > size.x || p.y > size.y)
+        r.fail(show(r.node()) + " is outside the domain", allowed);
+    return p;
+}
+
+glm::vec2 extent(const GridConfig& g) {
+    return glm::vec2(float(g.width), float(g.height)) * g.h();
+}
+
+// A source's centre, which must lie in the domain [0, W·h] × [0, H·h].
+glm::vec2 read_position(const Reader& r, const GridConfig& g) { return read_inside(r, extent(g)); }
+
 // ---- Sections ----------------------------------------------------------------
 
 TimeConfig read_time(const Reader& r) {
@@ -283,17 +309,6 @@ Obstacle read_obstacle(const Reader& r) {
         type.fail(show(type.node()) + " is not a known shape", "\"box\" or \"circle\"");
     }
     return o;
-}
-
-// A source's centre, which must lie in the domain [0, W·h] × [0, H·h].
-glm::vec2 read_position(const Reader& r, const GridConfig& g) {
-    const glm::vec2 size = glm::vec2(float(g.width), float(g.height)) * g.h();
-    const std::string allowed = "[x, y] in m, inside the domain [0, " + format_number(size.x) + "] x [0, " +
-                                format_number(size.y) + "]";
-    const glm::vec2 p = read_vec2(r, allowed);
-    if (p.x < 0.0f || p.y < 0.0f || p.x > size.x || p.y > size.y)
-        r.fail(show(r.node()) + " is outside the domain", allowed);
-    return p;
 }
 
 // A layer named or indexed; -1 when absent.
@@ -388,14 +403,233 @@ GridConfig read_grid(const Reader& r) {
     return g;
 }
 
+// ---- Particles ---------------------------------------------------------------
+
+// The domain [0, w] x [0, h]: required without a grid, else the grid's extent.
+glm::vec2 read_domain(const Reader& r, const std::optional<GridConfig>& grid) {
+    const std::string shape = "[w, h] in m, each " + above(0.0).describe("a number");
+    const std::optional<Reader> v = r.find("domain");
+    if (!grid) {
+        const auto wh = r.required("domain").tuple(2, shape + " (required when there is no grid)");
+        return {wh[0].number(above(0.0)), wh[1].number(above(0.0))};
+    }
+    const glm::vec2 grid_extent = extent(*grid);
+    if (!v) return grid_extent;
+    const std::string allowed = "the grid's extent " + show_vec2(grid_extent) +
+                                " (W*h x H*h, within 1e-6 relative), or leave domain out";
+    const auto wh = v->tuple(2, allowed);
+    const glm::vec2 d{wh[0].number(above(0.0)), wh[1].number(above(0.0))};
+    for (int k = 0; k < 2; ++k) {
+        if (std::abs(double(d[k]) - double(grid_extent[k])) > 1e-6 * double(grid_extent[k]))
+            v->fail(show(v->node()) + " is not the grid's extent", allowed);
+    }
+    return grid_extent;
+}
+
+// A rectangle's min and max corners, both required; max above min in x and y.
+std::pair<glm::vec2, glm::vec2> read_rect(const Reader& r, glm::vec2 size, bool inside) {
+    const Reader min = r.required("min"), max = r.required("max");
+    std::pair<glm::vec2, glm::vec2> out;
+    if (inside) {
+        out = {read_inside(min, size), read_inside(max, size)};
+    } else {
+        out = {read_vec2(min, "[x, y] in m"), read_vec2(max, "[x, y] in m")};
+    }
+    const auto [lo, hi] = out;
+    if (!(hi.x > lo.x && hi.y > lo.y))
+        max.fail(show(max.node()) + " is not above min " + show(min.node()) + " in both x and y",
+                 "max[0] > min[0] and max[1] > min[1]");
+    return out;
+}
+
+FluidType read_fluid(const Reader& r, const std::vector<FluidType>& earlier) {
+    r.expect_object({"name", "color", "rest_density", "stiffness", "viscosity", "surface_tension",
+                     "interface_color"});
+    FluidType f;
+    const Reader name = r.required("name");
+    const std::string allowed = "a non-empty string unique among the fluids";
+    f.name = name.string(allowed);
+    if (f.name.empty()) name.fail("the name is empty", allowed);
+    for (std::size_t k = 0; k < earlier.size(); ++k) {
+        if (earlier[k].name == f.name)
+            name.fail(show(name.node()) + " is already the name of particles.fluids[" + std::to_string(k) + "]",
+                      allowed);
+    }
+    if (auto v = r.find("color")) f.color = read_color(*v);
+    if (auto v = r.find("rest_density")) f.rest_density = v->number(above(0.0));
+    if (auto v = r.find("stiffness")) f.stiffness = v->number(above(0.0));
+    if (auto v = r.find("viscosity")) f.viscosity = v->number(at_least(0.0));
+    if (auto v = r.find("surface_tension")) f.surface_tension = v->number(at_least(0.0));
+    f.interface_color = float(earlier.size());
+    if (auto v = r.find("interface_color")) f.interface_color = v->number(kAnyNumber);
+    return f;
+}
+
+// A fluid named or indexed; the first fluid when absent.
+int read_fluid_ref(const std::optional<Reader>& r, const std::vector<FluidType>& fluids) {
+    if (!r) return 0;
+    const int n = int(fluids.size());
+    std::string names;
+    for (const FluidType& f : fluids) names += (names.empty() ? "" : ", ") + f.name;
+    const std::string allowed =
+        "a fluid name (" + names + ") or an index in [0, " + std::to_string(n - 1) + "]";
+    if (!r->node().is_string()) return r->integer(0, n - 1, allowed);
+    for (int k = 0; k < n; ++k) {
+        if (fluids[k].name == r->node().get<std::string>()) return k;
+    }
+    r->fail("unknown fluid " + show(r->node()), allowed);
+}
+
+Block read_block(const Reader& r, const ParticleConfig& p) {
+    r.expect_object({"min", "max", "fluid", "velocity"});
+    Block b;
+    std::tie(b.min, b.max) = read_rect(r, p.domain, true);
+    b.fluid = read_fluid_ref(r.find("fluid"), p.fluids);
+    if (auto v = r.find("velocity")) b.velocity = read_vec2(*v, "[vx, vy] in m/s");
+    return b;
+}
+
+Hose read_hose(const Reader& r, const ParticleConfig& p) {
+    r.expect_object({"position", "direction", "speed", "rate", "width", "fluid", "start", "stop"});
+    Hose h;
+    h.position = read_inside(r.required("position"), p.domain);
+    if (auto v = r.find("direction")) {
+        const std::string allowed = "[dx, dy], a non-zero vector (it is normalised)";
+        const glm::vec2 d = read_vec2(*v, allowed);
+        const double length = std::hypot(double(d.x), double(d.y));
+        if (!(length > 0.0)) v->fail(show(v->node()) + " has no direction", allowed);
+        h.direction = glm::vec2(float(d.x / length), float(d.y / length));
+    }
+    if (auto v = r.find("speed")) h.speed = v->number(at_least(0.0));
+    if (auto v = r.find("rate")) h.rate = v->number(above(0.0));
+    if (auto v = r.find("width")) h.width = v->number(above(0.0));
+    h.fluid = read_fluid_ref(r.find("fluid"), p.fluids);
+    if (auto v = r.find("start")) h.start = v->number(at_least(0.0));
+    if (auto v = r.find("stop")) h.stop = v->number(above(h.start));
+    return h;
+}
+
+Burst read_burst(const Reader& r, const ParticleConfig& p) {
+    r.expect_object({"time", "position", "radius", "count", "speed", "velocity", "fluid"});
+    Burst b;
+    if (auto v = r.find("time")) b.time = v->number(at_least(0.0));
+    b.position = read_inside(r.required("position"), p.domain);
+    if (auto v = r.find("radius")) b.radius = v->number(above(0.0));
+    if (auto v = r.find("count")) b.count = v->integer(1, 1000000);
+    if (auto v = r.find("speed")) b.speed = v->number(at_least(0.0));
+    if (auto v = r.find("velocity")) b.velocity = read_vec2(*v, "[vx, vy] in m/s");
+    b.fluid = read_fluid_ref(r.find("fluid"), p.fluids);
+    return b;
+}
+
+KillZone read_kill_zone(const Reader& r, const ParticleConfig& p) {
+    r.expect_object({"min", "max"});
+    KillZone z;
+    std::tie(z.min, z.max) = read_rect(r, p.domain, false);
+    // A zone wholly outside the domain could never remove anything: a mistake, not a no-op.
+    if (!(z.min.x < p.domain.x && z.min.y < p.domain.y && z.max.x > 0.0f && z.max.y > 0.0f)) {
+        r.fail("min " + show(r.required("min").node()) + " and max " + show(r.required("max").node()) +
+                   " do not overlap the domain " + domain_text(p.domain),
+               "a box that overlaps the domain " + domain_text(p.domain));
+    }
+    return z;
+}
+
+EquationOfState read_eos(const Reader& r) {
+    const std::string allowed = "\"linear\", \"clamped\" or \"tait\"";
+    const std::string name = r.string(allowed);
+    if (name == "linear") return EquationOfState::Linear;
+    if (name == "clamped") return EquationOfState::Clamped;
+    if (name == "tait") return EquationOfState::Tait;
+    r.fail(show(r.node()) + " is not a known equation of state", allowed);
+}
+
+// Lattice points along an edge of `length` at `spacing`: ceil(length / spacing), where a
+// ratio within 1e-3 of a whole number counts as that number (0.3 / 0.015 is 20, not 21).
+double lattice_points(double length, double spacing) {
+    const double ratio = length / spacing;
+    const double nearest = std::round(ratio);
+    return std::max(1.0, std::abs(ratio - nearest) <= 1e-3 ? nearest : std::ceil(ratio));
+}
+
+ParticleConfig read_particles(const Reader& r, const std::optional<GridConfig>& grid) {
+    r.expect_object({"domain", "h", "spacing", "capacity", "eos", "gravity", "interface_tension",
+                     "restitution", "friction", "substeps", "cfl", "fluids", "obstacles", "blocks",
+                     "hoses", "bursts", "kill_zones"});
+    ParticleConfig p;
+    p.domain = read_domain(r, grid);
+    const double h_max = double(std::min(p.domain.x, p.domain.y)) / 4.0;
+    const Bounds h_bounds{0.0, h_max, true, false};
+    if (auto v = r.find("h")) {
+        p.h = v->number(h_bounds);
+    } else if (!h_bounds.contains(p.h)) {
+        r.required("h").fail("the default " + format_number(p.h) + " is too large for the domain " +
+                                 show_vec2(p.domain),
+                             h_bounds.describe("a number") + " (min(domain) / 4)");
+    }
+    if (auto v = r.find("spacing")) p.spacing = v->number(Bounds{0.0, double(p.h), true, false});
+    if (auto v = r.find("capacity")) p.capacity = v->integer(1, 4194304);
+    if (auto v = r.find("eos")) p.eos = read_eos(*v);
+    if (auto v = r.find("gravity")) p.gravity = read_vec2(*v, "[gx, gy] in m/s^2");
+    if (auto v = r.find("interface_tension")) p.interface_tension = v->number(at_least(0.0));
+    if (auto v = r.find("restitution")) p.restitution = v->number(kUnit);
+    if (auto v = r.find("friction")) p.friction = v->number(kUnit);
+    if (auto v = r.find("substeps")) p.substeps = v->integer(0, 1000);
+    if (auto v = r.find("cfl")) p.cfl = v->number(Bounds{0.0, 2.0, true, false});
+
+    const std::string fluids_allowed =
+        "an array of 1 to " + std::to_string(kMaxFluidTypes) + " fluid objects";
+    const Reader fluids = r.required("fluids");
+    for (const Reader& item : fluids.items(kMaxFluidTypes, fluids_allowed))
+        p.fluids.push_back(read_fluid(item, p.fluids));
+    if (p.fluids.empty()) fluids.fail("no fluids are defined", fluids_allowed);
+
+    const std::size_t no_limit = std::numeric_limits<std::size_t>::max();
+    if (auto v = r.find("obstacles")) {
+        for (const Reader& item : v->items(no_limit, "an array of obstacle objects"))
+            p.obstacles.push_back(read_obstacle(item));
+    }
+    if (auto v = r.find("blocks")) {
+        for (const Reader& item : v->items(no_limit, "an array of block objects"))
+            p.blocks.push_back(read_block(item, p));
+        const double s = p.lattice();
+        double count = 0.0;
+        for (const Block& b : p.blocks)
+            count += lattice_points(double(b.max.x) - b.min.x, s) * lattice_points(double(b.max.y) - b.min.y, s);
+        if (count > double(p.capacity)) {
+            v->fail("the blocks place " + format_number(count) + " particles at spacing " +
+                        format_number(s) + " m, more than capacity " + std::to_string(p.capacity),
+                    "at most capacity (" + std::to_string(p.capacity) +
+                        ") particles in all blocks together: raise capacity or spacing, or shrink the blocks");
+        }
+    }
+    if (auto v = r.find("hoses")) {
+        for (const Reader& item : v->items(no_limit, "an array of hose objects"))
+            p.hoses.push_back(read_hose(item, p));
+    }
+    if (auto v = r.find("bursts")) {
+        for (const Reader& item : v->items(no_limit, "an array of burst objects"))
+            p.bursts.push_back(read_burst(item, p));
+    }
+    if (auto v = r.find("kill_zones")) {
+        for (const Reader& item : v->items(no_limit, "an array of kill zone objects"))
+            p.kill_zones.push_back(read_kill_zone(item, p));
+    }
+    return p;
+}
+
 SceneConfig read_scene(const Reader& r) {
-    r.expect_object({"name", "seed", "time", "render", "grid"});
+    r.expect_object({"name", "seed", "time", "render", "grid", "particles"});
     SceneConfig s;
     if (auto v = r.find("name")) s.name = v->string("a string");
     if (auto v = r.find("seed")) s.seed = v->uint64();
     if (auto v = r.find("time")) s.time = read_time(*v);
     if (auto v = r.find("render")) s.render = read_render(*v);
     if (auto v = r.find("grid")) s.grid = read_grid(*v);
+    if (auto v = r.find("particles")) s.particles = read_particles(*v, s.grid);
+    if (!s.grid && !s.particles)
+        r.fail("the scene has neither \"grid\" nor \"particles\"",
+               "an object with a \"grid\" object, a \"particles\" object, or both");
     return s;
 }
 

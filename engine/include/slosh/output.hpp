@@ -54,5 +54,7 @@ Result<bool> write_npy(const std::filesystem::path& path, const float* data,
 
 // Writes every field of the snapshot as "<dir>/<stem>_<field>.npy", shape (H+2, W+2).
 Result<bool> dump_grid(const std::filesystem::path& dir, const std::string& stem, const GridSnapshot& s);
+// Writes "<dir>/<stem>_particles.npy", shape (N, 8): x, y, vx, vy, mass, fluid, density, pressure.
+Result<bool> dump_particles(const std::filesystem::path& dir, const std::string& stem, const ParticleSnapshot& s);
 
 }  // namespace slosh

@@ -23,7 +23,7 @@ enum class Solver { Jacobi, RedBlackGaussSeidel };
 
 struct DyeLayer {
     std::string name;
-    glm::vec3 color{1.0f};      // linear RGB in [0,1]
+    glm::vec3 color{1.0f};      // sRGB in [0,1]
     float diffusion = 0.0f;     // m^2/s, >= 0; 0 records no diffusion work for this layer
 };
 
@@ -77,6 +77,86 @@ struct GridConfig {
     bool has_velocity() const;
 };
 
+// --- particle fluid (SPH, Müller et al. 2003 and 2005; docs/kernels.md) ----------------
+
+inline constexpr int kMaxFluidTypes = 8;
+
+enum class EquationOfState {
+    Linear,    // p = k (rho - rho0), as the papers
+    Clamped,   // p = max(k (rho - rho0), 0): no tension in the bulk (default; see docs/kernels.md)
+    Tait,      // p = B ((rho/rho0)^7 - 1), B = k rho0 / 7: the same sound speed sqrt(k) at rest
+};
+
+// One fluid of the particle system (Müller 2005: each particle carries its fluid's values).
+struct FluidType {
+    std::string name;
+    glm::vec3 color{0.2f, 0.5f, 1.0f};  // sRGB
+    float rest_density = 1000.0f;       // rho0, kg/m^2 (2D: mass per unit area)
+    float stiffness = 200.0f;           // gas constant k, m^2/s^2 (sound speed sqrt(k))
+    float viscosity = 1.0f;             // mu, kg/s (2D dynamic viscosity)
+    float surface_tension = 0.0f;       // sigma, kg m/s^2 (colour-field surface tension)
+    float interface_color = 0.0f;       // c^I of Müller 2005; default: the fluid's index
+};
+
+// A rectangle filled at t = 0 on a square lattice of `spacing`.
+struct Block {
+    glm::vec2 min{0.0f}, max{0.0f};
+    int fluid = 0;
+    glm::vec2 velocity{0.0f};
+};
+
+// Continuous emission: `rate` particles/s leave a nozzle of `width` centred on `position`,
+// moving at `speed` along `direction`, while start <= t < stop.
+struct Hose {
+    glm::vec2 position{0.0f};
+    glm::vec2 direction{1.0f, 0.0f};    // normalised by the parser
+    float speed = 1.0f;
+    float rate = 100.0f;
+    float width = 0.05f;
+    int fluid = 0;
+    float start = 0.0f;
+    float stop = std::numeric_limits<float>::infinity();
+};
+
+// A splash: `count` particles in a disc of `radius`, moving outwards at `speed` plus `velocity`.
+struct Burst {
+    float time = 0.0f;
+    glm::vec2 position{0.0f};
+    float radius = 0.05f;
+    int count = 100;
+    float speed = 1.0f;
+    glm::vec2 velocity{0.0f};
+    int fluid = 0;
+};
+
+// Particles that enter the box are removed.
+struct KillZone {
+    glm::vec2 min{0.0f}, max{0.0f};
+};
+
+struct ParticleConfig {
+    glm::vec2 domain{0.0f};          // m; 0 = the grid's extent (a scene with no grid must set it)
+                                     // (parse_scene always fills it in: the grid's extent when left out)
+    float h = 0.04f;                 // kernel support radius, m
+    float spacing = 0.0f;            // lattice spacing of blocks and hoses, m; 0 = h / 2
+    int capacity = 16384;            // particles; emission past it is refused and counted
+    EquationOfState eos = EquationOfState::Clamped;
+    glm::vec2 gravity{0.0f, -9.81f}; // m/s^2
+    float interface_tension = 0.0f;  // sigma_I of Müller 2005; 0 records no interface pass work
+    float restitution = 0.1f;        // of the normal velocity at walls and obstacles, [0, 1]
+    float friction = 0.1f;           // fraction of tangential velocity lost at a contact, [0, 1]
+    int substeps = 0;                // per grid step; 0 = adaptive (CFL, viscous, force rules)
+    float cfl = 0.4f;                // lambda of the adaptive rule dt = lambda h / (c + |v|max)
+    std::vector<FluidType> fluids;
+    std::vector<Obstacle> obstacles;
+    std::vector<Block> blocks;
+    std::vector<Hose> hoses;
+    std::vector<Burst> bursts;
+    std::vector<KillZone> kill_zones;
+
+    float lattice() const { return spacing > 0.0f ? spacing : 0.5f * h; }
+};
+
 struct TimeConfig {
     float dt = 1.0f / 60.0f;    // s per step
     int steps_per_frame = 1;
@@ -94,6 +174,7 @@ struct SceneConfig {
     std::string name = "scene";
     std::uint64_t seed = 1;
     std::optional<GridConfig> grid;
+    std::optional<ParticleConfig> particles;
     TimeConfig time;
     RenderConfig render;
 };

@@ -48,6 +48,20 @@ struct GridSnapshot {
     std::vector<std::vector<float>> dye;
 };
 
+// Live particles for --dump: one row per particle, columns
+// x, y, vx, vy, mass, fluid, density, pressure.
+struct ParticleSnapshot {
+    std::size_t count = 0;
+    std::vector<float> rows;   // count * 8
+};
+
+// Particle bookkeeping for the run summary.
+struct ParticleStats {
+    std::uint32_t alive = 0;
+    std::uint64_t refused = 0;     // emissions refused because the scene's capacity was full
+    int substeps = 0;              // per grid step, last frame
+};
+
 // A numerical blow-up: the first pass that wrote a non-finite value.
 struct Blowup {
     int frame = 0;
@@ -79,6 +93,8 @@ public:
     std::uint32_t dispatches_per_step() const; // measured on the last recorded frame
     Profile profile() const;
     GridSnapshot snapshot();                   // blocking
+    ParticleSnapshot particle_snapshot();      // blocking
+    std::optional<ParticleStats> particle_stats() const;
     const DeviceInfo& device() const;
     std::size_t device_bytes() const;
     std::size_t validation_messages() const;

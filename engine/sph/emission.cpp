@@ -1,0 +1,111 @@
+#include "sph/emission.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace slosh::sph {
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+}
+
+KernelConstants::KernelConstants(double h_)
+    : h(h_),
+      poly6(4.0 / (kPi * std::pow(h_, 8))),
+      grad_poly6(-24.0 / (kPi * std::pow(h_, 8))),
+      lap_poly6(-48.0 / (kPi * std::pow(h_, 8))),
+      grad_spiky(-30.0 / (kPi * std::pow(h_, 5))),
+      lap_visc(40.0 / (kPi * std::pow(h_, 5))) {}
+
+double KernelConstants::W_poly6(double r2) const {
+    const double d = h * h - r2;
+    return d > 0 ? poly6 * d * d * d : 0.0;
+}
+
+double lattice_mass(double rest_density, double spacing, double h) {
+    const KernelConstants k(h);
+    const int reach = int(std::ceil(h / spacing));
+    double sum = 0;
+    for (int j = -reach; j <= reach; ++j)
+        for (int i = -reach; i <= reach; ++i) sum += k.W_poly6(spacing * spacing * double(i * i + j * j));
+    return rest_density / sum;
+}
+
+std::vector<NewParticle> block_particles(const ParticleConfig& cfg) {
+    std::vector<NewParticle> out;
+    const double s = cfg.lattice();
+    for (const Block& b : cfg.blocks) {
+        const double m = lattice_mass(cfg.fluids[std::size_t(b.fluid)].rest_density, s, cfg.h);
+        // Lattice points per side; a ratio within 1e-3 of a whole number counts as that
+        // number, so float noise in the scene's numbers never drops a row.
+        const int nx = std::max(1, int(std::floor((double(b.max.x) - double(b.min.x)) / s + 1e-3)));
+        const int ny = std::max(1, int(std::floor((double(b.max.y) - double(b.min.y)) / s + 1e-3)));
+        for (int j = 0; j < ny; ++j)
+            for (int i = 0; i < nx; ++i)
+                out.push_back({{double(b.min.x) + (i + 0.5) * s, double(b.min.y) + (j + 0.5) * s},
+                               glm::dvec2(b.velocity), m, b.fluid});
+    }
+    return out;
+}
+
+Emitters::Emitters(const ParticleConfig& cfg)
+    : cfg_(cfg), hose_accumulated_(cfg.hoses.size(), 0.0), hose_emitted_(cfg.hoses.size(), 0),
+      burst_done_(cfg.bursts.size(), false) {
+    for (const FluidType& f : cfg.fluids) fluid_mass_.push_back(lattice_mass(f.rest_density, cfg.lattice(), cfg.h));
+}
+
+std::vector<NewParticle> Emitters::emit(double t, double dt) {
+    std::vector<NewParticle> out;
+    const double s = cfg_.lattice();
+    for (std::size_t k = 0; k < cfg_.hoses.size(); ++k) {
+        const Hose& hose = cfg_.hoses[k];
+        if (t < double(hose.start) || t >= double(hose.stop)) continue;
+        hose_accumulated_[k] += double(hose.rate) * dt;
+        const int across = std::max(1, int(std::lround(double(hose.width) / s)));
+        const glm::dvec2 dir(hose.direction), side(-dir.y, dir.x);
+        const int n = int(std::floor(hose_accumulated_[k]));
+        hose_accumulated_[k] -= n;
+        for (int q = 0; q < n; ++q) {
+            const std::uint64_t serial = hose_emitted_[k]++;
+            // Particles fill the nozzle across its width, row after row; each row starts a
+            // little further along the jet, so the particles of one step never coincide.
+            const double lateral = ((double(serial % std::uint64_t(across)) + 0.5) / across - 0.5) * double(hose.width);
+            const double along = double(hose.speed) * dt * (double(q) / std::max(1, n));
+            out.push_back({glm::dvec2(hose.position) + lateral * side + along * dir, double(hose.speed) * dir,
+                           fluid_mass_[std::size_t(hose.fluid)], hose.fluid});
+        }
+    }
+    for (std::size_t k = 0; k < cfg_.bursts.size(); ++k) {
+        const Burst& b = cfg_.bursts[k];
+        if (burst_done_[k] || double(b.time) > t) continue;
+        burst_done_[k] = true;
+        // A sunflower (Vogel) spiral: evenly spread points in the disc, no randomness.
+        const double golden = kPi * (3.0 - std::sqrt(5.0));
+        const double area = kPi * double(b.radius) * double(b.radius) / double(b.count);
+        // The lattice rule's mass, scaled to the area each particle of the spiral covers.
+        const double m = fluid_mass_[std::size_t(b.fluid)] * area / (s * s);
+        for (int q = 0; q < b.count; ++q) {
+            const double r = double(b.radius) * std::sqrt((q + 0.5) / b.count), a = q * golden;
+            const glm::dvec2 dir(std::cos(a), std::sin(a));
+            out.push_back({glm::dvec2(b.position) + r * dir, double(b.speed) * dir + glm::dvec2(b.velocity), m, b.fluid});
+        }
+    }
+    return out;
+}
+
+double adaptive_dt(const ParticleConfig& cfg, double max_speed, double max_accel) {
+    double c = 0, rho_min = 1e300, mu_max = 0;
+    for (const FluidType& f : cfg.fluids) {
+        c = std::max(c, std::sqrt(double(f.stiffness)));
+        rho_min = std::min(rho_min, double(f.rest_density));
+        mu_max = std::max(mu_max, double(f.viscosity));
+    }
+    const double h = cfg.h;
+    double dt = double(cfg.cfl) * h / (c + max_speed);
+    if (mu_max > 0) dt = std::min(dt, 0.125 * h * h * rho_min / mu_max);
+    if (max_accel > 0) dt = std::min(dt, 0.25 * std::sqrt(h / max_accel));
+    return dt;
+}
+
+}  // namespace slosh::sph

@@ -1,0 +1,319 @@
+#include "sph/particle_fluid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include <glm/geometric.hpp>
+
+#include "gpu/context.hpp"
+#include "grid/push.hpp"
+
+namespace slosh::sph {
+
+namespace {
+
+constexpr std::uint32_t kLocal = 128;            // particles per workgroup
+constexpr std::uint32_t kScanBlock = 1024;       // values per scan_blocks workgroup
+constexpr std::uint32_t kMaxCells = kScanBlock * 4096;
+constexpr std::size_t kStatusHeader = 32;        // Status before killed_index[]
+
+float linear(float srgb) { return std::pow(srgb, 2.2f); }
+
+struct RenderPush {
+    SphPush s;
+    VkDeviceAddress image, params;
+    std::int32_t out_w, out_h;
+    std::uint32_t clear, pad;
+};
+static_assert(sizeof(RenderPush) == 64);
+
+}  // namespace
+
+ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::vec2 domain, const RenderConfig& render)
+    : ctx_(ctx), cfg_(cfg), domain_(domain), emitters_(cfg_) {
+    cells_ = glm::ivec2(std::max(1, int(std::ceil(domain.x / cfg.h))), std::max(1, int(std::ceil(domain.y / cfg.h))));
+    n_cells_ = std::uint32_t(cells_.x) * std::uint32_t(cells_.y);
+    const auto cap = std::size_t(cfg.capacity);
+    auto device = [&](std::size_t bytes) { return gpu::Buffer(ctx, std::max<std::size_t>(bytes, 16)); };
+    pos_ = device(cap * 8);
+    vel_ = device(cap * 8);
+    acc_ = device(cap * 8);
+    mass_ = device(cap * 4);
+    fluid_ = device(cap * 4);
+    density_ = device(cap * 4);
+    pressure_ = device(cap * 4);
+    cell_ = device(cap * 4);
+    sorted_ = device(cap * 4);
+    cell_start_ = device(n_cells_ * 4);
+    cell_count_ = device(n_cells_ * 4);
+    cursor_ = device(n_cells_ * 4);
+    block_sums_ = device((n_cells_ + kScanBlock - 1) / kScanBlock * 4);
+    ctx.run_now([&](VkCommandBuffer cmd) {
+        for (const gpu::Buffer* b : {&pos_, &vel_, &acc_, &mass_, &fluid_, &density_, &pressure_, &cell_, &sorted_,
+                                     &cell_start_, &cell_count_, &cursor_, &block_sums_})
+            vkCmdFillBuffer(cmd, b->handle(), 0, VK_WHOLE_SIZE, 0);
+    });
+
+    std::vector<FluidBlock> fluids;
+    for (const FluidType& f : cfg.fluids)
+        fluids.push_back({f.rest_density, f.stiffness, f.viscosity, f.surface_tension, f.interface_color, {},
+                          {linear(f.color.x), linear(f.color.y), linear(f.color.z), 1.0f}});
+    fluids_ = device(fluids.size() * sizeof(FluidBlock));
+    fluids_.upload(fluids);
+    std::vector<SolidBlock> solids;
+    for (const Obstacle& o : cfg.obstacles)
+        solids.push_back(o.shape == Obstacle::Shape::Box
+                             ? SolidBlock{{o.min.x, o.min.y, o.max.x, o.max.y}, 0, {}}
+                             : SolidBlock{{o.center.x, o.center.y, o.radius, 0.0f}, 1, {}});
+    solids_ = device(solids.size() * sizeof(SolidBlock));
+    solids_.upload(solids);
+    std::vector<float> kill;
+    for (const KillZone& k : cfg.kill_zones) kill.insert(kill.end(), {k.min.x, k.min.y, k.max.x, k.max.y});
+    kill_ = device(kill.size() * 4);
+    kill_.upload(kill);
+
+    const KernelConstants k(cfg.h);
+    SystemBlock sys{pos_.address(), vel_.address(), acc_.address(), mass_.address(), fluid_.address(),
+                    density_.address(), pressure_.address(), cell_.address(), sorted_.address(),
+                    cell_start_.address(), cell_count_.address(), block_sums_.address(), cursor_.address(),
+                    fluids_.address(), solids_.address(), kill_.address(),
+                    {domain.x, domain.y}, {cfg.gravity.x, cfg.gravity.y},
+                    cfg.h, cfg.h * cfg.h, float(k.poly6), float(k.grad_poly6),
+                    float(k.lap_poly6), float(k.grad_spiky), float(k.lap_visc), 0.1f * cfg.h,
+                    {cells_.x, cells_.y}, std::uint32_t(solids.size()), std::uint32_t(cfg.kill_zones.size()),
+                    cfg.interface_tension, cfg.restitution, cfg.friction, 0.1f / cfg.h};
+    system_ = device(sizeof(sys));
+    system_.upload(&sys, sizeof(sys));
+
+    grid::RenderParams params{};
+    for (int c = 0; c < 3; ++c) {
+        params.background[c] = linear(render.background[c]);
+        params.obstacle[c] = linear(render.obstacle_color[c]);
+    }
+    params.exposure = render.exposure;
+    render_params_ = device(sizeof(params));
+    render_params_.upload(&params, sizeof(params));
+
+    auto kernel = [&](const char* name, std::uint32_t bytes, std::vector<std::uint32_t> constants = {}) {
+        return std::make_unique<gpu::Kernel>(ctx, name, bytes, kLocal, 1, std::move(constants));
+    };
+    const bool surface = std::any_of(cfg.fluids.begin(), cfg.fluids.end(), [](const FluidType& f) { return f.surface_tension > 0; });
+    const bool viscous = std::any_of(cfg.fluids.begin(), cfg.fluids.end(), [](const FluidType& f) { return f.viscosity > 0; });
+    import_ = kernel("sph_import", sizeof(ImportPush));
+    bin_ = kernel("sph_bin", sizeof(SphPush));
+    scan_blocks_ = std::make_unique<gpu::Kernel>(ctx, "scan_blocks", sizeof(ScanPush), 256);
+    scan_sums_ = std::make_unique<gpu::Kernel>(ctx, "scan_sums", sizeof(ScanPush), 1024);
+    scan_add_ = std::make_unique<gpu::Kernel>(ctx, "scan_add", sizeof(ScanPush), 256);
+    scatter_ = kernel("sph_scatter", sizeof(SphPush));
+    sort_cells_ = kernel("sph_sort_cells", sizeof(SphPush));
+    density_k_ = kernel("sph_density", sizeof(SphPush), {std::uint32_t(cfg.eos)});
+    forces_ = kernel("sph_forces", sizeof(SphPush),
+                     {surface ? 1u : 0u, cfg.interface_tension > 0 ? 1u : 0u, viscous ? 1u : 0u});
+    integrate_ = kernel("sph_integrate", sizeof(SphPush));
+    render_ = std::make_unique<gpu::Kernel>(ctx, "render_particles", sizeof(RenderPush), 16, 16);
+
+    // The initial blocks, written now.
+    const std::vector<NewParticle> blocks = block_particles(cfg_);
+    for (const NewParticle& p : blocks) initial_speed_ = std::max(initial_speed_, float(glm::length(p.v)));
+    for (const Hose& h : cfg_.hoses) initial_speed_ = std::max(initial_speed_, h.speed);
+    for (const Burst& b : cfg_.bursts) initial_speed_ = std::max(initial_speed_, b.speed + glm::length(b.velocity));
+    import_now(allocate(blocks, 0));
+}
+
+ParticleFluid::~ParticleFluid() = default;
+
+std::size_t ParticleFluid::status_bytes() const { return kStatusHeader + std::size_t(cfg_.capacity) * 4; }
+
+std::size_t ParticleFluid::device_bytes() const {
+    std::size_t total = 0;
+    for (const gpu::Buffer* b : {&pos_, &vel_, &acc_, &mass_, &fluid_, &density_, &pressure_, &cell_, &sorted_,
+                                 &cell_start_, &cell_count_, &cursor_, &block_sums_, &fluids_, &solids_, &kill_,
+                                 &system_, &render_params_})
+        total += b->size();
+    return total;
+}
+
+std::vector<std::string> ParticleFluid::step_pass_names() const {
+    return {"import", "bin", "prefix_sum", "scatter", "sort_cells", "density", "forces", "integrate"};
+}
+
+SphPush ParticleFluid::push(const gpu::Recorder& rec, float dt, std::uint32_t extra) const {
+    return {rec.status, system_.address(), count_, rec.tag(), dt, extra};
+}
+
+// --- slots and emission ----------------------------------------------------------------
+
+std::vector<ParticleRecord> ParticleFluid::allocate(const std::vector<NewParticle>& particles, int frame) {
+    // Slots freed by kill zones two frames ago are known by now (the frame pipeline retires
+    // frame n-2 before it records frame n), whatever the caller's pattern of waits.
+    for (auto it = stats_.begin(); it != stats_.end() && it->first <= frame - 2;) {
+        for (std::uint32_t i : it->second.killed) free_slots_.push_back(i);
+        alive_ -= std::uint32_t(it->second.killed.size());
+        it->second.killed.clear();
+        ++it;
+    }
+    std::sort(free_slots_.begin(), free_slots_.end(), std::greater<>());
+    std::vector<ParticleRecord> out;
+    for (const NewParticle& p : particles) {
+        std::uint32_t slot;
+        if (!free_slots_.empty()) {
+            slot = free_slots_.back();
+            free_slots_.pop_back();
+        } else if (count_ < std::uint32_t(cfg_.capacity)) {
+            slot = count_++;
+        } else {
+            ++refused_;
+            continue;
+        }
+        ++alive_;
+        out.push_back({{float(p.x.x), float(p.x.y)}, {float(p.v.x), float(p.v.y)}, float(p.m), std::uint32_t(p.fluid), slot, 0});
+    }
+    return out;
+}
+
+void ParticleFluid::import_now(const std::vector<ParticleRecord>& records) {
+    if (records.empty()) return;
+    gpu::Buffer staging(ctx_, records.size() * sizeof(ParticleRecord), gpu::Memory::Upload);
+    std::memcpy(staging.mapped(), records.data(), staging.size());
+    gpu::Buffer status(ctx_, kStatusHeader, gpu::Memory::Readback);
+    ctx_.run_now([&](VkCommandBuffer cmd) {
+        gpu::Recorder rec(cmd, nullptr);
+        rec.status = status.address();
+        rec.pass("import");
+        ImportPush p{push(rec), staging.address()};
+        p.s.count = std::uint32_t(records.size());
+        rec.dispatch(*import_, std::uint32_t(records.size()), 1, p);
+    });
+}
+
+void ParticleFluid::record_import(gpu::Recorder& rec, int frame, const std::vector<ParticleRecord>& records) {
+    if (records.empty()) return;
+    ImportSlot& slot = imports_[std::size_t(frame % kSlots)];
+    if (slot.frame != frame) {
+        slot.frame = frame;
+        slot.used = 0;
+        slot.retired.clear();
+    }
+    const std::size_t need = (slot.used + records.size()) * sizeof(ParticleRecord);
+    if (slot.buffer.size() < need) {
+        // Outgrown: a fresh buffer for the rest of this frame; the old one lives until the
+        // slot's next frame, since commands recorded this frame still read it.
+        if (slot.buffer) slot.retired.push_back(std::move(slot.buffer));
+        slot.buffer = gpu::Buffer(ctx_, std::max<std::size_t>(need * 2, 64 * sizeof(ParticleRecord)), gpu::Memory::Upload);
+        slot.used = 0;
+    }
+    std::memcpy(static_cast<ParticleRecord*>(slot.buffer.mapped()) + slot.used, records.data(),
+                records.size() * sizeof(ParticleRecord));
+    ImportPush p{push(rec), slot.buffer.address() + slot.used * sizeof(ParticleRecord)};
+    p.s.count = std::uint32_t(records.size());
+    rec.dispatch(*import_, std::uint32_t(records.size()), 1, p);
+    slot.used += records.size();
+}
+
+int ParticleFluid::substeps_for(int frame, double dt) const {
+    if (cfg_.substeps > 0) return cfg_.substeps;
+    float v = initial_speed_, a = glm::length(cfg_.gravity);
+    // The newest finished frame that every run has finished by now: frame - 2.
+    if (auto it = stats_.find(frame - 2); it != stats_.end()) {
+        v = std::max(v, it->second.max_speed);
+        a = std::max(a, it->second.max_accel);
+    }
+    const double sub = adaptive_dt(cfg_, v, a);
+    return std::clamp(int(std::ceil(dt / sub - 1e-9)), 1, 1000);
+}
+
+void ParticleFluid::harvest(int frame, const void* status) {
+    std::uint32_t header[8];
+    std::memcpy(header, status, sizeof(header));
+    FrameStats s;
+    std::memcpy(&s.max_speed, &header[2], 4);
+    std::memcpy(&s.max_accel, &header[3], 4);
+    const std::uint32_t killed = std::min(header[4], std::uint32_t(cfg_.capacity));
+    s.killed.resize(killed);
+    std::memcpy(s.killed.data(), static_cast<const std::uint8_t*>(status) + kStatusHeader, killed * 4);
+    std::sort(s.killed.begin(), s.killed.end());
+    stats_[frame] = std::move(s);
+    // Statistics older than the ones substeps_for() will still ask for are dropped once
+    // their kills have been returned to the free list.
+    for (auto it = stats_.begin(); it != stats_.end() && it->first < frame - 4;)
+        it = it->second.killed.empty() ? stats_.erase(it) : std::next(it);
+}
+
+// --- the passes ------------------------------------------------------------------------
+
+void ParticleFluid::record_step(gpu::Recorder& rec, int frame, double t, double dt, int step) {
+    const std::vector<ParticleRecord> records = allocate(emitters_.emit(t, dt), frame);
+    if (!records.empty()) {
+        rec.pass("import", step);
+        record_import(rec, frame, records);
+    }
+    const int n = substeps_for(frame, dt);
+    last_substeps_ = n;
+    for (int k = 0; k < n; ++k) record_substep(rec, float(dt / n), step);
+}
+
+void ParticleFluid::record_substep(gpu::Recorder& rec, float dt, int step) {
+    rec.pass("bin", step);
+    record_bin(rec);
+    rec.pass("density", step);
+    record_density(rec);
+    rec.pass("forces", step);
+    record_forces(rec);
+    rec.pass("integrate", step);
+    record_integrate(rec, dt);
+}
+
+void ParticleFluid::record_bin(gpu::Recorder& rec) {
+    rec.fill(cell_count_, 0);
+    rec.dispatch(*bin_, threads(), 1, push(rec));
+    // Exclusive prefix sum of the counts into the cell starts.
+    const std::uint32_t blocks = (n_cells_ + kScanBlock - 1) / kScanBlock;
+    ScanPush scan{cell_count_.address(), cell_start_.address(), block_sums_.address(), n_cells_, 0};
+    rec.dispatch(*scan_blocks_, blocks * 256, 1, scan);
+    ScanPush sums = scan;
+    sums.n = blocks;
+    rec.dispatch(*scan_sums_, 1024, 1, sums);
+    rec.dispatch(*scan_add_, n_cells_, 1, scan);
+    rec.fill(cursor_, 0);
+    rec.dispatch(*scatter_, threads(), 1, push(rec));
+    rec.dispatch(*sort_cells_, n_cells_, 1, push(rec));
+}
+
+void ParticleFluid::record_density(gpu::Recorder& rec) { rec.dispatch(*density_k_, threads(), 1, push(rec)); }
+void ParticleFluid::record_forces(gpu::Recorder& rec) { rec.dispatch(*forces_, threads(), 1, push(rec)); }
+void ParticleFluid::record_integrate(gpu::Recorder& rec, float dt) {
+    rec.dispatch(*integrate_, threads(), 1, push(rec, dt, std::uint32_t(cfg_.capacity)));
+}
+
+void ParticleFluid::record_render(gpu::Recorder& rec, const gpu::Buffer& image, int out_w, int out_h, bool clear) const {
+    RenderPush p{push(rec), image.address(), render_params_.address(), out_w, out_h, clear ? 1u : 0u, 0};
+    rec.dispatch(*render_, std::uint32_t(out_w), std::uint32_t(out_h), p);
+}
+
+// --- host access -----------------------------------------------------------------------
+
+ParticleData ParticleFluid::download() const {
+    ParticleData d;
+    const std::size_t n = count_;
+    if (n == 0) return d;
+    auto vec2s = [&](const gpu::Buffer& b) {
+        std::vector<glm::vec2> v(n);
+        b.download(v.data(), n * 8);
+        return v;
+    };
+    d.x = vec2s(pos_);
+    d.v = vec2s(vel_);
+    d.a = vec2s(acc_);
+    d.m = mass_.download_as<float>(0, n);
+    d.rho = density_.download_as<float>(0, n);
+    d.p = pressure_.download_as<float>(0, n);
+    d.fluid = fluid_.download_as<std::uint32_t>(0, n);
+    return d;
+}
+
+std::vector<std::uint32_t> ParticleFluid::download_sorted() const { return sorted_.download_as<std::uint32_t>(0, count_); }
+std::vector<std::uint32_t> ParticleFluid::download_cell_start() const { return cell_start_.download_as<std::uint32_t>(0, n_cells_); }
+std::vector<std::uint32_t> ParticleFluid::download_cell_count() const { return cell_count_.download_as<std::uint32_t>(0, n_cells_); }
+
+}  // namespace slosh::sph

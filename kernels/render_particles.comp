@@ -1,0 +1,77 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Draws the particle fluids as liquid: per pixel, the SPH colour field
+// phi = sum_j m_j/rho_j W_poly6 over the neighbour grid (phi ~ 1 inside the fluid),
+// thresholded with a soft edge; colour the weighted mix of the fluids there, lit from its
+// gradient. Obstacles from their signed distances. Blends over the image (or the background).
+#include "common.glsl"
+#include "sph_types.glsl"
+layout(local_size_x_id = 0, local_size_y_id = 1) in;
+
+layout(buffer_reference, std430, buffer_reference_align = 16) buffer RenderParams {
+    vec4 background;
+    vec4 obstacle;
+    vec4 colors[8];
+    float exposure;
+};
+
+layout(push_constant) uniform Push {
+    SPH_HEADER
+    Uints image;
+    RenderParams params;
+    int out_w;
+    int out_h;
+    uint clear;
+} pc;
+#include "sph.glsl"
+
+float solid_distance(Solid s, vec2 x) {
+    if (s.kind == 1u) return length(x - s.shape.xy) - s.shape.z;
+    vec2 c = 0.5 * (s.shape.xy + s.shape.zw), e = 0.5 * (s.shape.zw - s.shape.xy);
+    vec2 q = abs(x - c) - e;
+    return length(max(q, vec2(0.0))) + min(max(q.x, q.y), 0.0);
+}
+
+void main() {
+    ivec2 px = ivec2(gl_GlobalInvocationID.xy);
+    if (px.x >= pc.out_w || px.y >= pc.out_h) return;
+    vec2 x = vec2((float(px.x) + 0.5) / float(pc.out_w), (float(pc.out_h - px.y) - 0.5) / float(pc.out_h)) * pc.sys.domain;
+    uint index = uint(px.x + px.y * pc.out_w);
+    vec3 rgb = pc.clear != 0u ? pc.params.background.rgb : pow(unpackUnorm4x8(pc.image.v[index]).rgb, vec3(2.2));
+
+    float phi = 0.0;
+    vec2 grad = vec2(0.0);
+    vec3 colour = vec3(0.0);
+    NEIGHBOURS_BEGIN(x, j)
+        float m = pc.sys.mass.v[j];
+        if (m > 0.0) {
+            vec2 d = x - pc.sys.pos.v[j];
+            float r2 = dot(d, d);
+            if (r2 < pc.sys.h2) {
+                float vol = m / pc.sys.density.v[j];
+                float q = pc.sys.h2 - r2;
+                float w = vol * pc.sys.poly6 * q * q * q;
+                phi += w;
+                grad += vol * pc.sys.grad_poly6 * q * q * d;
+                colour += w * pc.sys.fluids.f[pc.sys.fluid.v[j]].color.rgb;
+            }
+        }
+    NEIGHBOURS_END
+    float coverage = smoothstep(0.3, 0.55, phi);
+    if (coverage > 0.0) {
+        vec3 base = colour / max(phi, 1e-6);
+        // A surface normal from the colour field's gradient, lit from the upper left, and a
+        // bright rim where the field falls off: reads as liquid rather than as dots.
+        vec3 n = normalize(vec3(-grad * pc.sys.h * 0.35, 1.0));
+        float light = 0.78 + 0.3 * max(dot(n, normalize(vec3(-0.4, 0.6, 0.7))), 0.0);
+        float rim = 1.0 - smoothstep(0.45, 0.9, phi);
+        vec3 liquid = base * light + 0.18 * rim * vec3(1.0);
+        rgb = mix(rgb, liquid, coverage);
+    }
+    float pixel = pc.sys.domain.x / float(pc.out_w);
+    for (uint k = 0u; k < pc.sys.n_solids; ++k) {
+        float dist = solid_distance(pc.sys.solids.s[k], x);
+        rgb = mix(rgb, pc.params.obstacle.rgb, 1.0 - smoothstep(-0.5 * pixel, 0.5 * pixel, dist));
+    }
+    pc.image.v[index] = packUnorm4x8(vec4(pow(clamp(rgb, 0.0, 1.0), vec3(1.0 / 2.2)), 1.0));
+}

@@ -1,0 +1,29 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
+// Import: writes particle records (new particles from emitters, or changed ones from the
+// host) into the structure-of-arrays buffers at their slots.
+#include "common.glsl"
+#include "sph_types.glsl"
+layout(local_size_x_id = 0) in;
+struct Record { vec2 x; vec2 v; float m; uint fluid; uint index; uint pad; };
+layout(buffer_reference, std430, buffer_reference_align = 8) buffer Records { Record r[]; };
+layout(push_constant) uniform Push {
+    SPH_HEADER
+    Records records;   // 'count' of them
+} pc;
+#include "sph.glsl"
+
+void main() {
+    uint k = gl_GlobalInvocationID.x;
+    if (k >= pc.count) return;
+    Record r = pc.records.r[k];
+    uint i = r.index;
+    pc.sys.pos.v[i] = r.x;
+    pc.sys.vel.v[i] = r.v;
+    pc.sys.acc.v[i] = vec2(0.0);
+    pc.sys.mass.v[i] = r.m;
+    pc.sys.fluid.v[i] = r.fluid;
+    pc.sys.density.v[i] = pc.sys.fluids.f[r.fluid].rest_density;
+    pc.sys.pressure.v[i] = 0.0;
+}

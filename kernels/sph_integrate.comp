@@ -1,0 +1,78 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
+// Semi-implicit Euler, then obstacles and walls (signed distances, skin b, restitution and
+// friction), kill zones; records max |v| and |a| for the adaptive time step.
+#include "common.glsl"
+#include "sph_types.glsl"
+layout(local_size_x_id = 0) in;
+layout(push_constant) uniform Push { SPH_HEADER } pc;
+#include "sph.glsl"
+
+// Signed distance (> 0 outside the solid) and its unit gradient.
+float solid_distance(Solid s, vec2 x, out vec2 grad) {
+    if (s.kind == 1u) {
+        vec2 d = x - s.shape.xy;
+        float len = length(d);
+        grad = len > 0.0 ? d / len : vec2(0.0, 1.0);
+        return len - s.shape.z;
+    }
+    vec2 c = 0.5 * (s.shape.xy + s.shape.zw), e = 0.5 * (s.shape.zw - s.shape.xy);
+    vec2 q = abs(x - c) - e;
+    vec2 sgn = vec2(x.x < c.x ? -1.0 : 1.0, x.y < c.y ? -1.0 : 1.0);
+    if (q.x > 0.0 || q.y > 0.0) {
+        vec2 o = max(q, vec2(0.0));
+        float len = length(o);
+        grad = sgn * o / len;
+        return len;
+    }
+    // Inside: the nearest face.
+    grad = q.x > q.y ? vec2(sgn.x, 0.0) : vec2(0.0, sgn.y);
+    return max(q.x, q.y);
+}
+
+// The velocity after contact with a surface of unit normal n: only an approaching particle
+// (v.n < 0) changes, v <- (1 - friction) v_t - restitution v_n.
+vec2 respond(vec2 v, vec2 n) {
+    float vn = dot(v, n);
+    if (vn >= 0.0) return v;
+    vec2 vt = v - vn * n;
+    return (1.0 - pc.sys.friction) * vt - pc.sys.restitution * vn * n;
+}
+
+void main() {
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= pc.count || pc.sys.mass.v[i] <= 0.0) return;
+    vec2 a = pc.sys.acc.v[i];
+    vec2 v = pc.sys.vel.v[i] + pc.dt * a;
+    vec2 x = pc.sys.pos.v[i] + pc.dt * v;
+    for (uint k = 0u; k < pc.sys.n_solids; ++k) {
+        vec2 n;
+        float dist = solid_distance(pc.sys.solids.s[k], x, n);
+        if (dist < pc.sys.skin) {
+            x += (pc.sys.skin - dist) * n;   // onto the skin
+            v = respond(v, n);
+        }
+    }
+    // Domain walls last, so no particle ever leaves the box.
+    vec2 lo = vec2(pc.sys.skin), hi = pc.sys.domain - pc.sys.skin;
+    if (x.x < lo.x) v = respond(v, vec2(1.0, 0.0));
+    if (x.x > hi.x) v = respond(v, vec2(-1.0, 0.0));
+    if (x.y < lo.y) v = respond(v, vec2(0.0, 1.0));
+    if (x.y > hi.y) v = respond(v, vec2(0.0, -1.0));
+    x = clamp(x, lo, hi);
+    pc.sys.pos.v[i] = x;
+    pc.sys.vel.v[i] = v;
+    check_finite(x.x + x.y + v.x + v.y);
+    atomicMax(pc.status.max_speed, floatBitsToUint(length(v)));
+    atomicMax(pc.status.max_accel, floatBitsToUint(length(a)));
+    for (uint k = 0u; k < pc.sys.n_kill; ++k) {
+        vec4 b = pc.sys.kill.b[k];
+        if (all(greaterThanEqual(x, b.xy)) && all(lessThanEqual(x, b.zw))) {
+            pc.sys.mass.v[i] = 0.0;
+            uint slot = atomicAdd(pc.status.killed, 1u);
+            if (slot < pc.extra) pc.status.killed_index[slot] = i;
+            break;
+        }
+    }
+}

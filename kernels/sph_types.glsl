@@ -1,0 +1,36 @@
+// SPH types (docs/kernels.md, "Particle fluid"): the particle buffers and the system block,
+// mirrored by engine/sph/push.hpp. Include before the push constant block, which starts with
+// SPH_HEADER; include sph.glsl after it.
+
+layout(buffer_reference, std430, buffer_reference_align = 8) buffer Vec2s { vec2 v[]; };
+
+struct Fluid {
+    float rest_density, stiffness, viscosity, surface_tension;
+    float interface_color, pad0, pad1, pad2;
+    vec4 color;   // linear RGB
+};
+layout(buffer_reference, std430, buffer_reference_align = 16) buffer Fluids { Fluid f[]; };
+
+struct Solid {
+    vec4 shape;   // box: min.xy, max.xy; circle: centre.xy, radius, 0
+    uint kind;    // 0 box, 1 circle
+    uint pad0, pad1, pad2;
+};
+layout(buffer_reference, std430, buffer_reference_align = 16) buffer Solids { Solid s[]; };
+layout(buffer_reference, std430, buffer_reference_align = 16) buffer Boxes { vec4 b[]; };
+
+// Everything about the particle system that does not change per dispatch (engine/sph/push.hpp).
+layout(buffer_reference, std430, buffer_reference_align = 16) buffer SphSystem {
+    Vec2s pos; Vec2s vel; Vec2s acc;
+    Floats mass; Uints fluid; Floats density; Floats pressure;
+    Uints cell; Uints sorted; Uints cell_start; Uints cell_count; Uints block_sums; Uints cursor;
+    Fluids fluids; Solids solids; Boxes kill;
+    vec2 domain; vec2 gravity;
+    float h, h2, poly6, grad_poly6;     // support, h^2, 4/(pi h^8), -24/(pi h^8)
+    float lap_poly6, grad_spiky, lap_visc, skin;   // -48/(pi h^8), -30/(pi h^5), 40/(pi h^5), 0.1 h
+    ivec2 cells; uint n_solids; uint n_kill;
+    float interface_tension, restitution, friction, normal_threshold;
+};
+
+#define SPH_HEADER Status status; SphSystem sys; uint count; uint tag; float dt; uint extra;
+
