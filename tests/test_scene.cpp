@@ -942,3 +942,22 @@ TEST_CASE("the particle example scenes are what their names say", "[scene][sph]"
     CHECK(mixed.particles->domain == glm::vec2(1.0f, 1.0f));
     CHECK(mixed.particles->blocks.size() >= 1);
 }
+
+TEST_CASE("scene warnings name a particle viscosity too low to damp the pressure noise", "[scene][sph]") {
+    const char* text = R"({"particles": {"domain": [1, 0.6], "h": 0.03,
+        "fluids": [{"name": "thin", "stiffness": 600, "viscosity": 1.0},
+                   {"name": "thick", "stiffness": 600, "viscosity": 4.0}]}})";
+    auto scene = slosh::parse_scene(text, "w.json");
+    REQUIRE(scene);
+    const std::vector<std::string> warnings = slosh::scene_warnings(*scene);
+    // 0.005 * 1000 * 0.03 * sqrt(600) = 3.67: the first fluid is below, the second above.
+    REQUIRE(warnings.size() == 1);
+    CHECK(warnings[0].find("particles.fluids[0].viscosity") != std::string::npos);
+    CHECK(warnings[0].find("3.67") != std::string::npos);
+    for (const char* name : {"pool", "dam_break", "hose", "splash", "beaker", "mixed"}) {
+        auto example = slosh::load_scene(std::string(SLOSH_SOURCE_DIR) + "/scenes/" + name + ".json");
+        REQUIRE(example);
+        INFO(name);
+        CHECK(slosh::scene_warnings(*example).empty());
+    }
+}

@@ -61,6 +61,7 @@ int run(const RunOptions& o) {
     // Everything that can be wrong with the input is checked before anything is written.
     Result<SceneConfig> scene = o.scene.empty() ? Result<SceneConfig>(default_scene()) : load_scene(o.scene);
     if (!scene) return fail(scene.error());
+    for (const std::string& w : scene_warnings(*scene)) std::fprintf(stderr, "slosh: warning: %s\n", w.c_str());
     SimulationOptions so;
     so.device = o.device;
     so.profile = o.profile;
@@ -140,6 +141,7 @@ int validate(const std::vector<std::string>& files) {
     for (const std::string& f : files) {
         auto scene = load_scene(f);
         if (scene) {
+            for (const std::string& w : scene_warnings(*scene)) std::fprintf(stderr, "slosh: warning: %s\n", w.c_str());
             std::printf("%s: ok\n", f.c_str());
         } else {
             std::fprintf(stderr, "slosh: %s\n", scene.error().c_str());
@@ -189,13 +191,15 @@ int main(int argc, char** argv) {
 
     BenchOptions bo;
     auto* bench_cmd = app.add_subcommand("bench", "benchmark a solver; writes JSON");
-    bench_cmd->add_option("what", bo.what, "grid")->check(CLI::IsMember({"grid"}))->capture_default_str();
+    bench_cmd->add_option("what", bo.what, "grid | sph")->check(CLI::IsMember({"grid", "sph"}))->capture_default_str();
     bench_cmd->add_option("--sizes", bo.sizes, "grid sizes N (N x N)")->delimiter(',')->capture_default_str();
     bench_cmd->add_option("--steps", bo.steps, "measured steps per size")->check(CLI::Range(1, 100000))->capture_default_str();
     bench_cmd->add_option("--out", bo.out, "JSON output file")->capture_default_str();
     bench_cmd->add_option("--device", bo.device, "device index or part of its name");
     bench_cmd->add_option("--cpu-max-size", bo.cpu_max_size, "largest N timed on the CPU")->capture_default_str();
     bench_cmd->add_flag("!--no-cpu", bo.cpu, "skip the CPU baseline");
+    bench_cmd->add_option("--particles", bo.particles, "sph: approximate particle counts")->delimiter(',')->capture_default_str();
+    bench_cmd->add_option("--cpu-max", bo.cpu_max_particles, "sph: most particles timed on the CPU")->capture_default_str();
     bench_cmd->add_flag("--overwrite", bo.overwrite, "replace an existing --out file");
 
     try {
@@ -206,6 +210,6 @@ int main(int argc, char** argv) {
     if (*run_cmd) return run(ro);
     if (*validate_cmd) return validate(files);
     if (*devices_cmd) return devices();
-    if (*bench_cmd) return run_bench(bo);
+    if (*bench_cmd) return bo.what == "sph" ? run_bench_sph(bo) : run_bench(bo);
     return 1;
 }

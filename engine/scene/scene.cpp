@@ -814,4 +814,22 @@ SceneConfig default_scene() {
     return s;
 }
 
+std::vector<std::string> scene_warnings(const SceneConfig& scene) {
+    std::vector<std::string> out;
+    if (!scene.particles) return out;
+    const ParticleConfig& p = *scene.particles;
+    for (std::size_t k = 0; k < p.fluids.size(); ++k) {
+        const FluidType& f = p.fluids[k];
+        const double minimum = 0.005 * double(f.rest_density) * double(p.h) * std::sqrt(double(f.stiffness));
+        if (double(f.viscosity) >= minimum) continue;
+        char text[400];
+        std::snprintf(text, sizeof(text),
+                      "particles.fluids[%zu].viscosity: %g is below %.3g = 0.005 rest_density h sqrt(stiffness); "
+                      "the pressure noise is not damped and the fluid may boil at rest (docs/stability.md)",
+                      k, double(f.viscosity), minimum);
+        out.push_back(scene.name + ": " + text);
+    }
+    return out;
+}
+
 }  // namespace slosh

@@ -184,6 +184,12 @@ struct SceneConfig {
 Result<SceneConfig> parse_scene(std::string_view json_text, std::string_view source);
 Result<SceneConfig> load_scene(const std::filesystem::path& path);
 
+// Valid but risky settings, each a sentence naming the key (printed by `run` and `validate`).
+// Today: a particle fluid whose viscosity is below 0.005 rho0 h sqrt(k), under which the
+// pressure noise of Müller's force is not damped and a pool at rest can boil (measured in
+// docs/stability.md: 0.002 is where it starts).
+std::vector<std::string> scene_warnings(const SceneConfig& scene);
+
 // The built-in scene `slosh run` uses without a file: several coloured
 // fluids swirling around obstacles.
 SceneConfig default_scene();
