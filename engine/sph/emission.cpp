@@ -50,8 +50,9 @@ std::vector<NewParticle> block_particles(const ParticleConfig& cfg) {
 }
 
 Emitters::Emitters(const ParticleConfig& cfg)
-    : cfg_(cfg), hose_accumulated_(cfg.hoses.size(), 0.0), hose_emitted_(cfg.hoses.size(), 0),
-      burst_done_(cfg.bursts.size(), false) {
+    : cfg_(cfg), burst_done_(cfg.bursts.size(), false) {
+    // The first row leaves the nozzle at the first step.
+    for (const Hose& h : cfg.hoses) hose_front_.push_back(double(h.speed) * double(h.width) / double(h.rate));
     for (const FluidType& f : cfg.fluids) fluid_mass_.push_back(lattice_mass(f.rest_density, cfg.lattice(), cfg.h));
 }
 
@@ -61,19 +62,22 @@ std::vector<NewParticle> Emitters::emit(double t, double dt) {
     for (std::size_t k = 0; k < cfg_.hoses.size(); ++k) {
         const Hose& hose = cfg_.hoses[k];
         if (t < double(hose.start) || t >= double(hose.stop)) continue;
-        hose_accumulated_[k] += double(hose.rate) * dt;
+        // Rows of `across` particles fill the nozzle's width at the lattice spacing; rows
+        // follow each other at `gap` along the jet, so that rate particles leave per second.
+        // Rows keep that exact spacing across steps (each step moves the newest row on by
+        // speed dt and fills the gap behind it), so no two particles ever start too close.
         const int across = std::max(1, int(std::lround(double(hose.width) / s)));
+        const double gap = double(hose.speed) * across / double(hose.rate);
         const glm::dvec2 dir(hose.direction), side(-dir.y, dir.x);
-        const int n = int(std::floor(hose_accumulated_[k]));
-        hose_accumulated_[k] -= n;
-        for (int q = 0; q < n; ++q) {
-            const std::uint64_t serial = hose_emitted_[k]++;
-            // Particles fill the nozzle across its width, row after row; each row starts a
-            // little further along the jet, so the particles of one step never coincide.
-            const double lateral = ((double(serial % std::uint64_t(across)) + 0.5) / across - 0.5) * double(hose.width);
-            const double along = double(hose.speed) * dt * (double(q) / std::max(1, n));
-            out.push_back({glm::dvec2(hose.position) + lateral * side + along * dir, double(hose.speed) * dir,
-                           fluid_mass_[std::size_t(hose.fluid)], hose.fluid});
+        double& front = hose_front_[k];
+        front += double(hose.speed) * dt;
+        while (front >= gap) {
+            front -= gap;
+            for (int q = 0; q < across; ++q) {
+                const double lateral = ((q + 0.5) / across - 0.5) * double(hose.width);
+                out.push_back({glm::dvec2(hose.position) + lateral * side + front * dir, double(hose.speed) * dir,
+                               fluid_mass_[std::size_t(hose.fluid)], hose.fluid});
+            }
         }
     }
     for (std::size_t k = 0; k < cfg_.bursts.size(); ++k) {

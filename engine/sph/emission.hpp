@@ -39,8 +39,7 @@ public:
 
 private:
     const ParticleConfig& cfg_;
-    std::vector<double> hose_accumulated_;
-    std::vector<std::uint64_t> hose_emitted_;
+    std::vector<double> hose_front_;   // distance of each hose's newest row from its nozzle
     std::vector<bool> burst_done_;
     std::vector<double> fluid_mass_;
 };
