@@ -607,3 +607,39 @@ TEST_CASE("cli: a run refused for its --dump folder does not create --out", "[cl
     CHECK(o.err.find("--overwrite") != std::string::npos);
     CHECK(!fs::exists(dir / "new_out"));
 }
+
+TEST_CASE("cli: --dump writes the particles of a particle scene as an (N, 8) array", "[cli][sph]") {
+    TempDir dir;
+    const fs::path scene = dir / "drop.json";
+    // 10 x 6 particles of water in a box, falling.
+    write_text(scene, R"({"time": {"frames": 2}, "render": {"size": [32, 32]},
+        "particles": {"domain": [0.4, 0.4], "h": 0.04, "capacity": 100,
+          "fluids": [{"name": "water", "stiffness": 400, "viscosity": 4}],
+          "blocks": [{"min": [0.1, 0.1], "max": [0.3, 0.22], "fluid": "water"}]}})");
+    const Outcome o = slosh({"run", scene.string(), "--out", "frames", "--dump", "raw"}, dir);
+    REPORT(o);
+    REQUIRE(o.rc == 0);
+    CHECK(o.err.find("60 particles alive") != std::string::npos);
+    for (int f = 0; f < 2; ++f) {
+        const std::vector<std::uint8_t> b = read_bytes(dir / "raw" / frame_name(f, "_particles.npy"));
+        REQUIRE(b.size() >= 10);
+        const std::size_t offset = 10 + (std::size_t(b[8]) | std::size_t(b[9]) << 8);
+        const std::string header(b.begin() + 10, b.begin() + std::ptrdiff_t(offset));
+        INFO(header);
+        CHECK(std::regex_search(header, std::regex("'shape': \\(\\s*60\\s*,\\s*8\\s*\\)")));
+        REQUIRE(b.size() == offset + 4 * 60 * 8);
+        std::vector<float> rows(60 * 8);
+        std::memcpy(rows.data(), b.data() + offset, rows.size() * 4);
+        for (int i = 0; i < 60; ++i) {
+            const float* r = &rows[std::size_t(i) * 8];   // x, y, vx, vy, mass, fluid, density, pressure
+            CHECK(r[0] > 0.0f);
+            CHECK(r[0] < 0.4f);
+            CHECK(r[1] > 0.0f);
+            CHECK(r[4] > 0.0f);
+            CHECK(r[5] == 0.0f);
+            CHECK(r[6] > 0.0f);
+            CHECK(r[7] >= 0.0f);   // the clamped equation of state
+        }
+        if (f == 1) CHECK(rows[3] < 0.0f);   // falling after two frames
+    }
+}
