@@ -643,3 +643,22 @@ TEST_CASE("cli: --dump writes the particles of a particle scene as an (N, 8) arr
         if (f == 1) CHECK(rows[3] < 0.0f);   // falling after two frames
     }
 }
+
+TEST_CASE("cli: with no Vulkan driver, one sentence says what to install", "[cli]") {
+    TempDir dir;
+    // The loader finds no driver when pointed at a manifest that does not exist.
+    const fs::path err = dir / "err.txt";
+    const std::string cmd = "cd " + shell_quote(dir.path().string()) +
+                            " && VK_DRIVER_FILES=/nonexistent.json VK_ICD_FILENAMES=/nonexistent.json " +
+                            shell_quote(SLOSH_CLI) + " run --frames 1 --out frames 2>" + shell_quote(err.string()) +
+                            " >/dev/null </dev/null";
+    const int status = std::system(cmd.c_str());
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) != 0);
+    const std::string text = read_text(err);
+    INFO(text);
+    CHECK(text.find("No Vulkan driver found") != std::string::npos);
+    CHECK(text.find("apt-get install mesa-vulkan-drivers") != std::string::npos);
+    CHECK(std::count(text.begin(), text.end(), '\n') == 1);   // one line, no stack trace
+    CHECK_FALSE(fs::exists(dir / "frames"));                   // nothing written
+}
