@@ -13,9 +13,13 @@ struct BenchOptions {
     bool cpu = true;            // also time the single-thread CPU solver
     int cpu_max_size = 512;     // CPU baseline above this size is skipped (time)
     bool overwrite = false;
+    // `bench sph`
+    std::vector<int> particles{4096, 16384, 65536};   // approximate particle counts per size
+    int cpu_max_particles = 65536;                    // CPU baseline above this is skipped (time)
 };
 
 int run_bench(const BenchOptions& options);
+int run_bench_sph(const BenchOptions& options);   // apps/slosh/bench_sph.cpp
 
 // True when SLOSH_VALIDATION is set to a non-empty value other than "0".
 bool validation_from_env();

@@ -1,0 +1,387 @@
+// `slosh bench sph`: cost of an SPH substep against particle count on the GPU and on one CPU
+// core (the same algorithm in float, engine/sph/cpu_sph), the engine's wall-time overhead over
+// GPU time, dispatches and device memory per particle, and the error of a small dam break
+// against its cost as the substep shrinks.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cli.hpp"
+#include "gpu/context.hpp"
+#include "slosh/simulation.hpp"
+#include "sph/cpu_sph.hpp"
+#include "sph/emission.hpp"
+
+namespace slosh::cli {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using json = nlohmann::json;
+
+constexpr int kSubsteps = 8;          // per step, at every size
+constexpr int kWarmup = 3;            // steps before timing (pipelines, caches)
+constexpr int kMinParticles = 64, kMaxParticles = 1 << 22;
+// The dam: a 0.5 m x 0.6 m water column in the corner of a 1.6 m x 0.8 m tank
+// (scenes/dam_break.json), resolved with about N particles.
+constexpr double kTankW = 1.6, kTankH = 0.8, kBlockW = 0.5, kBlockH = 0.6;
+constexpr int kTradeoffParticles = 1000;
+constexpr double kTradeoffSeconds = 0.5;   // simulated: the front reaches the far wall at ~0.3 s
+constexpr int kTradeoffCheckEvery = 6;     // frames between density checkpoints (0.1 s)
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+struct Dam {
+    SceneConfig scene;
+    int nx = 0, ny = 0;
+    double spacing = 0, dt_substep = 0;
+};
+
+// The dam break with about n particles: an nx x ny lattice (nx / ny = 5/6) of spacing s = h/2
+// filling the same 0.5 x 0.6 m block, so h = 2 s shrinks as n grows and the tank, fixed in
+// metres, holds more cells. The step is `substeps` substeps of the adaptive rule's bound for
+// this h (CFL with the front's speed sqrt(2 g H), the viscous and force rules with |a| = g),
+// so every size does the same substeps per step and each is stable.
+Dam dam_scene(int n, int substeps) {
+    Dam d;
+    d.nx = std::max(2, int(std::lround(std::sqrt(double(n) * kBlockW / kBlockH))));
+    d.ny = std::max(2, int(std::lround(double(n) / d.nx)));
+    d.spacing = std::sqrt(kBlockW * kBlockH / (double(d.nx) * d.ny));
+    SceneConfig& s = d.scene;
+    s.name = "bench-sph-" + std::to_string(d.nx * d.ny);
+    ParticleConfig p;
+    p.domain = {float(kTankW), float(kTankH)};
+    p.h = float(2.0 * d.spacing);
+    p.spacing = float(d.spacing);
+    p.capacity = d.nx * d.ny;
+    p.fluids = {{"water", {0.15f, 0.45f, 0.95f}, 1000.0f, 800.0f, 1.0f, 0.0f, 0.0f}};
+    // The block's corners are whole lattice steps, so block_particles places exactly nx x ny.
+    p.blocks = {{{0.0f, 0.0f}, {float(d.nx * d.spacing), float(d.ny * d.spacing)}, 0, {0.0f, 0.0f}}};
+    p.substeps = substeps;
+    const double g = 9.81;
+    d.dt_substep = sph::adaptive_dt(p, std::sqrt(2.0 * g * kBlockH), g);
+    s.particles = p;
+    s.time.dt = float(d.dt_substep * std::max(substeps, 1));
+    s.time.steps_per_frame = 1;
+    s.render.width = s.render.height = 64;   // never rendered
+    return d;
+}
+
+Simulation& create(std::unique_ptr<Simulation>& holder, const SceneConfig& scene, const BenchOptions& o) {
+    SimulationOptions so;
+    so.device = o.device;
+    so.profile = true;
+    so.validation = validation_from_env();
+    auto sim = Simulation::create(scene, so);
+    if (!sim) throw std::runtime_error(sim.error());
+    holder = std::move(*sim);
+    return *holder;
+}
+
+// Fewer measured steps above 16384 particles (lavapipe: the default run stays within minutes).
+int steps_for(int n, int steps) { return std::clamp(int(double(steps) * 16384.0 / double(n)), std::min(5, steps), steps); }
+
+json bench_size(int n_requested, const BenchOptions& o) {
+    const Dam dam = dam_scene(n_requested, kSubsteps);
+    const ParticleConfig& cfg = *dam.scene.particles;
+    const int n = dam.nx * dam.ny;
+    const int steps = steps_for(n, o.steps);
+    std::unique_ptr<Simulation> holder;
+    Simulation& s = create(holder, dam.scene, o);
+    for (int k = 0; k < kWarmup; ++k) s.advance(false);
+    s.finish();
+    const auto t0 = Clock::now();
+    for (int k = 0; k < steps; ++k) s.advance(false);
+    s.finish();
+    const double wall_ms = 1e3 * seconds_since(t0) / (double(steps) * kSubsteps);
+    const Profile prof = s.profile();
+    const double gpu_ms = prof.median_gpu_ms / kSubsteps;
+
+    json r;
+    r["n"] = n;
+    r["requested"] = n_requested;
+    r["lattice"] = {dam.nx, dam.ny};
+    r["h"] = cfg.h;
+    const sph::CpuSph probe(cfg, cfg.domain);
+    r["cells"] = probe.cells().x * probe.cells().y;
+    r["dt_substep"] = dam.dt_substep;
+    r["steps"] = steps;
+    r["substeps"] = steps * kSubsteps;
+    r["wall_ms_per_substep"] = wall_ms;
+    r["gpu_ms_per_substep"] = gpu_ms;
+    r["overhead"] = gpu_ms > 0 ? wall_ms / gpu_ms - 1.0 : 0.0;
+    r["particle_substeps_per_s_gpu"] = gpu_ms > 0 ? double(n) * 1e3 / gpu_ms : 0.0;
+    r["particle_substeps_per_s_wall"] = wall_ms > 0 ? double(n) * 1e3 / wall_ms : 0.0;
+    r["dispatches_per_substep"] = prof.median_dispatches / kSubsteps;
+    r["device_bytes"] = s.device_bytes();
+    r["capacity"] = cfg.capacity;
+    r["device_bytes_per_particle"] = double(s.device_bytes()) / double(cfg.capacity);
+    r["passes"] = json::object();
+    for (const PassProfile& pp : prof.passes)
+        r["passes"][pp.name] = {{"ms", pp.median_ms / kSubsteps}, {"dispatches", pp.median_dispatches / kSubsteps}};
+    if (s.blowup()) r["blowup"] = s.blowup()->message();
+    if (s.validation_messages()) throw std::runtime_error("Vulkan validation messages during the benchmark");
+    holder.reset();
+
+    if (!o.cpu) {
+        r["cpu_skipped"] = "--no-cpu";
+    } else if (n > o.cpu_max_particles) {
+        r["cpu_skipped"] = "above --cpu-max " + std::to_string(o.cpu_max_particles);
+    } else {
+        sph::CpuSph cpu(cfg, cfg.domain);
+        cpu.add(sph::block_particles(cfg));
+        const float dt = float(dam.dt_substep);
+        cpu.substep(dt);   // warm-up: first touch of the arrays
+        const int cpu_substeps = std::max(4, std::min(steps * kSubsteps, int(40.0 * 65536.0 / n)));
+        const auto c0 = Clock::now();
+        for (int k = 0; k < cpu_substeps; ++k) cpu.substep(dt);
+        r["cpu_ms_per_substep"] = 1e3 * seconds_since(c0) / cpu_substeps;
+        r["cpu_substeps"] = cpu_substeps;
+        r["cpu_particle_substeps_per_s"] = double(n) * 1e3 / r["cpu_ms_per_substep"].get<double>();
+    }
+    std::fprintf(stderr, "bench sph N=%7d: wall %8.3f ms/substep, GPU %8.3f ms/substep, overhead %+6.1f%%, %4.1f dispatches, "
+                         "%5.1f B/particle%s\n",
+                 n, wall_ms, gpu_ms, 100.0 * r["overhead"].get<double>(), r["dispatches_per_substep"].get<double>(),
+                 r["device_bytes_per_particle"].get<double>(),
+                 r.contains("cpu_ms_per_substep")
+                     ? (", CPU " + std::to_string(r["cpu_ms_per_substep"].get<double>()) + " ms/substep").c_str()
+                     : (", CPU skipped (" + r["cpu_skipped"].get<std::string>() + ")").c_str());
+    return r;
+}
+
+// Least-squares slope of log(y) against log(n) over the sizes that have `key`.
+json growth(const json& sizes, const char* key) {
+    std::vector<double> xs, ys;
+    json used = json::array();
+    for (const json& s : sizes)
+        if (s.contains(key) && s[key].get<double>() > 0) {
+            xs.push_back(std::log(s["n"].get<double>()));
+            ys.push_back(std::log(s[key].get<double>()));
+            used.push_back(s["n"]);
+        }
+    json g{{"fit_n", used}, {"exponent", nullptr}};
+    if (xs.size() < 2) return g;
+    double mx = 0, my = 0;
+    for (std::size_t k = 0; k < xs.size(); ++k) mx += xs[k], my += ys[k];
+    mx /= double(xs.size());
+    my /= double(xs.size());
+    double sxx = 0, sxy = 0;
+    for (std::size_t k = 0; k < xs.size(); ++k) sxx += (xs[k] - mx) * (xs[k] - mx), sxy += (xs[k] - mx) * (ys[k] - my);
+    if (sxx > 0) g["exponent"] = sxy / sxx;
+    return g;
+}
+
+// --- error against cost ----------------------------------------------------------------
+
+struct State {
+    double energy = 0;                 // kinetic + potential (-m g.x), J per unit depth
+    double mean_dev = 0, max_dev = 0;  // |rho / rho0 - 1|
+    double mean_comp = 0, max_comp = 0;   // max(rho / rho0 - 1, 0): compression only
+};
+
+State measure(Simulation& s, const ParticleConfig& cfg, bool with_density) {
+    const ParticleSnapshot snap = s.particle_snapshot();
+    State st;
+    const glm::vec2 g = cfg.gravity;
+    for (std::size_t k = 0; k < snap.count; ++k) {
+        const float* row = &snap.rows[8 * k];
+        const double m = row[4];
+        st.energy += 0.5 * m * (double(row[2]) * row[2] + double(row[3]) * row[3]) - m * (double(g.x) * row[0] + double(g.y) * row[1]);
+        if (!with_density) continue;
+        const double dev = double(row[6]) / double(cfg.fluids[std::size_t(row[5])].rest_density) - 1.0;
+        st.mean_dev += std::abs(dev);
+        st.max_dev = std::max(st.max_dev, std::abs(dev));
+        st.mean_comp += std::max(dev, 0.0);
+        st.max_comp = std::max(st.max_comp, dev);
+    }
+    if (snap.count) st.mean_dev /= double(snap.count), st.mean_comp /= double(snap.count);
+    return st;
+}
+
+// One run of the small dam over kTradeoffSeconds at `substeps` per 1/60 s frame (0: adaptive).
+json tradeoff_run(const BenchOptions& o, int substeps, const std::string& label) {
+    Dam dam = dam_scene(kTradeoffParticles, substeps);
+    dam.scene.time.dt = 1.0f / 60.0f;
+    const ParticleConfig& cfg = *dam.scene.particles;
+    const int frames = int(std::lround(kTradeoffSeconds * 60.0));
+    std::unique_ptr<Simulation> holder;
+    Simulation& s = create(holder, dam.scene, o);
+    const State start = measure(s, cfg, false);
+    double mean_dev = 0, max_dev = 0, mean_comp = 0, max_comp = 0;
+    int checks = 0, total_substeps = 0, most = 0;
+    std::vector<int> per_frame;
+    json energy_at = json::array();   // [t, drift] at each checkpoint
+    State end;
+    const auto t0 = Clock::now();
+    for (int f = 1; f <= frames; ++f) {
+        if (!s.advance(false)) break;
+        const int sub = s.particle_stats()->substeps;
+        total_substeps += sub;
+        most = std::max(most, sub);
+        per_frame.push_back(sub);
+        if (f % kTradeoffCheckEvery == 0 || f == frames) {
+            const State st = measure(s, cfg, true);
+            mean_dev += st.mean_dev;
+            max_dev = std::max(max_dev, st.max_dev);
+            mean_comp += st.mean_comp;
+            max_comp = std::max(max_comp, st.max_comp);
+            energy_at.push_back({double(f) / 60.0, (st.energy - start.energy) / std::abs(start.energy)});
+            ++checks;
+            if (f == frames) end = st;
+        }
+    }
+    const double wall_s = seconds_since(t0);
+    const Profile prof = s.profile();
+    std::sort(per_frame.begin(), per_frame.end());
+    const double median_sub = per_frame.empty() ? 1.0 : per_frame[per_frame.size() / 2];
+    // Median frame's GPU time per substep, times the substeps one simulated second takes.
+    const double gpu_ms_per_substep = prof.median_gpu_ms / std::max(1.0, median_sub);
+    const double sim_s = double(frames) / 60.0;
+    json row;
+    row["label"] = label;
+    row["n"] = cfg.capacity;
+    row["h"] = cfg.h;
+    row["substeps_per_frame"] = substeps > 0 ? json(substeps) : json("adaptive");
+    row["substeps_max"] = most;
+    row["substeps_total"] = total_substeps;
+    row["dt_substep"] = (1.0 / 60.0) / std::max(1.0, median_sub);
+    row["simulated_s"] = sim_s;
+    row["gpu_ms_per_substep"] = gpu_ms_per_substep;
+    row["gpu_ms_per_sim_s"] = gpu_ms_per_substep * double(total_substeps) / sim_s;
+    row["wall_s"] = wall_s;   // includes the blocking density checkpoints
+    row["density_dev_mean"] = checks ? mean_dev / checks : 0.0;
+    row["density_dev_max"] = max_dev;
+    row["compression_mean"] = checks ? mean_comp / checks : 0.0;
+    row["compression_max"] = max_comp;
+    row["density_checkpoints"] = checks;
+    row["energy_start"] = start.energy;
+    row["energy_end"] = end.energy;
+    row["energy_drift"] = start.energy != 0 ? (end.energy - start.energy) / std::abs(start.energy) : 0.0;
+    // At the first checkpoint (0.1 s), during the collapse, before the front reaches the far
+    // wall: the smooth part of the flow, where the drift converges with dt.
+    row["energy_drift_early"] = energy_at.empty() ? 0.0 : energy_at[0][1].get<double>();
+    row["energy_drift_at"] = energy_at;
+    if (s.blowup()) row["blowup"] = s.blowup()->message();
+    if (s.validation_messages()) throw std::runtime_error("Vulkan validation messages during the benchmark");
+    std::fprintf(stderr, "tradeoff sph N=%d %-9s %4d substeps/frame (max): GPU %8.1f ms/sim s, |rho/rho0-1| mean %.4f max %.3f, "
+                         "energy drift %+.4f%s\n",
+                 cfg.capacity, label.c_str(), most, row["gpu_ms_per_sim_s"].get<double>(), row["density_dev_mean"].get<double>(),
+                 max_dev, row["energy_drift"].get<double>(), s.blowup() ? " BLOW-UP" : "");
+    return row;
+}
+
+json tradeoff(const BenchOptions& o, json& meta) {
+    json out = json::array();
+    const json adaptive = tradeoff_run(o, 0, "adaptive");
+    out.push_back(adaptive);
+    const int base = std::max(1, adaptive["substeps_max"].get<int>());
+    for (double factor : {1.0, 1.5, 2.0, 4.0, 8.0}) {
+        char label[16];
+        std::snprintf(label, sizeof(label), "x%g", factor);
+        json row = tradeoff_run(o, int(std::ceil(base * factor - 1e-9)), label);
+        row["factor"] = factor;
+        out.push_back(row);
+    }
+    // The finest run as the converged energy: the part of the drift that dt causes.
+    const json finest = out.back();
+    // Every run does the same work per substep: the median of their per-substep GPU times
+    // is a steadier cost on a shared machine than each run's own.
+    std::vector<double> per_substep;
+    for (const json& row : out) per_substep.push_back(row["gpu_ms_per_substep"].get<double>());
+    std::sort(per_substep.begin(), per_substep.end());
+    const double pooled = per_substep[per_substep.size() / 2];
+    for (json& row : out) {
+        row["energy_error_vs_finest"] =
+            std::abs(row["energy_end"].get<double>() - finest["energy_end"].get<double>()) / std::abs(row["energy_start"].get<double>());
+        row["energy_error_early_vs_finest"] = std::abs(row["energy_drift_early"].get<double>() - finest["energy_drift_early"].get<double>());
+        row["gpu_ms_per_sim_s_pooled"] = pooled * row["substeps_total"].get<double>() / row["simulated_s"].get<double>();
+    }
+    meta = {{"n", adaptive["n"]}, {"simulated_s", adaptive["simulated_s"]}, {"frame_dt", 1.0 / 60.0},
+            {"adaptive_max_substeps", base}, {"factors", {1.0, 1.5, 2.0, 4.0, 8.0}},
+            {"density_checkpoint_s", kTradeoffCheckEvery / 60.0},
+            {"note", "factor x k: k times the adaptive rule's largest substep count of the run, fixed; "
+                     "energy drift includes the physical loss to viscosity and wall contacts, "
+                     "energy_error_vs_finest the part that differs from the x8 run; energy_drift_early is at "
+                     "the first checkpoint, before the front reaches the far wall (after it the flow splashes "
+                     "and runs diverge chaotically); gpu_ms_per_sim_s_pooled uses the median per-substep GPU "
+                     "time of all runs (same work per substep)"}};
+    return out;
+}
+
+std::string today() {
+    const std::time_t t = std::time(nullptr);
+    char text[32];
+    std::strftime(text, sizeof(text), "%Y-%m-%d", std::gmtime(&t));
+    return text;
+}
+
+}  // namespace
+
+int run_bench_sph(const BenchOptions& options) {
+    BenchOptions o = options;
+    if (o.out == BenchOptions{}.out) o.out = "bench-sph.json";   // --out not given: not the grid's default
+    if (std::filesystem::exists(o.out) && !o.overwrite) {
+        std::fprintf(stderr, "slosh: --out %s: the file exists; allowed: a new file, or pass --overwrite\n", o.out.c_str());
+        return 1;
+    }
+    for (int n : o.particles)
+        if (n < kMinParticles || n > kMaxParticles) {
+            std::fprintf(stderr, "slosh: --particles: %d is out of range; allowed: %d..%d\n", n, kMinParticles, kMaxParticles);
+            return 1;
+        }
+    if (o.particles.empty()) {
+        std::fprintf(stderr, "slosh: --particles: empty; allowed: a comma-separated list, e.g. 4096,16384\n");
+        return 1;
+    }
+    std::sort(o.particles.begin(), o.particles.end());
+    try {
+        json doc;
+        doc["kind"] = "sph";
+        auto probe = gpu::Context::create({o.device, false});
+        if (!probe) throw std::runtime_error(probe.error());
+        doc["device"] = (*probe)->info().name;
+        doc["device_type"] = (*probe)->info().type;
+        doc["driver"] = (*probe)->info().driver;
+        probe.value().reset();
+        doc["date"] = today();
+        doc["steps"] = o.steps;
+        doc["substeps_per_step"] = kSubsteps;
+        doc["warmup_steps"] = kWarmup;
+        doc["cpu_max_particles"] = o.cpu_max_particles;
+        doc["config"] = "dam break: 0.5 x 0.6 m water column in a 1.6 x 0.8 m tank, spacing h/2, clamped EOS, "
+                        "k 800, mu 1, " + std::to_string(kSubsteps) + " substeps per step at the adaptive bound for h";
+        doc["sizes"] = json::array();
+        for (int n : o.particles) doc["sizes"].push_back(bench_size(n, o));
+        doc["growth"] = {{"gpu", growth(doc["sizes"], "gpu_ms_per_substep")},
+                         {"wall", growth(doc["sizes"], "wall_ms_per_substep")},
+                         {"cpu", growth(doc["sizes"], "cpu_ms_per_substep")}};
+        for (const char* k : {"gpu", "wall", "cpu"}) {
+            const json& g = doc["growth"][k];
+            if (g["exponent"].is_null()) continue;
+            std::fprintf(stderr, "bench sph: %-4s ms/substep ~ N^%.3f (least squares, log-log, N = %s)\n", k,
+                         g["exponent"].get<double>(), g["fit_n"].dump().c_str());
+        }
+        json meta;
+        doc["tradeoff"] = tradeoff(o, meta);
+        doc["tradeoff_config"] = meta;
+        const std::string tmp = o.out + ".tmp";
+        {
+            std::ofstream f(tmp);
+            f << doc.dump(2) << "\n";
+            if (!f) throw std::runtime_error("cannot write " + tmp);
+        }
+        std::filesystem::rename(tmp, o.out);
+        std::fprintf(stderr, "bench: wrote %s\n", o.out.c_str());
+        return 0;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "slosh: bench: %s\n", e.what());
+        return 1;
+    }
+}
+
+}  // namespace slosh::cli
