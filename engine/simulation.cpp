@@ -47,9 +47,13 @@ std::size_t grid_bytes_estimate(const GridConfig& g) {
 }  // namespace
 
 std::string Blowup::message() const {
-    return "numerical blow-up: pass '" + pass + "' wrote " + std::to_string(values) +
-           " non-finite value(s) at step " + std::to_string(step) + " (frame " + std::to_string(frame) +
-           "); reduce time.dt or the forces, or raise the solver iterations";
+    const std::string where = " at step " + std::to_string(step) + " (frame " + std::to_string(frame) + ")";
+    if (kind == Kind::Cfl)
+        return "numerical blow-up: pass '" + pass + "' moved " + std::to_string(values) +
+               " particle(s) more than the kernel radius h in one substep" + where +
+               ": the time step is unstable for these speeds; lower particles.cfl or raise particles.substeps";
+    return "numerical blow-up: pass '" + pass + "' wrote " + std::to_string(values) + " non-finite value(s)" + where +
+           "; reduce time.dt or the forces, or raise the solver iterations";
 }
 
 struct Simulation::Impl {
@@ -99,11 +103,14 @@ struct Simulation::Impl {
         SLOSH_VK(vkWaitForFences(ctx->device(), 1, &s.fence, VK_TRUE, UINT64_MAX));
         s.in_flight = false;
         s.status.invalidate();
-        std::uint32_t status[2];
+        std::uint32_t status[8];
         std::memcpy(status, s.status.mapped(), sizeof(status));
-        if (status[0] != kNoTag && !blowup) {
-            const gpu::PassMark& p = s.passes.at(status[0]);
-            blowup = Blowup{s.frame, s.first_step + p.step, p.name, status[1]};
+        // A non-finite value outranks an unstable step: it is the harder failure.
+        if (!blowup && (status[0] != kNoTag || status[5] != kNoTag)) {
+            const bool finite = status[0] == kNoTag;
+            const gpu::PassMark& p = s.passes.at(finite ? status[5] : status[0]);
+            blowup = Blowup{finite ? Blowup::Kind::Cfl : Blowup::Kind::NonFinite, s.frame, s.first_step + p.step,
+                            p.name, finite ? status[6] : status[1]};
         }
         if (blowup) return;   // no frame after a blow-up is delivered
         if (particles) particles->harvest(s.frame, s.status.mapped());
@@ -154,7 +161,7 @@ struct Simulation::Impl {
         SLOSH_VK(vkBeginCommandBuffer(s.cmd, &bi));
         gpu::Recorder rec(s.cmd, s.timestamps.get());
         rec.status = s.status.address();
-        const std::uint32_t clear[8] = {kNoTag, 0, 0, 0, 0, 0, 0, 0};
+        const std::uint32_t clear[8] = {kNoTag, 0, 0, 0, 0, kNoTag, 0, 0};
         rec.update(s.status, clear, sizeof(clear));
 
         s.frame = frames;

@@ -10,7 +10,9 @@ layout(buffer_reference, std430, buffer_reference_align = 4) buffer Status {
     uint max_speed;   // SPH: float bits of max |v| this frame (non-negative floats order as uints)
     uint max_accel;   // SPH: float bits of max |a|
     uint killed;      // SPH: particles removed by kill zones this frame (their indices follow)
-    uint pad0, pad1, pad2;
+    uint unstable_tag;    // smallest pass tag that moved a particle more than h in a substep
+    uint unstable_count;  // how many particle moves did
+    uint pad0;
     uint killed_index[];
 };
 

@@ -64,6 +64,13 @@ void main() {
     pc.sys.pos.v[i] = x;
     pc.sys.vel.v[i] = v;
     check_finite(x.x + x.y + v.x + v.y);
+    // A particle that crossed more than its kernel radius in one substep has outrun every
+    // neighbour it should have felt: the time step is beyond the CFL condition (the adaptive
+    // rule keeps |v| dt < 0.4 h), and the flow is unstable even while its values stay finite.
+    if (length(v) * pc.dt > pc.sys.h) {
+        atomicMin(pc.status.unstable_tag, pc.tag);
+        atomicAdd(pc.status.unstable_count, 1u);
+    }
     atomicMax(pc.status.max_speed, floatBitsToUint(length(v)));
     atomicMax(pc.status.max_accel, floatBitsToUint(length(a)));
     for (uint k = 0u; k < pc.sys.n_kill; ++k) {

@@ -38,7 +38,7 @@ public:
     }
 
     void clear_status() {
-        const std::uint32_t none[8] = {0xffffffffu, 0, 0, 0, 0, 0, 0, 0};
+        const std::uint32_t none[8] = {0xffffffffu, 0, 0, 0, 0, 0xffffffffu, 0, 0};
         status.upload(none, sizeof(none));
     }
     std::uint32_t first_bad_tag() const { return status.download_as<std::uint32_t>(0, 1)[0]; }

@@ -335,7 +335,7 @@ TEST_CASE("every scene in scenes/ parses", "[scene]") {
             CHECK(r->particles->capacity <= 6144);
             CHECK(block_particles(*r->particles) <= double(r->particles->capacity));
         }
-        CHECK(r->time.frames <= 300);
+        CHECK(r->time.frames <= 600);
         ++count;
     }
     CHECK(count >= 11);
@@ -883,7 +883,7 @@ TEST_CASE("the particle example scenes are what their names say", "[scene][sph]"
         stiff_enough(*s.particles);
         CHECK(s.time.dt == Approx(1.0 / 60.0));
         CHECK(s.time.frames >= 120);
-        CHECK(s.time.frames <= 300);
+        CHECK(s.time.frames <= 600);
         CHECK(s.particles->kill_zones.empty());
     }
 

@@ -149,7 +149,6 @@ std::vector<ParticleRecord> ParticleFluid::allocate(const std::vector<NewParticl
     // frame n-2 before it records frame n), whatever the caller's pattern of waits.
     for (auto it = stats_.begin(); it != stats_.end() && it->first <= frame - 2;) {
         for (std::uint32_t i : it->second.killed) free_slots_.push_back(i);
-        alive_ -= std::uint32_t(it->second.killed.size());
         it->second.killed.clear();
         ++it;
     }
@@ -176,7 +175,7 @@ void ParticleFluid::import_now(const std::vector<ParticleRecord>& records) {
     if (records.empty()) return;
     gpu::Buffer staging(ctx_, records.size() * sizeof(ParticleRecord), gpu::Memory::Upload);
     std::memcpy(staging.mapped(), records.data(), staging.size());
-    gpu::Buffer status(ctx_, kStatusHeader, gpu::Memory::Readback);
+    gpu::Buffer status(ctx_, kStatusHeader, gpu::Memory::Readback);   // import writes none of it
     ctx_.run_now([&](VkCommandBuffer cmd) {
         gpu::Recorder rec(cmd, nullptr);
         rec.status = status.address();
@@ -233,6 +232,7 @@ void ParticleFluid::harvest(int frame, const void* status) {
     s.killed.resize(killed);
     std::memcpy(s.killed.data(), static_cast<const std::uint8_t*>(status) + kStatusHeader, killed * 4);
     std::sort(s.killed.begin(), s.killed.end());
+    alive_ -= std::uint32_t(s.killed.size());   // now; the slots are reused from frame + 2
     stats_[frame] = std::move(s);
     // Statistics older than the ones substeps_for() will still ask for are dropped once
     // their kills have been returned to the free list.
@@ -254,8 +254,7 @@ void ParticleFluid::record_step(gpu::Recorder& rec, int frame, double t, double 
 }
 
 void ParticleFluid::record_substep(gpu::Recorder& rec, float dt, int step) {
-    rec.pass("bin", step);
-    record_bin(rec);
+    record_bin(rec, step);
     rec.pass("density", step);
     record_density(rec);
     rec.pass("forces", step);
@@ -264,10 +263,12 @@ void ParticleFluid::record_substep(gpu::Recorder& rec, float dt, int step) {
     record_integrate(rec, dt);
 }
 
-void ParticleFluid::record_bin(gpu::Recorder& rec) {
+void ParticleFluid::record_bin(gpu::Recorder& rec, int step) {
+    rec.pass("bin", step);
     rec.fill(cell_count_, 0);
     rec.dispatch(*bin_, threads(), 1, push(rec));
     // Exclusive prefix sum of the counts into the cell starts.
+    rec.pass("prefix_sum", step);
     const std::uint32_t blocks = (n_cells_ + kScanBlock - 1) / kScanBlock;
     ScanPush scan{cell_count_.address(), cell_start_.address(), block_sums_.address(), n_cells_, 0};
     rec.dispatch(*scan_blocks_, blocks * 256, 1, scan);
@@ -275,8 +276,10 @@ void ParticleFluid::record_bin(gpu::Recorder& rec) {
     sums.n = blocks;
     rec.dispatch(*scan_sums_, 1024, 1, sums);
     rec.dispatch(*scan_add_, n_cells_, 1, scan);
+    rec.pass("scatter", step);
     rec.fill(cursor_, 0);
     rec.dispatch(*scatter_, threads(), 1, push(rec));
+    rec.pass("sort_cells", step);
     rec.dispatch(*sort_cells_, n_cells_, 1, push(rec));
 }
 

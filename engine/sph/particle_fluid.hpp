@@ -53,7 +53,7 @@ public:
 
     // The passes (public for tests).
     void record_import(gpu::Recorder& rec, int frame, const std::vector<ParticleRecord>& records);
-    void record_bin(gpu::Recorder& rec);
+    void record_bin(gpu::Recorder& rec, int step = 0);   // bin, prefix_sum, scatter, sort_cells
     void record_density(gpu::Recorder& rec);
     void record_forces(gpu::Recorder& rec);
     void record_integrate(gpu::Recorder& rec, float dt);

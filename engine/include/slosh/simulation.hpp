@@ -62,12 +62,16 @@ struct ParticleStats {
     int substeps = 0;              // per grid step, last frame
 };
 
-// A numerical blow-up: the first pass that wrote a non-finite value.
+// A numerical blow-up: the first pass that wrote a non-finite value, or (particles) the
+// first pass that moved a particle more than h in one substep — an unstable time step
+// whose values are still finite.
 struct Blowup {
+    enum class Kind { NonFinite, Cfl };
+    Kind kind = Kind::NonFinite;
     int frame = 0;
     int step = 0;                // global step index
     std::string pass;
-    std::uint32_t values = 0;    // how many non-finite values that frame produced
+    std::uint32_t values = 0;    // how many values (or particle moves) that frame flagged
     std::string message() const;
 };
 
