@@ -429,3 +429,28 @@ TEST_CASE("the validation net catches a deliberate error", "[validation]") {
     if (buffer) vkDestroyBuffer((*ctx)->device(), buffer, nullptr);
     CHECK((*ctx)->validation_message_count() >= 1);
 }
+
+TEST_CASE("a grid beyond the device's memory is refused before anything is allocated", "[passes][grid]") {
+    SceneConfig scene;
+    scene.name = "huge";
+    GridConfig cfg;
+    cfg.width = cfg.height = kMaxGridSide;   // 8192^2 cells, 8 layers: ~9 GiB of fields
+    for (int l = 0; l < kMaxDyeLayers; ++l) cfg.layers.push_back({"l" + std::to_string(l), {1, 1, 1}, 1e-4f});
+    cfg.emitters = {dormant_force()};
+    scene.grid = cfg;
+    auto probe = gpu::Context::create({"", false});
+    REQUIRE(probe);
+    const std::uint64_t device = (*probe)->info().device_local_bytes;
+    probe.value().reset();
+    auto sim = Simulation::create(scene, {.validation = true});
+    if (device > 0 && device < (std::uint64_t(12) << 30)) {
+        REQUIRE_FALSE(sim);
+        INFO(sim.error());
+        CHECK(sim.error().find("huge: grid.size: 8192x8192 needs") != std::string::npos);
+        CHECK(sim.error().find("allowed: at most 80%") != std::string::npos);
+    } else {
+        // A device with more than 12 GiB takes it: then it must run.
+        REQUIRE(sim);
+        CHECK((*sim)->advance(false));
+    }
+}

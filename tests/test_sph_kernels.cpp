@@ -221,3 +221,32 @@ TEST_CASE_METHOD(test::GpuFixture, "integrate matches the reference with walls, 
     INFO(report.str());
     CHECK(worst_v < 1e-3);   // m/s: |v| up to ~10, |a dt| up to ~10
 }
+
+TEST_CASE_METHOD(test::GpuFixture, "eight fluids in one particle system match the reference", "[kernels][sph]") {
+    ParticleConfig cfg = three_fluids();
+    cfg.fluids.clear();
+    for (int f = 0; f < kMaxFluidTypes; ++f)
+        cfg.fluids.push_back({"fluid" + std::to_string(f), {0.1f * f, 0.5f, 1.0f - 0.1f * f}, 800.0f + 100.0f * f,
+                              300.0f + 20.0f * f, 1.0f + 0.5f * f, f % 2 ? 0.5f : 0.0f, float(f)});
+    std::mt19937 rng(8);
+    std::vector<sph::NewParticle> particles = random_particles(rng, 700);
+    for (std::size_t k = 0; k < particles.size(); ++k) particles[k].fluid = int(k % std::size_t(kMaxFluidTypes));
+    System s(*ctx, cfg, particles);
+    run([&](gpu::Recorder& rec) {
+        s.fluid.record_bin(rec);
+        s.fluid.record_density(rec);
+        s.fluid.record_forces(rec);
+    });
+    const sph::ParticleData d = s.fluid.download();
+    ref::Particles rp = to_reference(d);
+    ref::forces(cfg, rp);
+    std::vector<int> per_fluid(kMaxFluidTypes, 0);
+    double scale = 0, worst = 0;
+    for (std::size_t i = 0; i < d.m.size(); ++i) {
+        ++per_fluid[d.fluid[i]];
+        scale = std::max(scale, glm::length(rp.a[i]));
+    }
+    for (std::size_t i = 0; i < d.m.size(); ++i) worst = std::max(worst, glm::length(glm::dvec2(d.a[i]) - rp.a[i]) / scale);
+    for (int n : per_fluid) CHECK(n > 50);   // every fluid is really in the system
+    CHECK(worst < 1e-3);                     // as for three fluids
+}

@@ -59,7 +59,10 @@ Dam dam_scene(int n, int substeps) {
     p.h = float(2.0 * d.spacing);
     p.spacing = float(d.spacing);
     p.capacity = d.nx * d.ny;
-    p.fluids = {{"water", {0.15f, 0.45f, 0.95f}, 1000.0f, 800.0f, 1.0f, 0.0f, 0.0f}};
+    // Viscosity at twice the stability floor for this h (docs/stability.md): nu = 0.01 h c,
+    // so every size is the same fluid in units of its resolution.
+    const float mu = float(0.01 * 1000.0 * double(p.h) * std::sqrt(800.0));
+    p.fluids = {{"water", {0.15f, 0.45f, 0.95f}, 1000.0f, 800.0f, mu, 0.0f, 0.0f}};
     // The block's corners are whole lattice steps, so block_particles places exactly nx x ny.
     p.blocks = {{{0.0f, 0.0f}, {float(d.nx * d.spacing), float(d.ny * d.spacing)}, 0, {0.0f, 0.0f}}};
     p.substeps = substeps;
@@ -354,7 +357,7 @@ int run_bench_sph(const BenchOptions& options) {
         doc["warmup_steps"] = kWarmup;
         doc["cpu_max_particles"] = o.cpu_max_particles;
         doc["config"] = "dam break: 0.5 x 0.6 m water column in a 1.6 x 0.8 m tank, spacing h/2, clamped EOS, "
-                        "k 800, mu 1, " + std::to_string(kSubsteps) + " substeps per step at the adaptive bound for h";
+                        "k 800, mu 0.01 rho0 h sqrt(k), " + std::to_string(kSubsteps) + " substeps per step at the adaptive bound for h";
         doc["sizes"] = json::array();
         for (int n : o.particles) doc["sizes"].push_back(bench_size(n, o));
         doc["growth"] = {{"gpu", growth(doc["sizes"], "gpu_ms_per_substep")},
