@@ -362,11 +362,10 @@ TEST_CASE("a scene records only the passes it needs", "[passes][grid]") {
         auto [step, recorded] = passes(g);
         CHECK(step == V{"sources", "diffuse_velocity", "divergence", "pressure", "subtract_gradient", "advect_velocity",
                         "divergence", "pressure", "subtract_gradient", "diffuse_dye", "advect_dye"});
-        V expected = step;
-        expected.resize(5);   // passes repeat in a step; the profile lists each name once
-        expected = {"sources", "diffuse_velocity", "divergence", "pressure", "subtract_gradient",
-                    "advect_velocity", "diffuse_dye", "advect_dye", "render"};
-        CHECK(recorded == expected);
+        // Passes repeat within a step (two projections); the profile lists each name once, in
+        // the order first recorded.
+        CHECK(recorded == V{"sources", "diffuse_velocity", "divergence", "pressure", "subtract_gradient",
+                            "advect_velocity", "diffuse_dye", "advect_dye", "render"});
     }
     SECTION("zero viscosity: no velocity diffusion") {
         GridConfig g = cfg;

@@ -11,6 +11,7 @@
 #include <numbers>
 #include <nlohmann/json.hpp>
 
+#include "bench_common.hpp"
 #include "cli.hpp"
 #include "gpu/context.hpp"
 #include "gpu/recorder.hpp"
@@ -228,43 +229,22 @@ json tradeoff(const BenchOptions& o, int n) {
     return out;
 }
 
-std::string today() {
-    const std::time_t t = std::time(nullptr);
-    char text[32];
-    std::strftime(text, sizeof(text), "%Y-%m-%d", std::gmtime(&t));
-    return text;
-}
-
 }  // namespace
 
 int run_bench(const BenchOptions& o) {
-    if (std::filesystem::exists(o.out) && !o.overwrite) {
-        std::fprintf(stderr, "slosh: --out %s: the file exists; allowed: a new file, or pass --overwrite\n", o.out.c_str());
-        return 1;
-    }
+    if (!output_file_free(o.out, o.overwrite)) return 1;
     for (int n : o.sizes)
         if (n < 8 || n > kMaxGridSide) {
             std::fprintf(stderr, "slosh: --sizes: %d is out of range; allowed: 8..%d\n", n, kMaxGridSide);
             return 1;
         }
     try {
-        json doc;
-        auto devices = list_devices();
-        auto probe = gpu::Context::create({o.device, false});
-        if (!probe) throw std::runtime_error(probe.error());
-        doc["device"] = (*probe)->info().name;
-        doc["device_type"] = (*probe)->info().type;
-        doc["driver"] = (*probe)->info().driver;
-        probe.value().reset();
-        doc["date"] = today();
+        json doc = device_stamp(o.device);
         doc["steps"] = o.steps;
         doc["config"] = "4 dye layers, viscosity, Jacobi, 20 diffusion + 40 pressure iterations, dt 1/60";
         for (int n : o.sizes) doc["sizes"].push_back(bench_size(n, o));
         doc["tradeoff"] = tradeoff(o, std::min(64, *std::min_element(o.sizes.begin(), o.sizes.end())));
-        const std::string tmp = o.out + ".tmp";
-        std::ofstream(tmp) << doc.dump(2) << "\n";
-        std::filesystem::rename(tmp, o.out);
-        std::fprintf(stderr, "bench: wrote %s\n", o.out.c_str());
+        write_json(o.out, doc);
         return 0;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "slosh: bench: %s\n", e.what());

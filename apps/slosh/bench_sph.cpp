@@ -11,6 +11,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "bench_common.hpp"
 #include "cli.hpp"
 #include "gpu/context.hpp"
 #include "slosh/simulation.hpp"
@@ -316,22 +317,12 @@ json tradeoff(const BenchOptions& o, json& meta) {
     return out;
 }
 
-std::string today() {
-    const std::time_t t = std::time(nullptr);
-    char text[32];
-    std::strftime(text, sizeof(text), "%Y-%m-%d", std::gmtime(&t));
-    return text;
-}
-
 }  // namespace
 
 int run_bench_sph(const BenchOptions& options) {
     BenchOptions o = options;
     if (o.out == BenchOptions{}.out) o.out = "bench-sph.json";   // --out not given: not the grid's default
-    if (std::filesystem::exists(o.out) && !o.overwrite) {
-        std::fprintf(stderr, "slosh: --out %s: the file exists; allowed: a new file, or pass --overwrite\n", o.out.c_str());
-        return 1;
-    }
+    if (!output_file_free(o.out, o.overwrite)) return 1;
     for (int n : o.particles)
         if (n < kMinParticles || n > kMaxParticles) {
             std::fprintf(stderr, "slosh: --particles: %d is out of range; allowed: %d..%d\n", n, kMinParticles, kMaxParticles);
@@ -343,15 +334,8 @@ int run_bench_sph(const BenchOptions& options) {
     }
     std::sort(o.particles.begin(), o.particles.end());
     try {
-        json doc;
+        json doc = device_stamp(o.device);
         doc["kind"] = "sph";
-        auto probe = gpu::Context::create({o.device, false});
-        if (!probe) throw std::runtime_error(probe.error());
-        doc["device"] = (*probe)->info().name;
-        doc["device_type"] = (*probe)->info().type;
-        doc["driver"] = (*probe)->info().driver;
-        probe.value().reset();
-        doc["date"] = today();
         doc["steps"] = o.steps;
         doc["substeps_per_step"] = kSubsteps;
         doc["warmup_steps"] = kWarmup;
@@ -372,14 +356,7 @@ int run_bench_sph(const BenchOptions& options) {
         json meta;
         doc["tradeoff"] = tradeoff(o, meta);
         doc["tradeoff_config"] = meta;
-        const std::string tmp = o.out + ".tmp";
-        {
-            std::ofstream f(tmp);
-            f << doc.dump(2) << "\n";
-            if (!f) throw std::runtime_error("cannot write " + tmp);
-        }
-        std::filesystem::rename(tmp, o.out);
-        std::fprintf(stderr, "bench: wrote %s\n", o.out.c_str());
+        write_json(o.out, doc);
         return 0;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "slosh: bench: %s\n", e.what());

@@ -11,11 +11,11 @@ struct BenchOptions {
     std::string out = "bench-grid.json";
     std::string device;
     bool cpu = true;            // also time the single-thread CPU solver
-    int cpu_max_size = 512;     // CPU baseline above this size is skipped (time)
+    int cpu_max_size = 1024;    // CPU baseline above this size is skipped (time)
     bool overwrite = false;
     // `bench sph`
-    std::vector<int> particles{4096, 16384, 65536};   // approximate particle counts per size
-    int cpu_max_particles = 65536;                    // CPU baseline above this is skipped (time)
+    std::vector<int> particles{4096, 16384, 65536, 262144};   // approximate particle counts per size
+    int cpu_max_particles = 262144;                   // CPU baseline above this is skipped (time)
 };
 
 int run_bench(const BenchOptions& options);

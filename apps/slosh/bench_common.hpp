@@ -1,0 +1,20 @@
+#pragma once
+// What every `slosh bench` shares: the output-file rule, the device and date stamp, the
+// atomic JSON write.
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace slosh::cli {
+
+// False (with a message on stderr) when `out` exists and `overwrite` is off.
+bool output_file_free(const std::string& out, bool overwrite);
+
+// {"device", "device_type", "driver", "date"} for the device `device` selects; throws
+// std::runtime_error with the device-choice message when there is none.
+nlohmann::json device_stamp(const std::string& device);
+
+// Writes `doc` to `path` through a temporary file and a rename: never half a file.
+void write_json(const std::string& path, const nlohmann::json& doc);
+
+}  // namespace slosh::cli
