@@ -39,7 +39,7 @@ constexpr std::size_t kBytesPerParticle = 48;  // the SoA buffers of engine/sph
 std::size_t grid_bytes_estimate(const GridConfig& g) {
     const std::size_t cells = std::size_t(g.width + 2) * std::size_t(g.height + 2);
     std::size_t planes = 1;   // solid mask
-    if (g.has_velocity()) planes += 2 * 3 + 2 + 1;
+    if (g.has_velocity()) planes += 2 * 3 + 2 + 1 + (g.pressure_warm_start ? 2 : 0);
     planes += g.layers.size() * 3;
     return planes * cells * sizeof(float);
 }

@@ -207,7 +207,9 @@ TEST_CASE_METHOD(test::GpuFixture, "sources match the reference add_source", "[k
 
 TEST_CASE_METHOD(test::GpuFixture, "whole steps match the reference GridSolver", "[kernels][grid]") {
     const Solver solver = GENERATE(Solver::Jacobi, Solver::RedBlackGaussSeidel);
+    const bool warm = GENERATE(false, true);   // Stam's p0 = 0, or the previous step's pressure
     Setup s(solver);
+    s.cfg.pressure_warm_start = warm;
     s.cfg.emitters[0].layer = 0;
     s.cfg.emitters[0].rate = 4.0f;
     s.cfg.emitters[0].force = {6.0f, 2.0f};

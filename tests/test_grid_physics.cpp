@@ -453,3 +453,38 @@ TEST_CASE("a grid beyond the device's memory is refused before anything is alloc
         CHECK((*sim)->advance(false));
     }
 }
+
+TEST_CASE_METHOD(test::GpuFixture, "a warm-started pressure leaves less divergence at the same iterations", "[physics][grid]") {
+    // A steadily forced flow past a circle on 32^2 with only 10 Jacobi iterations per solve:
+    // cold (Stam's p0 = 0) each solve removes little of the low modes; warm, each solve goes
+    // on from the last one, so across 60 steps the pressure converges.
+    auto divergence_left = [&](bool warm) {
+        GridConfig cfg;
+        cfg.width = cfg.height = 32;
+        cfg.pressure_iterations = 10;
+        cfg.pressure_warm_start = warm;
+        Obstacle circle;
+        circle.shape = Obstacle::Shape::Circle;
+        circle.center = {0.5f, 0.55f};
+        circle.radius = 0.12f;
+        cfg.obstacles = {circle};
+        Emitter e;
+        e.position = {0.5f, 0.15f};
+        e.radius = 0.08f;
+        e.force = {0.0f, 4.0f};
+        cfg.emitters = {e};
+        const reference::Grid<double> g(cfg);
+        grid::GridFluid fluid(*ctx, cfg, 1.0f / 60.0f, {});
+        run([&](gpu::Recorder& rec) {
+            for (int k = 0; k < 60; ++k) fluid.record_step(rec, double(k) / 60.0, k);
+        });
+        const std::vector<float> vel = fluid.download(grid::FieldId::Velocity);
+        const Plane<double> u = plane_of(vel, 0, g.cells()), v = plane_of(vel, 1, g.cells());
+        Plane<double> div(u.size());
+        reference::divergence(g, u, v, div);
+        return reference::fluid_norm(g, div) / (reference::fluid_norm(g, u) + reference::fluid_norm(g, v)) * double(cfg.h());
+    };
+    const double cold = divergence_left(false), warm = divergence_left(true);
+    INFO("h |div u| / |u| after 60 steps: cold " << cold << ", warm " << warm);
+    CHECK(warm < 0.65 * cold);   // measured 0.48 on lavapipe: bound at 0.65
+}

@@ -198,7 +198,7 @@ TEST_CASE("bad input gives an error naming file, key path, value and allowed ran
          {"time.steps_per_frame: expected an integer, got number 2.5", "allowed: an integer in [1, 1000]"}},
         {"an unknown grid key", grid_scene(R"("foo": 1)"),
          {"grid.foo: unknown key; allowed: size, cell_size, viscosity, solver, diffusion_iterations, "
-          "pressure_iterations, layers, obstacles, emitters, splats"}},
+          "pressure_iterations, pressure_warm_start, layers, obstacles, emitters, splats"}},
         {"an unknown top-level key", R"({"gird": {}})",
          {"gird: unknown key; allowed: name, seed, time, render, grid"}},
         {"an unknown layer key", grid_scene(R"("layers": [{"name": "a", "colour": [1, 0, 0]}])"),
@@ -366,6 +366,7 @@ TEST_CASE("default_scene() matches scenes/default.json", "[scene]") {
     CHECK(a.solver == b.solver);
     CHECK(a.diffusion_iterations == b.diffusion_iterations);
     CHECK(a.pressure_iterations == b.pressure_iterations);
+    CHECK(a.pressure_warm_start == b.pressure_warm_start);
 
     REQUIRE(a.layers.size() == b.layers.size());
     for (std::size_t k = 0; k < a.layers.size(); ++k) {
@@ -960,4 +961,17 @@ TEST_CASE("scene warnings name a particle viscosity too low to damp the pressure
         INFO(name);
         CHECK(slosh::scene_warnings(*example).empty());
     }
+}
+
+TEST_CASE("grid.pressure_warm_start is a boolean, off by default", "[scene]") {
+    auto off = slosh::parse_scene(R"({"grid": {"size": [8, 8]}})", "w.json");
+    REQUIRE(off);
+    CHECK_FALSE(off->grid->pressure_warm_start);
+    auto on = slosh::parse_scene(R"({"grid": {"size": [8, 8], "pressure_warm_start": true}})", "w.json");
+    REQUIRE(on);
+    CHECK(on->grid->pressure_warm_start);
+    auto bad = slosh::parse_scene(R"({"grid": {"size": [8, 8], "pressure_warm_start": 1}})", "w.json");
+    REQUIRE_FALSE(bad);
+    CHECK_THAT(bad.error(), Catch::Contains("w.json: grid.pressure_warm_start: expected true or false, got"));
+    CHECK_THAT(bad.error(), Catch::Contains("allowed: true or false"));
 }

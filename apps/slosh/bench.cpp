@@ -229,6 +229,40 @@ json tradeoff(const BenchOptions& o, int n) {
     return out;
 }
 
+// Warm start against Stam's cold start: the benchmark scene on a 64^2 grid run for 120 steps
+// at each pressure iteration count; the divergence left after the last step (h |div u| / |u|)
+// against GPU ms per step. Warm start costs nothing per step, so at equal cost it is the
+// accuracy difference alone.
+json warm_start(const BenchOptions& o) {
+    json out = json::array();
+    for (bool warm : {false, true})
+        for (int iters : {5, 10, 20, 40, 80}) {
+            SceneConfig scene = bench_scene(64, Solver::Jacobi);
+            scene.grid->pressure_iterations = iters;
+            scene.grid->pressure_warm_start = warm;
+            SimulationOptions so;
+            so.device = o.device;
+            so.profile = true;
+            so.validation = validation_from_env();
+            auto sim = Simulation::create(scene, so);
+            if (!sim) throw std::runtime_error(sim.error());
+            for (int k = 0; k < 120; ++k) (*sim)->advance(false);
+            const GridSnapshot snap = (*sim)->snapshot();
+            const reference::Grid<double> g(*scene.grid);
+            const Plane<double> u(snap.u.begin(), snap.u.end()), v(snap.v.begin(), snap.v.end());
+            Plane<double> div(u.size());
+            reference::divergence(g, u, v, div);
+            const double left = double(g.h) * reference::fluid_norm(g, div) /
+                                std::max(1e-300, reference::fluid_norm(g, u) + reference::fluid_norm(g, v));
+            json row{{"n", 64}, {"steps", 120}, {"solver", "jacobi"}, {"warm_start", warm}, {"iterations", iters},
+                     {"gpu_ms_per_step", (*sim)->profile().median_gpu_ms}, {"divergence_left", left}};
+            std::fprintf(stderr, "warm start N=64 %-4s it=%3d: GPU %6.2f ms/step, h|div u|/|u| %.3e\n", warm ? "warm" : "cold",
+                         iters, row["gpu_ms_per_step"].get<double>(), left);
+            out.push_back(row);
+        }
+    return out;
+}
+
 }  // namespace
 
 int run_bench(const BenchOptions& o) {
@@ -244,6 +278,7 @@ int run_bench(const BenchOptions& o) {
         doc["config"] = "4 dye layers, viscosity, Jacobi, 20 diffusion + 40 pressure iterations, dt 1/60";
         for (int n : o.sizes) doc["sizes"].push_back(bench_size(n, o));
         doc["tradeoff"] = tradeoff(o, std::min(64, *std::min_element(o.sizes.begin(), o.sizes.end())));
+        doc["warm_start"] = warm_start(o);
         write_json(o.out, doc);
         return 0;
     } catch (const std::exception& e) {

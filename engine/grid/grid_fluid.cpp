@@ -26,7 +26,8 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
 
     if (cfg.has_velocity()) {
         velocity_ = make_field(2, cfg.viscosity > 0, true, kU | (kV << 2));
-        pressure_field_ = make_field(1, false, false, kScalar);
+        pressure_fields_[0] = make_field(1, false, false, kScalar);
+        if (cfg.pressure_warm_start) pressure_fields_[1] = make_field(1, false, false, kScalar);
         divergence_field_ = make_field(1, false, false, kScalar);
         divergence_field_.buffers.resize(1);
     }
@@ -78,7 +79,7 @@ Field GridFluid::make_field(int planes, bool diffuses, bool advects, std::uint32
 
 std::size_t GridFluid::device_bytes() const {
     std::size_t total = solid_.size() + render_params_.size();
-    for (const Field* f : {&velocity_, &dye_, &pressure_field_, &divergence_field_})
+    for (const Field* f : {&velocity_, &dye_, &pressure_fields_[0], &pressure_fields_[1], &divergence_field_})
         for (const gpu::Buffer& b : f->buffers) total += b.size();
     return total;
 }
@@ -127,10 +128,10 @@ void GridFluid::record_velocity_step(gpu::Recorder& rec, int step) {
         const float a = cfg_.viscosity * dt_ / (cfg_.h() * cfg_.h());
         record_diffuse(rec, velocity_, {1.0f / a, 1.0f / a}, cfg_.diffusion_iterations);
     }
-    record_project(rec, step);
+    record_project(rec, step, 0);
     rec.pass("advect_velocity", step);
     record_advect(rec, velocity_, velocity_);
-    record_project(rec, step);
+    record_project(rec, step, 1);
 }
 
 void GridFluid::record_density_step(gpu::Recorder& rec, int step) {
@@ -218,7 +219,7 @@ void GridFluid::record_diffuse(gpu::Recorder& rec, Field& f, const std::array<fl
     }
 }
 
-void GridFluid::record_project(gpu::Recorder& rec, int step) {
+void GridFluid::record_project(gpu::Recorder& rec, int step, int which) {
     const auto W = std::uint32_t(cfg_.width), H = std::uint32_t(cfg_.height);
     rec.pass("divergence", step);
     rec.dispatch(*divergence_, W, H,
@@ -226,9 +227,11 @@ void GridFluid::record_project(gpu::Recorder& rec, int step) {
 
     rec.pass("pressure", step);
     PressurePush p{header(rec), 0, 0, divergence_field_.current().address(), kJacobi};
-    const gpu::Buffer* in = &pressure_field_.buffers[0];
-    const gpu::Buffer* out = &pressure_field_.buffers[1];
-    rec.fill(*in, 0);   // p^0 = 0, as Stam
+    const bool warm = cfg_.pressure_warm_start;
+    Field& pressure = pressure_fields_[warm ? std::size_t(which) : 0];
+    const gpu::Buffer* in = &pressure.buffers[std::size_t(pressure.cur)];
+    const gpu::Buffer* out = &pressure.buffers[std::size_t(1 - pressure.cur)];
+    if (!warm) rec.fill(*in, 0);   // p^0 = 0, as Stam; warm: the previous solve's result
     for (int k = 0; k < cfg_.pressure_iterations; ++k) {
         if (cfg_.solver == Solver::Jacobi) {
             p.p_in = in->address();
@@ -243,7 +246,7 @@ void GridFluid::record_project(gpu::Recorder& rec, int step) {
             }
         }
     }
-    pressure_field_.cur = in == &pressure_field_.buffers[0] ? 0 : 1;
+    pressure.cur = in == &pressure.buffers[0] ? 0 : 1;
 
     rec.pass("subtract_gradient", step);
     rec.dispatch(*subtract_gradient_, W, H,
@@ -272,7 +275,7 @@ const Field& GridFluid::field(FieldId id) const {
     switch (id) {
     case FieldId::Velocity: return velocity_;
     case FieldId::Dye: return dye_;
-    case FieldId::Pressure: return pressure_field_;
+    case FieldId::Pressure: return pressure_fields_[cfg_.pressure_warm_start ? 1 : 0];   // the last solve
     case FieldId::Divergence: return divergence_field_;
     }
     return dye_;

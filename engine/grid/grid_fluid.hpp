@@ -45,7 +45,9 @@ public:
     void record_velocity_step(gpu::Recorder& rec, int step);
     void record_density_step(gpu::Recorder& rec, int step);
     void record_diffuse(gpu::Recorder& rec, Field& f, const std::array<float, 8>& c, int iterations);
-    void record_project(gpu::Recorder& rec, int step);
+    // Projection `which` (0: after diffusion, 1: after advection); with warm start each has
+    // its own pressure, the initial guess of its next solve.
+    void record_project(gpu::Recorder& rec, int step, int which = 0);
     void record_advect(gpu::Recorder& rec, Field& f, const Field& by);
 
     // Blocking host access (tests, --dump): every plane of a field, solid cells included.
@@ -74,7 +76,8 @@ private:
     float dt_;
     gpu::Buffer solid_;
     gpu::Buffer render_params_;
-    Field velocity_, dye_, pressure_field_, divergence_field_;
+    Field velocity_, dye_, divergence_field_;
+    std::array<Field, 2> pressure_fields_;   // [1] only with warm start
     std::vector<bool> splat_done_;
     std::unique_ptr<gpu::Kernel> add_source_, divergence_, pressure_, subtract_gradient_, render_;
 };

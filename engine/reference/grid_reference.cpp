@@ -143,11 +143,11 @@ void divergence(const Grid<T>& g, const Plane<T>& u, const Plane<T>& v, Plane<T>
 
 template <class T>
 void pressure_solve(const Grid<T>& g, const Plane<T>& div, Plane<T>& p, int iterations,
-                    Solver solver) {
-    // ∇²p = div: p_c = (Σ p̃_n − h²·div_c) / 4, from p = 0.
+                    Solver solver, bool warm) {
+    // ∇²p = div: p_c = (Σ p̃_n − h²·div_c) / 4, from p = 0 (or the given p when warm).
     Plane<T> rhs(std::size_t(g.cells()), T(0));
     for (int c = 0; c < g.cells(); ++c) rhs[c] = -(g.h * g.h * div[c]);
-    p.assign(std::size_t(g.cells()), T(0));
+    if (!warm || p.size() != std::size_t(g.cells())) p.assign(std::size_t(g.cells()), T(0));
     lin_solve(g, PlaneKind::Scalar, p, rhs, T(1), T(4), iterations, solver);
 }
 
@@ -164,27 +164,30 @@ void subtract_gradient(const Grid<T>& g, Plane<T>& u, Plane<T>& v, const Plane<T
 }
 
 template <class T>
-void project(const Grid<T>& g, Plane<T>& u, Plane<T>& v, int iterations, Solver solver) {
-    Plane<T> div, p;
+void project(const Grid<T>& g, Plane<T>& u, Plane<T>& v, int iterations, Solver solver,
+             Plane<T>* warm) {
+    Plane<T> div, cold;
+    Plane<T>& p = warm ? *warm : cold;
     divergence(g, u, v, div);
-    pressure_solve(g, div, p, iterations, solver);
+    pressure_solve(g, div, p, iterations, solver, warm != nullptr);
     subtract_gradient(g, u, v, p);
 }
 
 template <class T>
 void vel_step(const Grid<T>& g, Plane<T>& u, Plane<T>& v, T viscosity, T dt,
-              int diffusion_iterations, int pressure_iterations, Solver solver) {
+              int diffusion_iterations, int pressure_iterations, Solver solver,
+              Plane<T>* warm_first, Plane<T>* warm_second) {
     const T a = viscosity * dt / (g.h * g.h);
     if (a != 0) {
         const Plane<T> u0 = u, v0 = v;
         diffuse(g, PlaneKind::U, u, u0, a, diffusion_iterations, solver);
         diffuse(g, PlaneKind::V, v, v0, a, diffusion_iterations, solver);
     }
-    project(g, u, v, pressure_iterations, solver);
+    project(g, u, v, pressure_iterations, solver, warm_first);
     const Plane<T> u0 = u, v0 = v;   // both components traced with the old velocity
     advect(g, u, u0, u0, v0, dt);
     advect(g, v, v0, u0, v0, dt);
-    project(g, u, v, pressure_iterations, solver);
+    project(g, u, v, pressure_iterations, solver, warm_second);
 }
 
 template <class T>
@@ -237,7 +240,8 @@ void GridSolver<T>::step() {
     // 2. Velocity step, only when the scene can move fluid.
     if (moving_)
         vel_step(g_, u, v, T(cfg_.viscosity), dt_, cfg_.diffusion_iterations,
-                 cfg_.pressure_iterations, cfg_.solver);
+                 cfg_.pressure_iterations, cfg_.solver, cfg_.pressure_warm_start ? &pressure[0] : nullptr,
+                 cfg_.pressure_warm_start ? &pressure[1] : nullptr);
     // 3. Density step per layer, advected by the new velocity.
     for (std::size_t l = 0; l < dye.size(); ++l)
         dens_step(g_, dye[l], u, v, T(cfg_.layers[l].diffusion), dt_, cfg_.diffusion_iterations,
@@ -271,10 +275,10 @@ T fluid_sum(const Grid<T>& g, const Plane<T>& x) {
     template void advect<T>(const Grid<T>&, Plane<T>&, const Plane<T>&, const Plane<T>&,       \
                             const Plane<T>&, T);                                              \
     template void divergence<T>(const Grid<T>&, const Plane<T>&, const Plane<T>&, Plane<T>&);  \
-    template void pressure_solve<T>(const Grid<T>&, const Plane<T>&, Plane<T>&, int, Solver);  \
+    template void pressure_solve<T>(const Grid<T>&, const Plane<T>&, Plane<T>&, int, Solver, bool);  \
     template void subtract_gradient<T>(const Grid<T>&, Plane<T>&, Plane<T>&, const Plane<T>&); \
-    template void project<T>(const Grid<T>&, Plane<T>&, Plane<T>&, int, Solver);               \
-    template void vel_step<T>(const Grid<T>&, Plane<T>&, Plane<T>&, T, T, int, int, Solver);   \
+    template void project<T>(const Grid<T>&, Plane<T>&, Plane<T>&, int, Solver, Plane<T>*);               \
+    template void vel_step<T>(const Grid<T>&, Plane<T>&, Plane<T>&, T, T, int, int, Solver, Plane<T>*, Plane<T>*);   \
     template void dens_step<T>(const Grid<T>&, Plane<T>&, const Plane<T>&, const Plane<T>&, T, \
                                T, int, Solver, bool);                                         \
     template T fluid_norm<T>(const Grid<T>&, const Plane<T>&);                                \

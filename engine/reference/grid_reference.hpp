@@ -46,21 +46,25 @@ void advect(const Grid<T>& g, Plane<T>& dst, const Plane<T>& src, const Plane<T>
 template <class T>
 void divergence(const Grid<T>& g, const Plane<T>& u, const Plane<T>& v, Plane<T>& div);
 
+// p starts at 0 (Stam), or from its own contents when `warm`.
 template <class T>
 void pressure_solve(const Grid<T>& g, const Plane<T>& div, Plane<T>& p, int iterations,
-                    Solver solver);   // p starts at 0
+                    Solver solver, bool warm = false);
 
 template <class T>
 void subtract_gradient(const Grid<T>& g, Plane<T>& u, Plane<T>& v, const Plane<T>& p);
 
+// With `warm`, the pressure solve starts from *warm and leaves its result there.
 template <class T>
-void project(const Grid<T>& g, Plane<T>& u, Plane<T>& v, int iterations, Solver solver);
+void project(const Grid<T>& g, Plane<T>& u, Plane<T>& v, int iterations, Solver solver,
+             Plane<T>* warm = nullptr);
 
 // Stam's vel_step without sources: diffuse(u, v; viscosity) -> project -> advect(u, v by
 // the pre-advection u, v) -> project. Diffusion is skipped when viscosity is 0.
 template <class T>
 void vel_step(const Grid<T>& g, Plane<T>& u, Plane<T>& v, T viscosity, T dt,
-              int diffusion_iterations, int pressure_iterations, Solver solver);
+              int diffusion_iterations, int pressure_iterations, Solver solver,
+              Plane<T>* warm_first = nullptr, Plane<T>* warm_second = nullptr);
 
 // Stam's dens_step without sources for one dye plane: diffuse (skipped when diffusion is 0),
 // then, when `moving`, advect by (u, v).
@@ -79,6 +83,7 @@ public:
     const Grid<T>& grid() const { return g_; }
     Plane<T> u, v;
     std::vector<Plane<T>> dye;   // one per layer
+    Plane<T> pressure[2];        // each projection's last pressure (warm start only)
 private:
     void add_sources(glm::vec2 pos, float radius, int layer, T amount, glm::dvec2 velocity);
 

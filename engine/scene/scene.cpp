@@ -182,6 +182,11 @@ public:
         return node_->get<std::uint64_t>();
     }
 
+    bool boolean() const {
+        expect_type(node_->is_boolean(), "true or false", "true or false");
+        return node_->get<bool>();
+    }
+
     std::string string(const std::string& allowed) const {
         expect_type(node_->is_string(), "a string", allowed);
         return node_->get<std::string>();
@@ -373,7 +378,7 @@ Solver read_solver(const Reader& r) {
 
 GridConfig read_grid(const Reader& r) {
     r.expect_object({"size", "cell_size", "viscosity", "solver", "diffusion_iterations",
-                     "pressure_iterations", "layers", "obstacles", "emitters", "splats"});
+                     "pressure_iterations", "pressure_warm_start", "layers", "obstacles", "emitters", "splats"});
     GridConfig g;
     std::tie(g.width, g.height) = read_size(r.required("size"), 2, kMaxGridSide, "[W, H] in cells");
     if (auto v = r.find("cell_size")) g.cell_size = v->number(above(0.0));
@@ -381,6 +386,7 @@ GridConfig read_grid(const Reader& r) {
     if (auto v = r.find("solver")) g.solver = read_solver(*v);
     if (auto v = r.find("diffusion_iterations")) g.diffusion_iterations = v->integer(1, 10000);
     if (auto v = r.find("pressure_iterations")) g.pressure_iterations = v->integer(1, 10000);
+    if (auto v = r.find("pressure_warm_start")) g.pressure_warm_start = v->boolean();
     const std::size_t no_limit = std::numeric_limits<std::size_t>::max();
     if (auto v = r.find("layers")) {
         const std::string allowed =
@@ -785,7 +791,8 @@ SceneConfig default_scene() {
     g.viscosity = 1e-5f;
     g.solver = Solver::Jacobi;
     g.diffusion_iterations = 20;
-    g.pressure_iterations = 60;
+    g.pressure_iterations = 30;
+    g.pressure_warm_start = true;   // 30 warm iterations beat 60 cold ones (docs/benchmarks.md)
     g.layers = {
         {"water", {0.10f, 0.45f, 0.95f}, 2e-6f},
         {"oil", {0.95f, 0.45f, 0.05f}, 1e-6f},

@@ -66,6 +66,9 @@ struct GridConfig {
     Solver solver = Solver::Jacobi;
     int diffusion_iterations = 20;
     int pressure_iterations = 40;
+    // Start each pressure solve from the previous step's pressure instead of 0 (Stam's).
+    // Free per step; the low modes Jacobi is slow on then converge across steps.
+    bool pressure_warm_start = false;
     std::vector<DyeLayer> layers;
     std::vector<Obstacle> obstacles;
     std::vector<Emitter> emitters;
