@@ -662,3 +662,21 @@ TEST_CASE("cli: with no Vulkan driver, one sentence says what to install", "[cli
     CHECK(std::count(text.begin(), text.end(), '\n') == 1);   // one line, no stack trace
     CHECK_FALSE(fs::exists(dir / "frames"));                   // nothing written
 }
+
+TEST_CASE("cli: --device picks a device by index or by part of its name", "[cli]") {
+    TempDir dir;
+    const fs::path scene = write_small_scene(dir);
+    const Outcome listed = slosh({"devices"}, dir);
+    REQUIRE(listed.rc == 0);
+    // "[0] llvmpipe (LLVM 15.0.6, 256 bits) (cpu, ...": the name is up to the first " (".
+    const std::string line = listed.out.substr(0, listed.out.find('\n'));
+    const std::string name = line.substr(4, line.find(" (") - 4);
+    REQUIRE_FALSE(name.empty());
+    for (const std::string& pick : {std::string("0"), name.substr(0, 4)}) {
+        INFO("--device " << pick);
+        const Outcome o = slosh({"run", scene.string(), "--frames", "1", "--out", "out_" + pick, "--device", pick}, dir);
+        REPORT(o);
+        CHECK(o.rc == 0);
+        CHECK(o.err.find(" on " + name) != std::string::npos);   // the run names the device it chose
+    }
+}
