@@ -56,13 +56,8 @@ SceneConfig bench_scene(int n, Solver solver) {
 
 json bench_size(int n, const BenchOptions& o) {
     const SceneConfig scene = bench_scene(n, Solver::Jacobi);
-    SimulationOptions so;
-    so.device = o.device;
-    so.profile = true;
-    so.validation = validation_from_env();
-    auto sim = Simulation::create(scene, so);
-    if (!sim) throw std::runtime_error(sim.error());
-    Simulation& s = **sim;
+    const std::unique_ptr<Simulation> sim = profiled_simulation(scene, o.device);
+    Simulation& s = *sim;
     for (int k = 0; k < 3; ++k) s.advance(false);   // warm-up: pipelines, caches
     s.finish();
     const auto t0 = Clock::now();
@@ -240,14 +235,9 @@ json warm_start(const BenchOptions& o) {
             SceneConfig scene = bench_scene(64, Solver::Jacobi);
             scene.grid->pressure_iterations = iters;
             scene.grid->pressure_warm_start = warm;
-            SimulationOptions so;
-            so.device = o.device;
-            so.profile = true;
-            so.validation = validation_from_env();
-            auto sim = Simulation::create(scene, so);
-            if (!sim) throw std::runtime_error(sim.error());
-            for (int k = 0; k < 120; ++k) (*sim)->advance(false);
-            const GridSnapshot snap = (*sim)->snapshot();
+            const std::unique_ptr<Simulation> sim = profiled_simulation(scene, o.device);
+            for (int k = 0; k < 120; ++k) sim->advance(false);
+            const GridSnapshot snap = sim->snapshot();
             const reference::Grid<double> g(*scene.grid);
             const Plane<double> u(snap.u.begin(), snap.u.end()), v(snap.v.begin(), snap.v.end());
             Plane<double> div(u.size());
@@ -255,7 +245,7 @@ json warm_start(const BenchOptions& o) {
             const double left = double(g.h) * reference::fluid_norm(g, div) /
                                 std::max(1e-300, reference::fluid_norm(g, u) + reference::fluid_norm(g, v));
             json row{{"n", 64}, {"steps", 120}, {"solver", "jacobi"}, {"warm_start", warm}, {"iterations", iters},
-                     {"gpu_ms_per_step", (*sim)->profile().median_gpu_ms}, {"divergence_left", left}};
+                     {"gpu_ms_per_step", sim->profile().median_gpu_ms}, {"divergence_left", left}};
             std::fprintf(stderr, "warm start N=64 %-4s it=%3d: GPU %6.2f ms/step, h|div u|/|u| %.3e\n", warm ? "warm" : "cold",
                          iters, row["gpu_ms_per_step"].get<double>(), left);
             out.push_back(row);

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "cli.hpp"
 #include "gpu/context.hpp"
 
 namespace slosh::cli {
@@ -26,6 +27,16 @@ nlohmann::json device_stamp(const std::string& device) {
             {"device_type", (*ctx)->info().type},
             {"driver", (*ctx)->info().driver},
             {"date", date}};
+}
+
+std::unique_ptr<Simulation> profiled_simulation(const SceneConfig& scene, const std::string& device) {
+    SimulationOptions so;
+    so.device = device;
+    so.profile = true;
+    so.validation = validation_from_env();
+    auto sim = Simulation::create(scene, so);
+    if (!sim) throw std::runtime_error(sim.error());
+    return std::move(*sim);
 }
 
 void write_json(const std::string& path, const nlohmann::json& doc) {

@@ -1,9 +1,12 @@
 #pragma once
 // What every `slosh bench` shares: the output-file rule, the device and date stamp, the
 // atomic JSON write.
+#include <memory>
 #include <string>
 
 #include <nlohmann/json.hpp>
+
+#include "slosh/simulation.hpp"
 
 namespace slosh::cli {
 
@@ -13,6 +16,10 @@ bool output_file_free(const std::string& out, bool overwrite);
 // {"device", "device_type", "driver", "date"} for the device `device` selects; throws
 // std::runtime_error with the device-choice message when there is none.
 nlohmann::json device_stamp(const std::string& device);
+
+// A simulation with GPU timestamps on (validation as SLOSH_VALIDATION says); throws
+// std::runtime_error with the engine's message when it cannot be created.
+std::unique_ptr<Simulation> profiled_simulation(const SceneConfig& scene, const std::string& device);
 
 // Writes `doc` to `path` through a temporary file and a rename: never half a file.
 void write_json(const std::string& path, const nlohmann::json& doc);

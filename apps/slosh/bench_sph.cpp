@@ -77,13 +77,7 @@ Dam dam_scene(int n, int substeps) {
 }
 
 Simulation& create(std::unique_ptr<Simulation>& holder, const SceneConfig& scene, const BenchOptions& o) {
-    SimulationOptions so;
-    so.device = o.device;
-    so.profile = true;
-    so.validation = validation_from_env();
-    auto sim = Simulation::create(scene, so);
-    if (!sim) throw std::runtime_error(sim.error());
-    holder = std::move(*sim);
+    holder = profiled_simulation(scene, o.device);
     return *holder;
 }
 
