@@ -110,7 +110,7 @@ struct Simulation::Impl {
             const bool finite = status[0] == kNoTag;
             const gpu::PassMark& p = s.passes.at(finite ? status[5] : status[0]);
             blowup = Blowup{finite ? Blowup::Kind::Cfl : Blowup::Kind::NonFinite, s.frame, s.first_step + p.step,
-                            p.name, finite ? status[6] : status[1]};
+                            std::string(p.name), finite ? status[6] : status[1]};
         }
         if (blowup) return;   // no frame after a blow-up is delivered
         if (particles) particles->harvest(s.frame, s.status.mapped());
@@ -128,10 +128,11 @@ struct Simulation::Impl {
         std::map<std::string, double> ms, dispatches;
         for (std::size_t k = 0; k < s.passes.size() && k + 1 < ns.size(); ++k) {
             const gpu::PassMark& p = s.passes[k];
-            if (!pass_ms.count(p.name)) pass_order.push_back(p.name);
-            ms[p.name] += (ns[k + 1] - ns[k]) * 1e-6;
-            dispatches[p.name] += p.dispatches;
-            pass_ms[p.name];
+            const std::string name(p.name);
+            if (!pass_ms.count(name)) pass_order.push_back(name);
+            ms[name] += (ns[k + 1] - ns[k]) * 1e-6;
+            dispatches[name] += p.dispatches;
+            pass_ms[name];
         }
         for (auto& [name, value] : ms) {
             pass_ms[name].push_back(value);

@@ -35,9 +35,9 @@ void Recorder::stamp() {
     vkCmdWriteTimestamp(cmd_, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, timestamps_->handle(), stamps_++);
 }
 
-void Recorder::pass(std::string name, int step) {
+void Recorder::pass(std::string_view name, int step) {
     stamp();
-    passes_.push_back({std::move(name), step, 0});
+    passes_.push_back({name, step, 0});
 }
 
 void Recorder::finish() { stamp(); }

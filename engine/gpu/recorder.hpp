@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "gpu/buffer.hpp"
@@ -35,7 +36,7 @@ private:
 };
 
 struct PassMark {
-    std::string name;
+    std::string_view name;        // a string literal: recording a frame allocates no strings
     int step = 0;                 // step within the frame
     std::uint32_t dispatches = 0;
 };
@@ -47,7 +48,7 @@ public:
 
     // Opens a named pass; the tag (its sequence number in this recorder) is what kernels
     // write into the status word when they produce a non-finite value.
-    void pass(std::string name, int step = 0);
+    void pass(std::string_view name, int step = 0);   // `name` must outlive the recorder (a literal)
     std::uint32_t tag() const { return std::uint32_t(passes_.size()) - 1; }
 
     template <class Push>
