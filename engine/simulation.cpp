@@ -210,7 +210,7 @@ Simulation::~Simulation() = default;
 Result<std::unique_ptr<Simulation>> Simulation::create(const SceneConfig& scene, const SimulationOptions& options) {
     using R = Result<std::unique_ptr<Simulation>>;
     auto ctx = gpu::Context::create({options.device, options.validation});
-    if (!ctx) return R::failure(ctx.error());
+    if (!ctx) return R(ctx.failure_info());
     auto impl = std::make_unique<Impl>();
     impl->scene = scene;
     impl->options = options;
@@ -223,7 +223,7 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const SceneConfig& scene,
         const std::size_t need = grid_bytes_estimate(*scene.grid);
         const std::size_t have = c.info().device_local_bytes;
         if (have && double(need) > 0.8 * double(have))
-            return R::failure(scene.name + ": grid.size: " + std::to_string(scene.grid->width) + "x" +
+            return R::failure(ErrorKind::OutOfMemory, scene.name + ": grid.size: " + std::to_string(scene.grid->width) + "x" +
                               std::to_string(scene.grid->height) + " needs " + gib(double(need)) +
                               " of device memory; allowed: at most 80% of " + c.info().name + "'s " +
                               gib(double(have)));
@@ -235,12 +235,12 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const SceneConfig& scene,
         if ((domain.x <= 0 || domain.y <= 0) && scene.grid)
             domain = glm::vec2(float(scene.grid->width), float(scene.grid->height)) * scene.grid->h();
         if (domain.x <= 0 || domain.y <= 0)
-            return R::failure(scene.name + ": particles.domain: not set and there is no grid to take it from; "
+            return R::failure(ErrorKind::BadScene, scene.name + ": particles.domain: not set and there is no grid to take it from; "
                                            "allowed: [width, height] in metres, both > 0");
         const std::size_t need = std::size_t(pc.capacity) * kBytesPerParticle;
         const std::size_t have = c.info().device_local_bytes;
         if (have && double(need) > 0.5 * double(have))
-            return R::failure(scene.name + ": particles.capacity: " + std::to_string(pc.capacity) + " needs " +
+            return R::failure(ErrorKind::OutOfMemory, scene.name + ": particles.capacity: " + std::to_string(pc.capacity) + " needs " +
                               gib(double(need)) + " of device memory; allowed: at most half of " + c.info().name +
                               "'s " + gib(double(have)));
         impl->particles = std::make_unique<sph::ParticleFluid>(c, pc, domain, scene.render);

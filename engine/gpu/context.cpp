@@ -63,7 +63,7 @@ Result<VkInstance> make_instance(bool validation) {
             return std::strcmp(p.layerName, kValidationLayer) == 0;
         });
         if (!found)
-            return Result<VkInstance>::failure(
+            return Result<VkInstance>::failure(ErrorKind::NoDriver,
                 "Vulkan validation was requested but VK_LAYER_KHRONOS_validation is not installed; "
                 "on Debian `apt-get install vulkan-validationlayers`");
         layers.push_back(kValidationLayer);
@@ -78,9 +78,9 @@ Result<VkInstance> make_instance(bool validation) {
     VkInstance instance = VK_NULL_HANDLE;
     const VkResult r = vkCreateInstance(&ci, nullptr, &instance);
     if (r == VK_ERROR_INCOMPATIBLE_DRIVER || r == VK_ERROR_INITIALIZATION_FAILED)
-        return Result<VkInstance>::failure("No Vulkan driver found: " + kInstallHint + ".");
+        return Result<VkInstance>::failure(ErrorKind::NoDriver, "No Vulkan driver found: " + kInstallHint + ".");
     if (r != VK_SUCCESS)
-        return Result<VkInstance>::failure("vkCreateInstance failed (VkResult " +
+        return Result<VkInstance>::failure(ErrorKind::NoDriver, "vkCreateInstance failed (VkResult " +
                                            std::to_string(int(r)) + ")");
     return instance;
 }
@@ -152,7 +152,7 @@ std::string lower(std::string s) {
 
 Result<Candidate> choose(const std::vector<Candidate>& all, const std::string& wanted) {
     if (all.empty())
-        return Result<Candidate>::failure("No Vulkan device found: " + kInstallHint + ".");
+        return Result<Candidate>::failure(ErrorKind::NoDevice, "No Vulkan device found: " + kInstallHint + ".");
     std::string refused;
     for (const Candidate& c : all)
         if (!c.info.usable) refused += "; [" + std::to_string(c.info.index) + "] " + c.info.name +
@@ -165,20 +165,20 @@ Result<Candidate> choose(const std::vector<Candidate>& all, const std::string& w
                                        : lower(c.info.name).find(lower(wanted)) != std::string::npos;
             if (!match) continue;
             if (!c.info.usable)
-                return Result<Candidate>::failure("--device " + wanted + ": " + c.info.name +
+                return Result<Candidate>::failure(ErrorKind::NoDevice, "--device " + wanted + ": " + c.info.name +
                                                   " cannot run slosh: " + c.info.refusal);
             return c;
         }
         std::string names;
         for (const Candidate& c : all)
             names += (names.empty() ? "" : ", ") + std::to_string(c.info.index) + " (" + c.info.name + ")";
-        return Result<Candidate>::failure("--device " + wanted + ": no such device; allowed: " + names);
+        return Result<Candidate>::failure(ErrorKind::NoDevice, "--device " + wanted + ": no such device; allowed: " + names);
     }
     const Candidate* best = nullptr;
     for (const Candidate& c : all)
         if (c.info.usable && (!best || c.score > best->score)) best = &c;
     if (!best)
-        return Result<Candidate>::failure("No usable Vulkan device" + refused + ". " + kInstallHint + ".");
+        return Result<Candidate>::failure(ErrorKind::NoDevice, "No usable Vulkan device" + refused + ". " + kInstallHint + ".");
     return *best;
 }
 
@@ -193,12 +193,12 @@ Result<std::vector<DeviceInfo>> list_devices() {
     using gpu::make_instance;
     using gpu::kInstallHint;
     auto instance = make_instance(false);
-    if (!instance) return Result<std::vector<DeviceInfo>>::failure(instance.error());
+    if (!instance) return Result<std::vector<DeviceInfo>>(instance.failure_info());
     std::vector<DeviceInfo> out;
     for (gpu::Candidate& c : describe(*instance)) out.push_back(std::move(c.info));
     vkDestroyInstance(*instance, nullptr);
     if (out.empty())
-        return Result<std::vector<DeviceInfo>>::failure("No Vulkan device found: " + kInstallHint + ".");
+        return Result<std::vector<DeviceInfo>>::failure(ErrorKind::NoDevice, "No Vulkan device found: " + kInstallHint + ".");
     return out;
 }
 
@@ -222,7 +222,7 @@ VKAPI_ATTR VkBool32 VKAPI_CALL Context::on_message(VkDebugUtilsMessageSeverityFl
 Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) {
     using R = Result<std::unique_ptr<Context>>;
     auto instance = make_instance(options.validation);
-    if (!instance) return R::failure(instance.error());
+    if (!instance) return R(instance.failure_info());
     std::unique_ptr<Context> ctx(new Context());
     ctx->instance_ = *instance;
 
@@ -237,12 +237,12 @@ Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) 
         mi.pUserData = ctx.get();
         auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
             vkGetInstanceProcAddr(ctx->instance_, "vkCreateDebugUtilsMessengerEXT"));
-        if (!create) return R::failure("VK_EXT_debug_utils is missing: cannot watch validation messages");
+        if (!create) return R::failure(ErrorKind::NoDriver, "VK_EXT_debug_utils is missing: cannot watch validation messages");
         SLOSH_VK(create(ctx->instance_, &mi, nullptr, &ctx->messenger_));
     }
 
     auto chosen = choose(describe(ctx->instance_), options.device);
-    if (!chosen) return R::failure(chosen.error());
+    if (!chosen) return R(chosen.failure_info());
     ctx->physical_ = chosen->handle;
     ctx->family_ = chosen->family;
     ctx->info_ = chosen->info;

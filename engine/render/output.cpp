@@ -39,10 +39,10 @@ std::vector<fs::path> old_frames(const fs::path& dir) {
 Result<bool> check_output_dir(const fs::path& dir, bool overwrite) {
     std::error_code ec;
     if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
-        return Result<bool>::failure(dir.string() + ": exists and is not a folder; allowed: a folder for the frames");
+        return Result<bool>::failure(ErrorKind::Io, dir.string() + ": exists and is not a folder; allowed: a folder for the frames");
     const std::vector<fs::path> old = old_frames(dir);
     if (!old.empty() && !overwrite)
-        return Result<bool>::failure(dir.string() + ": already holds " + std::to_string(old.size()) +
+        return Result<bool>::failure(ErrorKind::Io, dir.string() + ": already holds " + std::to_string(old.size()) +
                                      " frame file(s) (e.g. " + old.front().filename().string() +
                                      "); allowed: an empty folder, or pass --overwrite to replace them");
     return true;
@@ -52,7 +52,7 @@ Result<bool> prepare_output_dir(const fs::path& dir, bool overwrite) {
     if (auto r = check_output_dir(dir, overwrite); !r) return r;
     std::error_code ec;
     fs::create_directories(dir, ec);
-    if (ec) return Result<bool>::failure(dir.string() + ": cannot create the folder (" + ec.message() + ")");
+    if (ec) return Result<bool>::failure(ErrorKind::Io, dir.string() + ": cannot create the folder (" + ec.message() + ")");
     for (const fs::path& p : old_frames(dir)) fs::remove(p, ec);
     return true;
 }
@@ -102,7 +102,7 @@ Result<int> FrameWriter::close() {
         changed_.notify_all();
     }
     if (worker_.joinable()) worker_.join();
-    if (!error_.empty()) return Result<int>::failure(error_);
+    if (!error_.empty()) return Result<int>::failure(ErrorKind::Io, error_);
     return written_;
 }
 
@@ -129,11 +129,11 @@ Result<bool> write_npy(const fs::path& path, const float* data, const std::vecto
         out.write(len_bytes, 2);
         out.write(header.data(), std::streamsize(header.size()));
         out.write(reinterpret_cast<const char*>(data), std::streamsize(count * sizeof(float)));
-        if (!out) return Result<bool>::failure(path.string() + ": cannot write the .npy file");
+        if (!out) return Result<bool>::failure(ErrorKind::Io, path.string() + ": cannot write the .npy file");
     }
     std::error_code ec;
     fs::rename(tmp, path, ec);
-    if (ec) return Result<bool>::failure(path.string() + ": cannot write the .npy file (" + ec.message() + ")");
+    if (ec) return Result<bool>::failure(ErrorKind::Io, path.string() + ": cannot write the .npy file (" + ec.message() + ")");
     return true;
 }
 

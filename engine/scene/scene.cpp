@@ -749,20 +749,20 @@ Result<SceneConfig> parse_scene(std::string_view json_text, std::string_view sou
         try {
             doc = json::parse(json_text.begin(), json_text.end());
         } catch (const json::exception&) {
-            return Result<SceneConfig>::failure(malformed_json_error(json_text, source));
+            return Result<SceneConfig>::failure(ErrorKind::BadScene, malformed_json_error(json_text, source));
         }
         return read_scene(Reader(doc, "", source));
     } catch (const ParseError& e) {
-        return Result<SceneConfig>::failure(e.message);
+        return Result<SceneConfig>::failure(ErrorKind::BadScene, e.message);
     } catch (const std::exception& e) {  // e.g. std::bad_alloc: still an error value
-        return Result<SceneConfig>::failure(error(source, "", e.what(), "a scene this machine can load"));
+        return Result<SceneConfig>::failure(ErrorKind::BadScene, error(source, "", e.what(), "a scene this machine can load"));
     }
 }
 
 Result<SceneConfig> load_scene(const std::filesystem::path& path) {
     const std::string source = path.string();
     const auto cannot_read = [&](int err) {
-        return Result<SceneConfig>::failure(source + ": cannot read the file (" + std::strerror(err) +
+        return Result<SceneConfig>::failure(ErrorKind::Io, source + ": cannot read the file (" + std::strerror(err) +
                                             "); allowed: a readable JSON scene file");
     };
     errno = 0;
