@@ -5,15 +5,10 @@
 // weighted by its amount, opacity 1 - exp(-exposure * total), obstacles drawn with
 // anti-aliased edges from the bilinear solid mask, sRGB-ish gamma.
 #include "common.glsl"
+#include "render.glsl"
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
 layout(constant_id = 2) const uint LAYERS = 1u;
 
-layout(buffer_reference, std430, buffer_reference_align = 16) buffer RenderParams {
-    vec4 background;
-    vec4 obstacle;
-    vec4 colors[8];
-    float exposure;
-};
 
 layout(push_constant) uniform Push {
     GRID_HEADER
@@ -60,6 +55,5 @@ void main() {
     if (total > 1e-6) rgb = mix(rgb, colour / total, 1.0 - exp(-pc.params.exposure * total));
     float solid = smoothstep(0.35, 0.65, bilinear_solid(gs));
     rgb = mix(rgb, pc.params.obstacle.rgb, solid);
-    rgb = pow(clamp(rgb, 0.0, 1.0), vec3(1.0 / 2.2));
-    pc.image.v[px.x + px.y * pc.out_w] = packUnorm4x8(vec4(rgb, 1.0));
+    pc.image.v[px.x + px.y * pc.out_w] = packUnorm4x8(vec4(encode_gamma(rgb), 1.0));
 }

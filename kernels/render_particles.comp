@@ -5,15 +5,10 @@
 // thresholded with a soft edge; colour the weighted mix of the fluids there, lit from its
 // gradient. Obstacles from their signed distances. Blends over the image (or the background).
 #include "common.glsl"
+#include "render.glsl"
 #include "sph_types.glsl"
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
 
-layout(buffer_reference, std430, buffer_reference_align = 16) buffer RenderParams {
-    vec4 background;
-    vec4 obstacle;
-    vec4 colors[8];
-    float exposure;
-};
 
 layout(push_constant) uniform Push {
     SPH_HEADER
@@ -25,19 +20,12 @@ layout(push_constant) uniform Push {
 } pc;
 #include "sph.glsl"
 
-float solid_distance(Solid s, vec2 x) {
-    if (s.kind == 1u) return length(x - s.shape.xy) - s.shape.z;
-    vec2 c = 0.5 * (s.shape.xy + s.shape.zw), e = 0.5 * (s.shape.zw - s.shape.xy);
-    vec2 q = abs(x - c) - e;
-    return length(max(q, vec2(0.0))) + min(max(q.x, q.y), 0.0);
-}
-
 void main() {
     ivec2 px = ivec2(gl_GlobalInvocationID.xy);
     if (px.x >= pc.out_w || px.y >= pc.out_h) return;
     vec2 x = vec2((float(px.x) + 0.5) / float(pc.out_w), (float(pc.out_h - px.y) - 0.5) / float(pc.out_h)) * pc.sys.domain;
     uint index = uint(px.x + px.y * pc.out_w);
-    vec3 rgb = pc.clear != 0u ? pc.params.background.rgb : pow(unpackUnorm4x8(pc.image.v[index]).rgb, vec3(2.2));
+    vec3 rgb = pc.clear != 0u ? pc.params.background.rgb : decode_gamma(unpackUnorm4x8(pc.image.v[index]).rgb);
 
     float phi = 0.0;
     vec2 grad = vec2(0.0);
@@ -73,5 +61,5 @@ void main() {
         float dist = solid_distance(pc.sys.solids.s[k], x);
         rgb = mix(rgb, pc.params.obstacle.rgb, 1.0 - smoothstep(-0.5 * pixel, 0.5 * pixel, dist));
     }
-    pc.image.v[index] = packUnorm4x8(vec4(pow(clamp(rgb, 0.0, 1.0), vec3(1.0 / 2.2)), 1.0));
+    pc.image.v[index] = packUnorm4x8(vec4(encode_gamma(rgb), 1.0));
 }

@@ -9,28 +9,6 @@ layout(local_size_x_id = 0) in;
 layout(push_constant) uniform Push { SPH_HEADER } pc;
 #include "sph.glsl"
 
-// Signed distance (> 0 outside the solid) and its unit gradient.
-float solid_distance(Solid s, vec2 x, out vec2 grad) {
-    if (s.kind == 1u) {
-        vec2 d = x - s.shape.xy;
-        float len = length(d);
-        grad = len > 0.0 ? d / len : vec2(0.0, 1.0);
-        return len - s.shape.z;
-    }
-    vec2 c = 0.5 * (s.shape.xy + s.shape.zw), e = 0.5 * (s.shape.zw - s.shape.xy);
-    vec2 q = abs(x - c) - e;
-    vec2 sgn = vec2(x.x < c.x ? -1.0 : 1.0, x.y < c.y ? -1.0 : 1.0);
-    if (q.x > 0.0 || q.y > 0.0) {
-        vec2 o = max(q, vec2(0.0));
-        float len = length(o);
-        grad = sgn * o / len;
-        return len;
-    }
-    // Inside: the nearest face.
-    grad = q.x > q.y ? vec2(sgn.x, 0.0) : vec2(0.0, sgn.y);
-    return max(q.x, q.y);
-}
-
 // The velocity after contact with a surface of unit normal n: only an approaching particle
 // (v.n < 0) changes, v <- (1 - friction) v_t - restitution v_n.
 vec2 respond(vec2 v, vec2 n) {
@@ -71,14 +49,14 @@ void main() {
         atomicMin(pc.status.unstable_tag, pc.tag);
         atomicAdd(pc.status.unstable_count, 1u);
     }
-    atomicMax(pc.status.max_speed, floatBitsToUint(length(v)));
-    atomicMax(pc.status.max_accel, floatBitsToUint(length(a)));
+    atomicMax(pc.stats.max_speed, floatBitsToUint(length(v)));
+    atomicMax(pc.stats.max_accel, floatBitsToUint(length(a)));
     for (uint k = 0u; k < pc.sys.n_kill; ++k) {
         vec4 b = pc.sys.kill.b[k];
         if (all(greaterThanEqual(x, b.xy)) && all(lessThanEqual(x, b.zw))) {
             pc.sys.mass.v[i] = 0.0;
-            uint slot = atomicAdd(pc.status.killed, 1u);
-            if (slot < pc.extra) pc.status.killed_index[slot] = i;
+            uint slot = atomicAdd(pc.stats.killed, 1u);
+            if (slot < pc.extra) pc.stats.killed_index[slot] = i;
             break;
         }
     }

@@ -11,12 +11,7 @@ struct Fluid {
 };
 layout(buffer_reference, std430, buffer_reference_align = 16) buffer Fluids { Fluid f[]; };
 
-struct Solid {
-    vec4 shape;   // box: min.xy, max.xy; circle: centre.xy, radius, 0
-    uint kind;    // 0 box, 1 circle
-    uint pad0, pad1, pad2;
-};
-layout(buffer_reference, std430, buffer_reference_align = 16) buffer Solids { Solid s[]; };
+#include "geometry.glsl"
 layout(buffer_reference, std430, buffer_reference_align = 16) buffer Boxes { vec4 b[]; };
 
 // Everything about the particle system that does not change per dispatch (engine/sph/push.hpp).
@@ -32,5 +27,14 @@ layout(buffer_reference, std430, buffer_reference_align = 16) buffer SphSystem {
     float interface_tension, restitution, friction, normal_threshold;
 };
 
-#define SPH_HEADER Status status; SphSystem sys; uint count; uint tag; float dt; uint extra;
+// One frame's statistics (engine/sph/push.hpp SphStatsHeader), in the frame's status region.
+layout(buffer_reference, std430, buffer_reference_align = 4) buffer SphStats {
+    uint max_speed;   // float bits of max |v| (non-negative floats order as uints)
+    uint max_accel;   // float bits of max |a|
+    uint killed;      // particles removed by kill zones (their indices follow)
+    uint pad0;
+    uint killed_index[];
+};
+
+#define SPH_HEADER Status status; SphSystem sys; SphStats stats; uint count; uint tag; float dt; uint extra;
 

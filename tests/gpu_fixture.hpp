@@ -29,8 +29,7 @@ public:
     // Records `work` as one pass and runs it to completion.
     void run(const std::function<void(gpu::Recorder&)>& work) {
         ctx->run_now([&](VkCommandBuffer cmd) {
-            gpu::Recorder rec(cmd, nullptr);
-            rec.status = status.address();
+            gpu::Recorder rec(cmd, status.address());
             rec.pass("test");
             work(rec);
             rec.to_host();

@@ -92,14 +92,10 @@ TEST_CASE_METHOD(test::GpuFixture, "diffuse matches the reference for scalar and
 
     const double a_visc = double(s.cfg.viscosity) * s.dt / (h * h);
     run([&](gpu::Recorder& rec) {
-        std::array<float, 8> c;
-        c.fill(-1);
-        for (int l = 0; l < 3; ++l) {
-            const double a = double(s.cfg.layers[std::size_t(l)].diffusion) * s.dt / (h * h);
-            if (a > 0) c[std::size_t(l)] = float(1.0 / a);
-        }
-        fluid.record_diffuse(rec, fluid.dye(), c, s.cfg.diffusion_iterations);
-        fluid.record_diffuse(rec, fluid.velocity(), {float(1 / a_visc), float(1 / a_visc)}, s.cfg.diffusion_iterations);
+        // Each dye layer at its own rate (one of them 0: left as it is), the velocity at the
+        // scene's viscosity.
+        fluid.record_diffuse(rec, grid::FieldId::Dye, s.cfg.diffusion_iterations);
+        fluid.record_diffuse(rec, grid::FieldId::Velocity, s.cfg.diffusion_iterations);
     });
     const std::vector<float> dye = fluid.download(grid::FieldId::Dye);
     const std::vector<float> vel = fluid.download(grid::FieldId::Velocity);
@@ -130,8 +126,8 @@ TEST_CASE_METHOD(test::GpuFixture, "advect matches the reference, through walls 
     fluid.upload(grid::FieldId::Velocity, to_float({&u0, &v0}));
     fluid.upload(grid::FieldId::Dye, to_float({&dye0[0], &dye0[1], &dye0[2]}));
     run([&](gpu::Recorder& rec) {
-        fluid.record_advect(rec, fluid.dye(), fluid.velocity());      // dye by the velocity
-        fluid.record_advect(rec, fluid.velocity(), fluid.velocity()); // then self-advection
+        fluid.record_advect(rec, grid::FieldId::Dye);      // dye by the velocity
+        fluid.record_advect(rec, grid::FieldId::Velocity); // then self-advection
     });
     const std::vector<float> dye = fluid.download(grid::FieldId::Dye);
     const std::vector<float> vel = fluid.download(grid::FieldId::Velocity);

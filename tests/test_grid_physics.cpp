@@ -173,7 +173,7 @@ TEST_CASE_METHOD(test::GpuFixture, "advection of a constant field leaves it cons
     fluid.upload(grid::FieldId::Velocity, to_float({&u, &v}));
     fluid.upload(grid::FieldId::Dye, to_float({&c}));
     run([&](gpu::Recorder& rec) {
-        for (int k = 0; k < 5; ++k) fluid.record_advect(rec, fluid.dye(), fluid.velocity());
+        for (int k = 0; k < 5; ++k) fluid.record_advect(rec, grid::FieldId::Dye);
     });
     const std::vector<float> out = fluid.download(grid::FieldId::Dye);
     double worst = 0;
@@ -272,8 +272,7 @@ TEST_CASE_METHOD(test::GpuFixture, "a non-finite value is reported with the pass
     fluid.upload(grid::FieldId::Dye, dye);
     std::vector<gpu::PassMark> passes;
     ctx->run_now([&](VkCommandBuffer cmd) {
-        gpu::Recorder rec(cmd, nullptr);
-        rec.status = status.address();
+        gpu::Recorder rec(cmd, status.address());
         fluid.record_step(rec, 0.0, 0);
         passes = rec.passes();
     });

@@ -130,8 +130,7 @@ double timed_once(gpu::Context& ctx, const std::function<void(gpu::Recorder&)>& 
     gpu::TimestampPool pool(ctx, 64);
     std::uint32_t stamps = 0;
     ctx.run_now([&](VkCommandBuffer cmd) {
-        gpu::Recorder rec(cmd, &pool);
-        rec.status = status.address();
+        gpu::Recorder rec(cmd, status.address(), &pool);
         rec.pass("timed");
         record(rec);
         rec.finish();
@@ -196,10 +195,8 @@ json tradeoff(const BenchOptions& o, int n) {
 
             std::vector<float> dye(d0.begin(), d0.end());
             fluid.upload(grid::FieldId::Dye, dye);
-            std::array<float, 8> c;
-            c.fill(-1.0f);
-            c[0] = float(1.0 / a);
-            auto diffuse = [&](gpu::Recorder& rec) { fluid.record_diffuse(rec, fluid.dye(), c, iters); };
+            // The layer's diffusion was set above so that its coefficient is exactly a.
+            auto diffuse = [&](gpu::Recorder& rec) { fluid.record_diffuse(rec, grid::FieldId::Dye, iters); };
             timed_once(ctx, diffuse, status);
             fluid.upload(grid::FieldId::Dye, dye);
             const double diffuse_ms = timed_once(ctx, diffuse, status);

@@ -1,5 +1,7 @@
 #include "gpu/recorder.hpp"
 
+#include <stdexcept>
+
 #include "gpu/context.hpp"
 
 namespace slosh::gpu {
@@ -26,8 +28,16 @@ std::vector<double> TimestampPool::read(std::uint32_t count) const {
     return ns;
 }
 
-Recorder::Recorder(VkCommandBuffer cmd, TimestampPool* timestamps) : cmd_(cmd), timestamps_(timestamps) {
+Recorder::Recorder(VkCommandBuffer cmd, VkDeviceAddress status, TimestampPool* timestamps)
+    : cmd_(cmd), status_(status), timestamps_(cmd ? timestamps : nullptr) {
     if (timestamps_) vkCmdResetQueryPool(cmd_, timestamps_->handle(), 0, timestamps_->capacity());
+}
+
+Recorder Recorder::dry() { return Recorder(VK_NULL_HANDLE, 0, nullptr); }
+
+std::uint32_t Recorder::tag() const {
+    if (passes_.empty()) throw std::logic_error("slosh: a dispatch was recorded outside any pass");
+    return std::uint32_t(passes_.size() - 1);
 }
 
 void Recorder::stamp() {
@@ -43,6 +53,7 @@ void Recorder::pass(std::string_view name, int step) {
 void Recorder::finish() { stamp(); }
 
 void Recorder::barrier() {
+    if (dry_run()) return;
     VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
     mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
     mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT |
@@ -54,32 +65,43 @@ void Recorder::barrier() {
 void Recorder::dispatch_raw(const Kernel& k, std::uint32_t tx, std::uint32_t ty, const void* push,
                             std::uint32_t bytes) {
     if (tx == 0 || ty == 0) return;
+    ++dispatches_;
+    if (!passes_.empty()) ++passes_.back().dispatches;
+    if (dry_run()) return;
     vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, k.pipeline());
     vkCmdPushConstants(cmd_, k.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, bytes, push);
     vkCmdDispatch(cmd_, (tx + k.local_x() - 1) / k.local_x(), (ty + k.local_y() - 1) / k.local_y(), 1);
-    ++dispatches_;
-    if (!passes_.empty()) ++passes_.back().dispatches;
     barrier();
 }
 
 void Recorder::fill(const Buffer& b, std::uint32_t value) {
+    if (dry_run()) return;
     vkCmdFillBuffer(cmd_, b.handle(), 0, VK_WHOLE_SIZE, value);
     barrier();
 }
 
-void Recorder::update(const Buffer& b, const void* data, std::uint32_t bytes) {
-    vkCmdUpdateBuffer(cmd_, b.handle(), 0, bytes, data);
+void Recorder::fill(const Buffer& b, std::size_t offset, std::size_t bytes, std::uint32_t value) {
+    if (dry_run() || bytes == 0) return;
+    vkCmdFillBuffer(cmd_, b.handle(), offset, bytes, value);
+    barrier();
+}
+
+void Recorder::update(const Buffer& b, const void* data, std::uint32_t bytes, std::size_t offset) {
+    if (dry_run()) return;
+    vkCmdUpdateBuffer(cmd_, b.handle(), offset, bytes, data);
     barrier();
 }
 
 void Recorder::copy(const Buffer& src, const Buffer& dst, std::size_t bytes, std::size_t src_offset,
                     std::size_t dst_offset) {
+    if (dry_run() || bytes == 0) return;
     VkBufferCopy region{src_offset, dst_offset, bytes};
     vkCmdCopyBuffer(cmd_, src.handle(), dst.handle(), 1, &region);
     barrier();
 }
 
 void Recorder::to_host() {
+    if (dry_run()) return;
     VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
     mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
     mb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;

@@ -43,13 +43,21 @@ struct PassMark {
 
 class Recorder {
 public:
-    // `timestamps` may be null (no profiling).
-    Recorder(VkCommandBuffer cmd, TimestampPool* timestamps);
+    // Records into `cmd`; `status` is the frame's StatusHeader (gpu/status.hpp) the passes
+    // report into; `timestamps` may be null (no profiling).
+    Recorder(VkCommandBuffer cmd, VkDeviceAddress status, TimestampPool* timestamps = nullptr);
+    // A dry recorder: records no command at all, only the passes and their dispatch counts
+    // (how pass lists are derived from the code that really records them).
+    static Recorder dry();
 
     // Opens a named pass; the tag (its sequence number in this recorder) is what kernels
     // write into the status word when they produce a non-finite value.
     void pass(std::string_view name, int step = 0);   // `name` must outlive the recorder (a literal)
-    std::uint32_t tag() const { return std::uint32_t(passes_.size()) - 1; }
+    // The open pass's tag. Every dispatch belongs to a pass: asking with none open is an
+    // engine bug (std::logic_error), not a silent "no tag".
+    std::uint32_t tag() const;
+    VkDeviceAddress status() const { return status_; }
+    bool dry_run() const { return cmd_ == VK_NULL_HANDLE; }
 
     template <class Push>
     void dispatch(const Kernel& k, std::uint32_t threads_x, std::uint32_t threads_y, const Push& push) {
@@ -57,16 +65,14 @@ public:
         dispatch_raw(k, threads_x, threads_y, &push, sizeof(Push));
     }
     void fill(const Buffer& b, std::uint32_t value);
-    void update(const Buffer& b, const void* data, std::uint32_t bytes);   // bytes <= 65536
+    void fill(const Buffer& b, std::size_t offset, std::size_t bytes, std::uint32_t value);
+    void update(const Buffer& b, const void* data, std::uint32_t bytes, std::size_t offset = 0);   // bytes <= 65536
     void copy(const Buffer& src, const Buffer& dst, std::size_t bytes, std::size_t src_offset = 0,
               std::size_t dst_offset = 0);
     // Makes everything recorded so far visible to host reads after the fence.
     void to_host();
     // Writes the closing timestamp.
     void finish();
-
-    // The frame's status word (kernels/common.glsl Status) the passes report into.
-    VkDeviceAddress status = 0;
 
     VkCommandBuffer command_buffer() const { return cmd_; }
     const std::vector<PassMark>& passes() const { return passes_; }
@@ -78,6 +84,7 @@ private:
     void barrier();
     void stamp();
     VkCommandBuffer cmd_;
+    VkDeviceAddress status_;
     TimestampPool* timestamps_;
     std::vector<PassMark> passes_;
     std::uint32_t dispatches_ = 0;

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
+#include "geometry/solid_mask.hpp"
 #include "gpu/context.hpp"
 #include "grid/push.hpp"
-#include "grid/solid_mask.hpp"
+#include "render/params.hpp"
 
 namespace slosh::grid {
 
@@ -17,9 +19,18 @@ bool any_diffusion(const GridConfig& cfg) {
 }
 }  // namespace
 
+frame::MemoryNeed GridFluid::memory_need(const GridConfig& g) {
+    const std::size_t cells = std::size_t(g.width + 2) * std::size_t(g.height + 2);
+    std::size_t planes = 1;   // solid mask
+    if (g.has_velocity()) planes += 2 * 3 + 2 + 1 + (g.pressure_warm_start ? 2 : 0);
+    planes += g.layers.size() * 3;
+    return {"grid.size", std::to_string(g.width) + "x" + std::to_string(g.height), planes * cells * sizeof(float), 0.8,
+            "at most 80%"};
+}
+
 GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const RenderConfig& render)
     : ctx_(ctx), cfg_(cfg), dt_(dt), splat_done_(cfg.splats.size(), false) {
-    const std::vector<std::uint8_t> mask = solid_mask(cfg);
+    const std::vector<std::uint8_t> mask = geometry::solid_mask(cfg);
     std::vector<std::uint32_t> mask32(mask.begin(), mask.end());
     solid_ = gpu::Buffer(ctx, mask32.size() * 4);
     solid_.upload(mask32);
@@ -33,16 +44,9 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
     }
     if (!cfg.layers.empty()) dye_ = make_field(int(cfg.layers.size()), any_diffusion(cfg), cfg.has_velocity(), kScalar);
 
-    // Scene colours are sRGB (what a user picks); the kernel composites in linear light.
-    auto linear = [](float srgb) { return std::pow(srgb, 2.2f); };
-    RenderParams params{};
-    for (int k = 0; k < 3; ++k) {
-        params.background[k] = linear(render.background[k]);
-        params.obstacle[k] = linear(render.obstacle_color[k]);
-    }
-    for (std::size_t l = 0; l < cfg.layers.size(); ++l)
-        for (int k = 0; k < 3; ++k) params.colors[l][k] = linear(cfg.layers[l].color[k]);
-    params.exposure = render.exposure;
+    std::vector<glm::vec3> colors;
+    for (const DyeLayer& l : cfg.layers) colors.push_back(l.color);
+    const render::RenderParams params = render::make_params(render, colors);
     render_params_ = gpu::Buffer(ctx, sizeof(params));
     render_params_.upload(&params, sizeof(params));
 
@@ -59,7 +63,7 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
 
 GridFluid::~GridFluid() = default;
 
-Field GridFluid::make_field(int planes, bool diffuses, bool advects, std::uint32_t kinds) {
+GridFluid::Field GridFluid::make_field(int planes, bool diffuses, bool advects, std::uint32_t kinds) {
     Field f;
     f.planes = planes;
     const std::vector<std::uint32_t> constants{std::uint32_t(planes), kinds};
@@ -85,7 +89,7 @@ std::size_t GridFluid::device_bytes() const {
 }
 
 GridHeader GridFluid::header(const gpu::Recorder& rec) const {
-    return {solid_.address(), rec.status, cfg_.width, cfg_.height, cfg_.h(), rec.tag()};
+    return {solid_.address(), rec.status(), cfg_.width, cfg_.height, cfg_.h(), rec.tag()};
 }
 
 std::array<float, 8> GridFluid::dye_coefficients() const {
@@ -99,27 +103,39 @@ std::array<float, 8> GridFluid::dye_coefficients() const {
     return c;
 }
 
-std::vector<std::string> GridFluid::step_pass_names() const {
-    std::vector<std::string> names{"sources"};
-    if (velocity_) {
-        if (cfg_.viscosity > 0) names.push_back("diffuse_velocity");
-        for (const char* n : {"divergence", "pressure", "subtract_gradient", "advect_velocity", "divergence",
-                              "pressure", "subtract_gradient"})
-            names.push_back(n);
-    }
-    if (dye_) {
-        if (any_diffusion(cfg_)) names.push_back("diffuse_dye");
-        if (velocity_) names.push_back("advect_dye");
-    }
+// --- the step, as Stam wrote it ------------------------------------------------------
+
+void GridFluid::record_step(frame::FrameContext& frame, const frame::Step& step) {
+    record_step(frame.rec, step.t, step.index);
+}
+
+void GridFluid::record_step(gpu::Recorder& rec, double t, int step) { record_step(rec, due_sources(t), step); }
+
+void GridFluid::record_step(gpu::Recorder& rec, const std::vector<Source>& due, int step) {
+    record_sources(rec, due, step);
+    if (velocity_) record_velocity_step(rec, step);
+    if (dye_) record_density_step(rec, step);
+}
+
+std::vector<std::string_view> GridFluid::step_passes() {
+    const Cursors saved = cursors();
+    gpu::Recorder dry = gpu::Recorder::dry();
+    record_step(dry, every_source(), 0);
+    restore(saved);
+    std::vector<std::string_view> names;
+    for (const gpu::PassMark& p : dry.passes()) names.push_back(p.name);
     return names;
 }
 
-// --- the step, as Stam wrote it ------------------------------------------------------
+GridFluid::Cursors GridFluid::cursors() const {
+    return {velocity_.cur, dye_.cur, {pressure_fields_[0].cur, pressure_fields_[1].cur}};
+}
 
-void GridFluid::record_step(gpu::Recorder& rec, double t, int step) {
-    record_sources(rec, t, step);
-    if (velocity_) record_velocity_step(rec, step);
-    if (dye_) record_density_step(rec, step);
+void GridFluid::restore(const Cursors& c) {
+    velocity_.cur = c.velocity;
+    dye_.cur = c.dye;
+    pressure_fields_[0].cur = c.pressure[0];
+    pressure_fields_[1].cur = c.pressure[1];
 }
 
 void GridFluid::record_velocity_step(gpu::Recorder& rec, int step) {
@@ -147,8 +163,7 @@ void GridFluid::record_density_step(gpu::Recorder& rec, int step) {
 
 // --- the passes ----------------------------------------------------------------------
 
-void GridFluid::record_sources(gpu::Recorder& rec, double t, int step) {
-    struct Source { glm::vec2 pos; float radius; int layer; float amount; glm::vec2 dv; };
+std::vector<GridFluid::Source> GridFluid::due_sources(double t) {
     std::vector<Source> due;
     for (std::size_t k = 0; k < cfg_.splats.size(); ++k) {
         const Splat& s = cfg_.splats[k];
@@ -159,6 +174,19 @@ void GridFluid::record_sources(gpu::Recorder& rec, double t, int step) {
     for (const Emitter& e : cfg_.emitters)
         if (double(e.start) <= t && t < double(e.stop))
             due.push_back({e.position, e.radius, e.layer, e.rate * dt_, e.force * dt_});
+    return due;
+}
+
+std::vector<GridFluid::Source> GridFluid::every_source() const {
+    std::vector<Source> all;
+    for (const Splat& s : cfg_.splats) all.push_back({s.position, s.radius, s.layer, s.amount, s.velocity});
+    for (const Emitter& e : cfg_.emitters) all.push_back({e.position, e.radius, e.layer, e.rate * dt_, e.force * dt_});
+    return all;
+}
+
+void GridFluid::record_sources(gpu::Recorder& rec, double t, int step) { record_sources(rec, due_sources(t), step); }
+
+void GridFluid::record_sources(gpu::Recorder& rec, const std::vector<Source>& due, int step) {
     if (due.empty()) return;
 
     rec.pass("sources", step);
@@ -184,6 +212,19 @@ void GridFluid::record_sources(gpu::Recorder& rec, double t, int step) {
                         moves ? 1u : 0u};
         rec.dispatch(*add_source_, std::uint32_t(hi_x - lo_x + 1), std::uint32_t(hi_y - lo_y + 1), p);
     }
+}
+
+void GridFluid::record_diffuse(gpu::Recorder& rec, FieldId which, int iterations) {
+    if (which == FieldId::Velocity) {
+        const float a = cfg_.viscosity * dt_ / (cfg_.h() * cfg_.h());
+        record_diffuse(rec, velocity_, {1.0f / a, 1.0f / a}, iterations);
+    } else {
+        record_diffuse(rec, dye_, dye_coefficients(), iterations);
+    }
+}
+
+void GridFluid::record_advect(gpu::Recorder& rec, FieldId which) {
+    record_advect(rec, field(which), velocity_);
 }
 
 void GridFluid::record_diffuse(gpu::Recorder& rec, Field& f, const std::array<float, 8>& c, int iterations) {
@@ -263,23 +304,28 @@ void GridFluid::record_advect(gpu::Recorder& rec, Field& f, const Field& by) {
     f.cur = dst;
 }
 
-void GridFluid::record_render(gpu::Recorder& rec, const gpu::Buffer& image, int out_w, int out_h) const {
-    RenderPush p{header(rec), dye_ ? dye_.current().address() : 0, image.address(), render_params_.address(),
-                 out_w, out_h};
-    rec.dispatch(*render_, std::uint32_t(out_w), std::uint32_t(out_h), p);
+void GridFluid::record_render(gpu::Recorder& rec, const render::Target& target) const {
+    RenderPush p{header(rec), dye_ ? dye_.current().address() : 0, target.image, render_params_.address(),
+                 target.width, target.height};
+    rec.dispatch(*render_, std::uint32_t(target.width), std::uint32_t(target.height), p);
 }
 
 // --- host access ---------------------------------------------------------------------
 
-const Field& GridFluid::field(FieldId id) const {
+// The field an id names; Pressure is the last solve's (with warm start, the second projection's).
+template <class Self>
+auto& GridFluid::field_of(Self& self, FieldId id) {
     switch (id) {
-    case FieldId::Velocity: return velocity_;
-    case FieldId::Dye: return dye_;
-    case FieldId::Pressure: return pressure_fields_[cfg_.pressure_warm_start ? 1 : 0];   // the last solve
-    case FieldId::Divergence: return divergence_field_;
+    case FieldId::Velocity: return self.velocity_;
+    case FieldId::Pressure: return self.pressure_fields_[self.cfg_.pressure_warm_start ? 1 : 0];
+    case FieldId::Divergence: return self.divergence_field_;
+    case FieldId::Dye: break;
     }
-    return dye_;
+    return self.dye_;
 }
+
+const GridFluid::Field& GridFluid::field(FieldId id) const { return field_of(*this, id); }
+GridFluid::Field& GridFluid::field(FieldId id) { return field_of(*this, id); }
 
 std::vector<float> GridFluid::download(FieldId id) const {
     const Field& f = field(id);
@@ -288,7 +334,7 @@ std::vector<float> GridFluid::download(FieldId id) const {
 }
 
 void GridFluid::upload(FieldId id, const std::vector<float>& values) {
-    Field& f = const_cast<Field&>(field(id));
+    Field& f = field(id);
     if (!f) return;
     f.buffers[std::size_t(f.cur)].upload(values);
 }

@@ -1,11 +1,15 @@
 #pragma once
 // Stam's grid fluid on the GPU. Owns the fields the scene needs and records its passes;
-// step() reads like Stam's vel_step / dens_step.
+// the step reads like Stam's vel_step / dens_step.
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <string_view>
 #include <vector>
 
+#include <glm/vec2.hpp>
+
+#include "frame/system.hpp"
 #include "gpu/buffer.hpp"
 #include "gpu/kernel.hpp"
 #include "gpu/recorder.hpp"
@@ -16,39 +20,40 @@ namespace slosh::gpu { class Context; }
 
 namespace slosh::grid {
 
-// One field (one or more planes of (W+2)*(H+2) floats) with the buffers its passes
-// ping-pong between, and its pipeline variants (plane count and kinds specialised).
-// `cur` holds the field; the others are scratch.
-struct Field {
-    int planes = 0;
-    std::vector<gpu::Buffer> buffers;   // 2, or 3 for Jacobi diffusion
-    int cur = 0;
-    std::unique_ptr<gpu::Kernel> diffuse, advect;   // null when the field never does that
-    const gpu::Buffer& current() const { return buffers[std::size_t(cur)]; }
-    explicit operator bool() const { return planes > 0; }
-};
-
 enum class FieldId { Velocity, Dye, Pressure, Divergence };
 
-class GridFluid {
+class GridFluid final : public frame::System {
 public:
-    GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const RenderConfig& render);
-    ~GridFluid();
+    // Device memory a grid of this configuration allocates, and the share of the device it
+    // may take (checked before anything is allocated).
+    static frame::MemoryNeed memory_need(const GridConfig& cfg);
 
+    GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const RenderConfig& render);
+    ~GridFluid() override;
+
+    // --- the solver contract -------------------------------------------------------------
+    std::string_view name() const override { return "grid"; }
+    void record_step(frame::FrameContext& frame, const frame::Step& step) override;
+    render::Layer layer() const override { return render::Layer::Dye; }
+    // Composites the dye layers (and the obstacles) into the target.
+    void record_render(gpu::Recorder& rec, const render::Target& target) const override;
+    std::vector<std::string_view> step_passes() override;
+    std::size_t device_bytes() const override;
+
+    // --- the passes: the step is written in these; tests and the bench run them one by one
     // One time step starting at time t: sources, velocity step, density step.
     void record_step(gpu::Recorder& rec, double t, int step);
-    // Composites the dye layers into `image` (out_w*out_h RGBA8, row 0 on top).
-    void record_render(gpu::Recorder& rec, const gpu::Buffer& image, int out_w, int out_h) const;
-
-    // The passes, public so tests can run them one at a time.
+    // The splats due at t (each once) and the emitters active at t.
     void record_sources(gpu::Recorder& rec, double t, int step);
     void record_velocity_step(gpu::Recorder& rec, int step);
     void record_density_step(gpu::Recorder& rec, int step);
-    void record_diffuse(gpu::Recorder& rec, Field& f, const std::array<float, 8>& c, int iterations);
+    // Implicit diffusion of the dye (each layer at its rate) or the velocity (viscosity).
+    void record_diffuse(gpu::Recorder& rec, FieldId which, int iterations);
     // Projection `which` (0: after diffusion, 1: after advection); with warm start each has
     // its own pressure, the initial guess of its next solve.
     void record_project(gpu::Recorder& rec, int step, int which = 0);
-    void record_advect(gpu::Recorder& rec, Field& f, const Field& by);
+    // Semi-Lagrangian advection of the dye or the velocity by the current velocity.
+    void record_advect(gpu::Recorder& rec, FieldId which);
 
     // Blocking host access (tests, --dump): every plane of a field, solid cells included.
     std::vector<float> download(FieldId id) const;
@@ -58,18 +63,47 @@ public:
     int cells() const { return (cfg_.width + 2) * (cfg_.height + 2); }
     bool has_velocity() const { return bool(velocity_); }
     int layers() const { return dye_.planes; }
-    Field& velocity() { return velocity_; }
-    Field& dye() { return dye_; }
-    std::size_t device_bytes() const;
-
-    // Passes one step records when every source is active.
-    std::vector<std::string> step_pass_names() const;
 
 private:
+    // One field (one or more planes of (W+2)*(H+2) floats) with the buffers its passes
+    // ping-pong between, and its pipeline variants (plane count and kinds specialised).
+    // buffers[cur] holds the field; the others are scratch.
+    struct Field {
+        int planes = 0;
+        std::vector<gpu::Buffer> buffers;   // 2, or 3 for Jacobi diffusion
+        int cur = 0;
+        std::unique_ptr<gpu::Kernel> diffuse, advect;   // null when the field never does that
+        const gpu::Buffer& current() const { return buffers[std::size_t(cur)]; }
+        explicit operator bool() const { return planes > 0; }
+    };
+    // A source due in a step: a splat (once) or an active emitter (dv, amount already × dt).
+    struct Source {
+        glm::vec2 pos;
+        float radius;
+        int layer;
+        float amount;
+        glm::vec2 dv;
+    };
+    // Which buffer of each field is current: all the state recording changes.
+    struct Cursors {
+        int velocity = 0, dye = 0, pressure[2] = {0, 0};
+    };
+
+    std::vector<Source> due_sources(double t);   // marks the due splats as done
+    std::vector<Source> every_source() const;    // every splat and emitter (dry recordings)
+    void record_step(gpu::Recorder& rec, const std::vector<Source>& due, int step);
+    void record_sources(gpu::Recorder& rec, const std::vector<Source>& due, int step);
+    void record_diffuse(gpu::Recorder& rec, Field& f, const std::array<float, 8>& c, int iterations);
+    void record_advect(gpu::Recorder& rec, Field& f, const Field& by);
     GridHeader header(const gpu::Recorder& rec) const;
     std::array<float, 8> dye_coefficients() const;
     Field make_field(int planes, bool diffuses, bool advects, std::uint32_t kinds);
+    template <class Self>
+    static auto& field_of(Self& self, FieldId id);
     const Field& field(FieldId id) const;
+    Field& field(FieldId id);
+    Cursors cursors() const;
+    void restore(const Cursors& c);
 
     gpu::Context& ctx_;
     GridConfig cfg_;

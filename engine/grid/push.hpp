@@ -73,14 +73,4 @@ struct RenderPush {
 };
 static_assert(offsetof(RenderPush, out_h) == 60);
 
-// std430 block RenderParams in kernels/render_grid.comp.
-struct RenderParams {
-    float background[4];
-    float obstacle[4];
-    float colors[8][4];
-    float exposure;
-    float pad[3];
-};
-static_assert(sizeof(RenderParams) == 176);
-
 }  // namespace slosh::grid

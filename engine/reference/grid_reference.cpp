@@ -7,7 +7,7 @@
 #include <cmath>
 #include <utility>
 
-#include "grid/solid_mask.hpp"
+#include "geometry/solid_mask.hpp"
 
 namespace slosh::reference {
 
@@ -21,7 +21,7 @@ Grid<T>::Grid(int w, int h_cells, T cell)
 
 template <class T>
 Grid<T>::Grid(const GridConfig& cfg)
-    : W(cfg.width), H(cfg.height), h(T(cfg.h())), solid(grid::solid_mask(cfg)) {}
+    : W(cfg.width), H(cfg.height), h(T(cfg.h())), solid(geometry::solid_mask(cfg)) {}
 
 namespace {
 

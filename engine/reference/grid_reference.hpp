@@ -17,7 +17,7 @@ struct Grid {
     T h = 1;
     std::vector<std::uint8_t> solid;   // (W+2)*(H+2); border ring always 1
     Grid(int w, int h_cells, T cell);  // border ring solid, interior fluid
-    explicit Grid(const GridConfig& cfg); // size, h and obstacles (grid::solid_mask)
+    explicit Grid(const GridConfig& cfg); // size, h and obstacles (geometry::solid_mask)
     int stride() const { return W + 2; }
     int cells() const { return (W + 2) * (H + 2); }
     int idx(int i, int j) const { return i + (W + 2) * j; }

@@ -7,7 +7,9 @@
 #include <glm/geometric.hpp>
 
 #include "gpu/context.hpp"
-#include "grid/push.hpp"
+#include "gpu/status.hpp"
+#include "render/color.hpp"
+#include "render/params.hpp"
 
 namespace slosh::sph {
 
@@ -15,10 +17,11 @@ namespace {
 
 constexpr std::uint32_t kLocal = 128;            // particles per workgroup
 constexpr std::uint32_t kScanBlock = 1024;       // values per scan_blocks workgroup
-constexpr std::uint32_t kMaxCells = kScanBlock * 4096;
-constexpr std::size_t kStatusHeader = 32;        // Status before killed_index[]
-
-float linear(float srgb) { return std::pow(srgb, 2.2f); }
+// Bytes per particle slot: pos, vel, acc (vec2), mass, fluid, density, pressure, cell,
+// sorted (4 bytes each). The one rule behind the buffers below and memory_need().
+constexpr std::size_t kBytesPerParticle = 3 * 8 + 6 * 4;
+// Bytes per neighbour-grid cell: cell_start, cell_count, cursor.
+constexpr std::size_t kBytesPerCell = 3 * 4;
 
 struct RenderPush {
     SphPush s;
@@ -26,13 +29,24 @@ struct RenderPush {
     std::int32_t out_w, out_h;
     std::uint32_t clear, pad;
 };
-static_assert(sizeof(RenderPush) == 64);
+static_assert(sizeof(RenderPush) == 72);
+
+glm::ivec2 neighbour_cells(const ParticleConfig& cfg, glm::vec2 domain) {
+    return {std::max(1, int(std::ceil(domain.x / cfg.h))), std::max(1, int(std::ceil(domain.y / cfg.h)))};
+}
 
 }  // namespace
 
+frame::MemoryNeed ParticleFluid::memory_need(const ParticleConfig& cfg, glm::vec2 domain) {
+    const glm::ivec2 c = neighbour_cells(cfg, domain);
+    const std::size_t cells = std::size_t(c.x) * std::size_t(c.y);
+    return {"particles.capacity", std::to_string(cfg.capacity),
+            std::size_t(cfg.capacity) * kBytesPerParticle + cells * kBytesPerCell, 0.5, "at most half"};
+}
+
 ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::vec2 domain, const RenderConfig& render)
     : ctx_(ctx), cfg_(cfg), domain_(domain), emitters_(cfg_) {
-    cells_ = glm::ivec2(std::max(1, int(std::ceil(domain.x / cfg.h))), std::max(1, int(std::ceil(domain.y / cfg.h))));
+    cells_ = neighbour_cells(cfg, domain);
     n_cells_ = std::uint32_t(cells_.x) * std::uint32_t(cells_.y);
     const auto cap = std::size_t(cfg.capacity);
     auto device = [&](std::size_t bytes) { return gpu::Buffer(ctx, std::max<std::size_t>(bytes, 16)); };
@@ -58,7 +72,8 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
     std::vector<FluidBlock> fluids;
     for (const FluidType& f : cfg.fluids)
         fluids.push_back({f.rest_density, f.stiffness, f.viscosity, f.surface_tension, f.interface_color, {},
-                          {linear(f.color.x), linear(f.color.y), linear(f.color.z), 1.0f}});
+                          {render::linear_from_srgb(f.color.x), render::linear_from_srgb(f.color.y),
+                           render::linear_from_srgb(f.color.z), 1.0f}});
     fluids_ = device(fluids.size() * sizeof(FluidBlock));
     fluids_.upload(fluids);
     std::vector<SolidBlock> solids;
@@ -86,12 +101,7 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
     system_ = device(sizeof(sys));
     system_.upload(&sys, sizeof(sys));
 
-    grid::RenderParams params{};
-    for (int c = 0; c < 3; ++c) {
-        params.background[c] = linear(render.background[c]);
-        params.obstacle[c] = linear(render.obstacle_color[c]);
-    }
-    params.exposure = render.exposure;
+    const render::RenderParams params = render::make_params(render);
     render_params_ = device(sizeof(params));
     render_params_.upload(&params, sizeof(params));
 
@@ -112,6 +122,8 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
                      {surface ? 1u : 0u, cfg.interface_tension > 0 ? 1u : 0u, viscous ? 1u : 0u});
     integrate_ = kernel("sph_integrate", sizeof(SphPush));
     render_ = std::make_unique<gpu::Kernel>(ctx, "render_particles", sizeof(RenderPush), 16, 16);
+    scratch_stats_ = device(status_bytes());
+    stats_target_ = scratch_stats_.address();
 
     // The initial blocks, written now.
     const std::vector<NewParticle> blocks = block_particles(cfg_);
@@ -123,31 +135,27 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
 
 ParticleFluid::~ParticleFluid() = default;
 
-std::size_t ParticleFluid::status_bytes() const { return kStatusHeader + std::size_t(cfg_.capacity) * 4; }
+std::size_t ParticleFluid::status_bytes() const { return sizeof(SphStatsHeader) + std::size_t(cfg_.capacity) * 4; }
 
 std::size_t ParticleFluid::device_bytes() const {
     std::size_t total = 0;
     for (const gpu::Buffer* b : {&pos_, &vel_, &acc_, &mass_, &fluid_, &density_, &pressure_, &cell_, &sorted_,
                                  &cell_start_, &cell_count_, &cursor_, &block_sums_, &fluids_, &solids_, &kill_,
-                                 &system_, &render_params_})
+                                 &system_, &render_params_, &scratch_stats_})
         total += b->size();
     return total;
 }
 
-std::vector<std::string> ParticleFluid::step_pass_names() const {
-    return {"import", "bin", "prefix_sum", "scatter", "sort_cells", "density", "forces", "integrate"};
-}
-
 SphPush ParticleFluid::push(const gpu::Recorder& rec, float dt, std::uint32_t extra) const {
-    return {rec.status, system_.address(), count_, rec.tag(), dt, extra};
+    return {rec.status(), system_.address(), stats_target_, count_, rec.tag(), dt, extra};
 }
 
 // --- slots and emission ----------------------------------------------------------------
 
-std::vector<ParticleRecord> ParticleFluid::allocate(const std::vector<NewParticle>& particles, int frame) {
-    // Slots freed by kill zones two frames ago are known by now (the frame pipeline retires
-    // frame n-2 before it records frame n), whatever the caller's pattern of waits.
-    for (auto it = stats_.begin(); it != stats_.end() && it->first <= frame - 2;) {
+std::vector<ParticleRecord> ParticleFluid::allocate(const std::vector<NewParticle>& particles, int retired) {
+    // Slots freed by kill zones in retired frames are known by now, whatever the caller's
+    // pattern of waits (frame/frame.hpp kFramesInFlight).
+    for (auto it = stats_.begin(); it != stats_.end() && it->first <= retired;) {
         for (std::uint32_t i : it->second.killed) free_slots_.push_back(i);
         it->second.killed.clear();
         ++it;
@@ -175,46 +183,25 @@ void ParticleFluid::import_now(const std::vector<ParticleRecord>& records) {
     if (records.empty()) return;
     gpu::Buffer staging(ctx_, records.size() * sizeof(ParticleRecord), gpu::Memory::Upload);
     std::memcpy(staging.mapped(), records.data(), staging.size());
-    gpu::Buffer status(ctx_, kStatusHeader, gpu::Memory::Readback);   // import writes none of it
+    gpu::Buffer status(ctx_, sizeof(gpu::StatusHeader), gpu::Memory::Readback);   // import writes none of it
     ctx_.run_now([&](VkCommandBuffer cmd) {
-        gpu::Recorder rec(cmd, nullptr);
-        rec.status = status.address();
+        gpu::Recorder rec(cmd, status.address());
         rec.pass("import");
-        ImportPush p{push(rec), staging.address()};
-        p.s.count = std::uint32_t(records.size());
-        rec.dispatch(*import_, std::uint32_t(records.size()), 1, p);
+        record_import(rec, staging.address(), std::uint32_t(records.size()));
     });
 }
 
-void ParticleFluid::record_import(gpu::Recorder& rec, int frame, const std::vector<ParticleRecord>& records) {
-    if (records.empty()) return;
-    ImportSlot& slot = imports_[std::size_t(frame % kSlots)];
-    if (slot.frame != frame) {
-        slot.frame = frame;
-        slot.used = 0;
-        slot.retired.clear();
-    }
-    const std::size_t need = (slot.used + records.size()) * sizeof(ParticleRecord);
-    if (slot.buffer.size() < need) {
-        // Outgrown: a fresh buffer for the rest of this frame; the old one lives until the
-        // slot's next frame, since commands recorded this frame still read it.
-        if (slot.buffer) slot.retired.push_back(std::move(slot.buffer));
-        slot.buffer = gpu::Buffer(ctx_, std::max<std::size_t>(need * 2, 64 * sizeof(ParticleRecord)), gpu::Memory::Upload);
-        slot.used = 0;
-    }
-    std::memcpy(static_cast<ParticleRecord*>(slot.buffer.mapped()) + slot.used, records.data(),
-                records.size() * sizeof(ParticleRecord));
-    ImportPush p{push(rec), slot.buffer.address() + slot.used * sizeof(ParticleRecord)};
-    p.s.count = std::uint32_t(records.size());
-    rec.dispatch(*import_, std::uint32_t(records.size()), 1, p);
-    slot.used += records.size();
+void ParticleFluid::record_import(gpu::Recorder& rec, VkDeviceAddress records, std::uint32_t count) {
+    ImportPush p{push(rec), records};
+    p.s.count = count;
+    rec.dispatch(*import_, count, 1, p);
 }
 
-int ParticleFluid::substeps_for(int frame, double dt) const {
+int ParticleFluid::substeps_for(int retired, double dt) const {
     if (cfg_.substeps > 0) return cfg_.substeps;
     float v = initial_speed_, a = glm::length(cfg_.gravity);
-    // The newest finished frame that every run has finished by now: frame - 2.
-    if (auto it = stats_.find(frame - 2); it != stats_.end()) {
+    // The newest frame that every run has finished by now, whatever its pattern of waits.
+    if (auto it = stats_.find(retired); it != stats_.end()) {
         v = std::max(v, it->second.max_speed);
         a = std::max(a, it->second.max_accel);
     }
@@ -222,35 +209,55 @@ int ParticleFluid::substeps_for(int frame, double dt) const {
     return std::clamp(int(std::ceil(dt / sub - 1e-9)), 1, 1000);
 }
 
-void ParticleFluid::harvest(int frame, const void* status) {
-    std::uint32_t header[8];
-    std::memcpy(header, status, sizeof(header));
+void ParticleFluid::harvest(const frame::Retired& retired) {
+    SphStatsHeader header;
+    std::memcpy(&header, retired.region, sizeof(header));
     FrameStats s;
-    std::memcpy(&s.max_speed, &header[2], 4);
-    std::memcpy(&s.max_accel, &header[3], 4);
-    const std::uint32_t killed = std::min(header[4], std::uint32_t(cfg_.capacity));
+    std::memcpy(&s.max_speed, &header.max_speed, 4);
+    std::memcpy(&s.max_accel, &header.max_accel, 4);
+    const std::uint32_t killed = std::min(header.killed, std::uint32_t(cfg_.capacity));
     s.killed.resize(killed);
-    std::memcpy(s.killed.data(), static_cast<const std::uint8_t*>(status) + kStatusHeader, killed * 4);
+    if (killed) std::memcpy(s.killed.data(), retired.region + sizeof(header), killed * 4);
     std::sort(s.killed.begin(), s.killed.end());
-    alive_ -= std::uint32_t(s.killed.size());   // now; the slots are reused from frame + 2
-    stats_[frame] = std::move(s);
+    alive_ -= std::uint32_t(s.killed.size());   // now; the slots are reused once the frame counts as retired
+    stats_[retired.frame] = std::move(s);
     // Statistics older than the ones substeps_for() will still ask for are dropped once
     // their kills have been returned to the free list.
-    for (auto it = stats_.begin(); it != stats_.end() && it->first < frame - 4;)
+    for (auto it = stats_.begin(); it != stats_.end() && it->first < retired.frame - 2 * frame::kFramesInFlight;)
         it = it->second.killed.empty() ? stats_.erase(it) : std::next(it);
 }
 
 // --- the passes ------------------------------------------------------------------------
 
-void ParticleFluid::record_step(gpu::Recorder& rec, int frame, double t, double dt, int step) {
-    const std::vector<ParticleRecord> records = allocate(emitters_.emit(t, dt), frame);
+void ParticleFluid::record_step(frame::FrameContext& frame, const frame::Step& step) {
+    const std::vector<ParticleRecord> records = allocate(emitters_.emit(step.t, step.dt), frame.retired());
+    VkDeviceAddress address = 0;
     if (!records.empty()) {
-        rec.pass("import", step);
-        record_import(rec, frame, records);
+        const frame::Span span = frame.upload(records.size() * sizeof(ParticleRecord));
+        std::memcpy(span.host, records.data(), span.bytes);
+        address = span.address;
     }
-    const int n = substeps_for(frame, dt);
-    last_substeps_ = n;
-    for (int k = 0; k < n; ++k) record_substep(rec, float(dt / n), step);
+    last_substeps_ = substeps_for(frame.retired(), step.dt);
+    stats_target_ = frame.region;
+    record(frame.rec, address, std::uint32_t(records.size()), last_substeps_, step.dt, step.index);
+    stats_target_ = scratch_stats_.address();
+}
+
+void ParticleFluid::record(gpu::Recorder& rec, VkDeviceAddress records, std::uint32_t import_count, int substeps,
+                           double dt, int step) {
+    if (import_count > 0) {
+        rec.pass("import", step);
+        record_import(rec, records, import_count);
+    }
+    for (int k = 0; k < substeps; ++k) record_substep(rec, float(dt / substeps), step);
+}
+
+std::vector<std::string_view> ParticleFluid::step_passes() {
+    gpu::Recorder dry = gpu::Recorder::dry();
+    record(dry, 0, 1, 1, 1.0, 0);   // with an import and one substep
+    std::vector<std::string_view> names;
+    for (const gpu::PassMark& p : dry.passes()) names.push_back(p.name);
+    return names;
 }
 
 void ParticleFluid::record_substep(gpu::Recorder& rec, float dt, int step) {
@@ -289,9 +296,10 @@ void ParticleFluid::record_integrate(gpu::Recorder& rec, float dt) {
     rec.dispatch(*integrate_, threads(), 1, push(rec, dt, std::uint32_t(cfg_.capacity)));
 }
 
-void ParticleFluid::record_render(gpu::Recorder& rec, const gpu::Buffer& image, int out_w, int out_h, bool clear) const {
-    RenderPush p{push(rec), image.address(), render_params_.address(), out_w, out_h, clear ? 1u : 0u, 0};
-    rec.dispatch(*render_, std::uint32_t(out_w), std::uint32_t(out_h), p);
+void ParticleFluid::record_render(gpu::Recorder& rec, const render::Target& target) const {
+    RenderPush p{push(rec), target.image, render_params_.address(), target.width, target.height,
+                 target.clear ? 1u : 0u, 0};
+    rec.dispatch(*render_, std::uint32_t(target.width), std::uint32_t(target.height), p);
 }
 
 // --- host access -----------------------------------------------------------------------

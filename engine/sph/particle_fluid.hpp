@@ -2,14 +2,15 @@
 // Multi-fluid SPH on the GPU (Müller et al. 2003, 2005; docs/kernels.md "Particle fluid").
 // Owns the particle buffers (structure of arrays) and the neighbour grid, records the
 // passes of a substep, imports new particles written by the host, renders the liquid.
-#include <array>
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <string_view>
 #include <vector>
 
 #include <glm/vec2.hpp>
 
+#include "frame/system.hpp"
 #include "gpu/buffer.hpp"
 #include "gpu/kernel.hpp"
 #include "gpu/recorder.hpp"
@@ -28,31 +29,30 @@ struct ParticleData {
     std::vector<std::uint32_t> fluid;
 };
 
-// Frame statistics the integrate pass writes into the frame's status buffer.
-struct FrameStats {
-    float max_speed = 0, max_accel = 0;
-    std::vector<std::uint32_t> killed;
-};
-
-class ParticleFluid {
+class ParticleFluid final : public frame::System {
 public:
-    static constexpr int kSlots = 2;   // import buffers, one per frame in flight
+    // Device memory a particle system of this configuration allocates, and the share of the
+    // device it may take (checked before anything is allocated).
+    static frame::MemoryNeed memory_need(const ParticleConfig& cfg, glm::vec2 domain);
 
     ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::vec2 domain, const RenderConfig& render);
-    ~ParticleFluid();
+    ~ParticleFluid() override;
 
-    // Bytes of the status buffer a frame needs: the header and the kill list.
-    std::size_t status_bytes() const;
+    // --- the solver contract -------------------------------------------------------------
+    std::string_view name() const override { return "particles"; }
+    // The frame's statistics (SphStats, kernels/sph_types.glsl): max |v|, |a|, the kill list.
+    std::size_t status_bytes() const override;
+    // Host-side emission for the step, imported by a pass, then the substeps. Emission past
+    // capacity is refused and counted.
+    void record_step(frame::FrameContext& frame, const frame::Step& step) override;
+    // What a finished frame reported (kills, max speed and acceleration).
+    void harvest(const frame::Retired& retired) override;
+    render::Layer layer() const override { return render::Layer::Liquid; }
+    void record_render(gpu::Recorder& rec, const render::Target& target) const override;
+    std::vector<std::string_view> step_passes() override;
+    std::size_t device_bytes() const override;
 
-    // Host-side emission for the grid step [t, t + dt) of frame `frame` (import slot
-    // frame % kSlots), then the substeps. Emission past capacity is refused and counted.
-    void record_step(gpu::Recorder& rec, int frame, double t, double dt, int step);
-    // What frame `frame` reported once it finished (kills, max speed and acceleration).
-    void harvest(int frame, const void* status);
-    void record_render(gpu::Recorder& rec, const gpu::Buffer& image, int out_w, int out_h, bool clear) const;
-
-    // The passes (public for tests).
-    void record_import(gpu::Recorder& rec, int frame, const std::vector<ParticleRecord>& records);
+    // --- the passes: a substep is written in these; tests run them one by one ------------
     void record_bin(gpu::Recorder& rec, int step = 0);   // bin, prefix_sum, scatter, sort_cells
     void record_density(gpu::Recorder& rec);
     void record_forces(gpu::Recorder& rec);
@@ -60,8 +60,8 @@ public:
     void record_substep(gpu::Recorder& rec, float dt, int step);
 
     // Places particles into free slots (lowest first) and returns their records; refused
-    // ones are counted. Blocks are placed at construction.
-    std::vector<ParticleRecord> allocate(const std::vector<NewParticle>& particles, int frame);
+    // ones are counted. Slots freed by kill zones in frames up to `retired` are reused.
+    std::vector<ParticleRecord> allocate(const std::vector<NewParticle>& particles, int retired);
     // Blocking: writes records now (tests, the initial blocks).
     void import_now(const std::vector<ParticleRecord>& records);
     ParticleData download() const;
@@ -73,13 +73,21 @@ public:
     std::uint32_t count() const { return count_; }      // slots in use or used (high-water mark)
     std::uint32_t alive() const { return alive_; }
     std::uint64_t refused() const { return refused_; }
-    int substeps_for(int frame, double dt) const;
+    // Substeps for a step of `dt` from the statistics of frame `retired`.
+    int substeps_for(int retired, double dt) const;
     int last_substeps() const { return last_substeps_; }
     glm::ivec2 cells() const { return cells_; }
-    std::size_t device_bytes() const;
-    std::vector<std::string> step_pass_names() const;
 
 private:
+    // Frame statistics the integrate pass writes into the frame's SphStats.
+    struct FrameStats {
+        float max_speed = 0, max_accel = 0;
+        std::vector<std::uint32_t> killed;
+    };
+    // Records the step's passes: the import (when `import_count` > 0) and the substeps.
+    void record(gpu::Recorder& rec, VkDeviceAddress records, std::uint32_t import_count, int substeps, double dt,
+                int step);
+    void record_import(gpu::Recorder& rec, VkDeviceAddress records, std::uint32_t count);
     SphPush push(const gpu::Recorder& rec, float dt = 0.0f, std::uint32_t extra = 0) const;
     std::uint32_t threads() const { return std::max<std::uint32_t>(count_, 1); }
 
@@ -99,15 +107,10 @@ private:
     gpu::Buffer pos_, vel_, acc_, mass_, fluid_, density_, pressure_;
     gpu::Buffer cell_, sorted_, cell_start_, cell_count_, block_sums_, cursor_;
     gpu::Buffer fluids_, solids_, kill_, system_, render_params_;
-    // Per frame slot: the host-visible records of that frame's imports. A buffer outgrown
-    // mid-frame is kept (commands already refer to it) until the slot's next frame.
-    struct ImportSlot {
-        gpu::Buffer buffer;
-        std::size_t used = 0;   // records
-        int frame = -1;
-        std::vector<gpu::Buffer> retired;
-    };
-    std::array<ImportSlot, kSlots> imports_;
+    // Where the integrate pass writes its statistics: the frame's region while a frame is
+    // recorded, else this scratch buffer (passes run one by one, blocking imports).
+    gpu::Buffer scratch_stats_;
+    VkDeviceAddress stats_target_ = 0;
     std::unique_ptr<gpu::Kernel> import_, bin_, scan_blocks_, scan_sums_, scan_add_, scatter_, sort_cells_,
         density_k_, forces_, integrate_, render_;
 };

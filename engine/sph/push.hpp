@@ -34,20 +34,30 @@ struct SolidBlock {   // std430 Solid
 };
 static_assert(sizeof(SolidBlock) == 32);
 
+// std430 SphStats: the statistics one frame's substeps report (atomics), in the frame's
+// status region of the particle system; killed_index[] follows.
+struct SphStatsHeader {
+    std::uint32_t max_speed;   // float bits of max |v| (non-negative floats order as uints)
+    std::uint32_t max_accel;   // float bits of max |a|
+    std::uint32_t killed;      // particles removed by kill zones (their indices follow)
+    std::uint32_t pad;
+};
+static_assert(sizeof(SphStatsHeader) == 16);
+
 // SPH_HEADER
 struct SphPush {
-    VkDeviceAddress status, system;
+    VkDeviceAddress status, system, stats;
     std::uint32_t count, tag;
     float dt;
     std::uint32_t extra;   // integrate: capacity of the kill list
 };
-static_assert(sizeof(SphPush) == 32);
+static_assert(offsetof(SphPush, stats) == 16 && sizeof(SphPush) == 40);
 
 struct ImportPush {
     SphPush s;
     VkDeviceAddress records;
 };
-static_assert(sizeof(ImportPush) == 40);
+static_assert(sizeof(ImportPush) == 48);
 
 struct ScanPush {
     VkDeviceAddress src, dst, block_sums;

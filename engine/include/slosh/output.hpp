@@ -11,7 +11,8 @@
 #include <vector>
 
 #include "slosh/result.hpp"
-#include "slosh/simulation.hpp"
+#include "slosh/image.hpp"
+#include "slosh/snapshot.hpp"
 
 namespace slosh {
 

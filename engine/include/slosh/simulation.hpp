@@ -9,8 +9,10 @@
 #include <vector>
 
 #include "slosh/device.hpp"
+#include "slosh/image.hpp"
 #include "slosh/result.hpp"
 #include "slosh/scene.hpp"
+#include "slosh/snapshot.hpp"
 
 namespace slosh {
 
@@ -20,12 +22,6 @@ struct SimulationOptions {
     bool profile = false;        // GPU timestamps per pass
     int render_width = 0;        // 0 = the scene's render size
     int render_height = 0;
-};
-
-struct Image {
-    int frame = 0;
-    int width = 0, height = 0;
-    std::vector<std::uint8_t> rgba;   // row 0 on top
 };
 
 struct PassProfile {
@@ -39,20 +35,6 @@ struct Profile {
     std::vector<PassProfile> passes;   // in first-recorded order
     double median_gpu_ms = 0;          // whole frame, from timestamps
     double median_dispatches = 0;
-};
-
-// Raw fields of the grid for --dump (planes of (W+2)*(H+2) floats, j-major, border ring included).
-struct GridSnapshot {
-    int width = 0, height = 0;
-    std::vector<float> u, v, pressure;
-    std::vector<std::vector<float>> dye;
-};
-
-// Live particles for --dump: one row per particle, columns
-// x, y, vx, vy, mass, fluid, density, pressure.
-struct ParticleSnapshot {
-    std::size_t count = 0;
-    std::vector<float> rows;   // count * 8
 };
 
 // Particle bookkeeping for the run summary.
@@ -105,8 +87,8 @@ public:
     std::vector<std::string> validation_message_texts() const;
     const SceneConfig& scene() const;
 
-    struct Impl;
 private:
+    struct Impl;
     explicit Simulation(std::unique_ptr<Impl> impl);
     std::unique_ptr<Impl> impl_;
 };

@@ -1,8 +1,8 @@
-#include "grid/solid_mask.hpp"
+#include "geometry/solid_mask.hpp"
 
 #include <glm/geometric.hpp>
 
-namespace slosh::grid {
+namespace slosh::geometry {
 
 static bool inside(const Obstacle& o, glm::vec2 c) {
     switch (o.shape) {
@@ -29,4 +29,4 @@ std::vector<std::uint8_t> solid_mask(const GridConfig& cfg) {
     return mask;
 }
 
-}  // namespace slosh::grid
+}  // namespace slosh::geometry

@@ -1,0 +1,86 @@
+#pragma once
+// The frame pipeline: one command buffer per frame, kFramesInFlight frames on the GPU at
+// once, no stall on the hot path. It owns everything per frame slot (command buffer, fence,
+// status words, timestamps, upload and readback arenas, the rendered image) and runs the
+// systems through the solver contract (frame/system.hpp):
+//
+//   advance(): wait for the slot's previous frame (n − kFramesInFlight) → harvest it (status:
+//   blow-up?; each system's words; timestamps; the image) → record every step of every
+//   system → [render: compositor] → submit with the slot's fence.
+#include <vulkan/vulkan.h>
+
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "frame/frame.hpp"
+#include "frame/system.hpp"
+#include "gpu/buffer.hpp"
+#include "gpu/recorder.hpp"
+#include "slosh/image.hpp"
+#include "slosh/simulation.hpp"
+
+namespace slosh::frame {
+
+struct PipelineOptions {
+    int steps_per_frame = 1;
+    double dt = 1.0 / 60.0;
+    int width = 0, height = 0;        // rendered image
+    std::uint32_t background = 0xff000000u;   // packed RGBA8, when no system draws
+    bool profile = false;             // GPU timestamps per pass
+};
+
+class Pipeline {
+public:
+    Pipeline(gpu::Context& ctx, std::vector<System*> systems, const PipelineOptions& options);
+    ~Pipeline();   // waits for the frames in flight
+    Pipeline(const Pipeline&) = delete;
+    Pipeline& operator=(const Pipeline&) = delete;
+
+    // Records and submits one frame; renders it when `render`. False once a blow-up has
+    // been seen (no frame is recorded or delivered after it).
+    bool advance(bool render);
+    // The next rendered frame that has finished, in order; waits for it when `wait`.
+    std::optional<Image> take_image(bool wait);
+    // Waits for every frame in flight and harvests it.
+    void finish();
+
+    const std::optional<Blowup>& blowup() const { return blowup_; }
+    int frames() const { return frames_; }
+    long steps() const { return steps_; }
+    std::uint32_t last_dispatches() const { return last_dispatches_; }
+    Profile profile() const;
+    std::vector<std::string> step_passes() const;
+    // Fence waits so far: one per retired frame (the only wait on the hot path).
+    std::uint64_t fence_waits() const { return fence_waits_; }
+
+private:
+    struct Slot;
+    void retire_oldest();
+    void harvest(Slot& s);
+    void collect_profile(const Slot& s);
+
+    gpu::Context& ctx_;
+    std::vector<System*> systems_;
+    PipelineOptions options_;
+    std::vector<std::size_t> region_offset_;   // per system, in the status buffer
+    std::size_t status_bytes_ = 0;
+    std::vector<std::unique_ptr<Slot>> slots_;
+    std::deque<int> order_;                    // slots in flight, oldest first
+    std::deque<Image> ready_;
+    std::optional<Blowup> blowup_;
+    int frames_ = 0;
+    long steps_ = 0;
+    std::uint32_t last_dispatches_ = 0;
+    std::uint64_t fence_waits_ = 0;
+    // Profiling: per pass name, per-frame totals, in first-recorded order.
+    std::vector<std::string> pass_order_;
+    std::vector<std::vector<double>> pass_ms_, pass_dispatches_;
+    std::vector<double> frame_gpu_ms_, frame_dispatches_;
+};
+
+}  // namespace slosh::frame

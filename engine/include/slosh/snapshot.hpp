@@ -1,0 +1,21 @@
+#pragma once
+// Raw simulation state copied to the host (--dump, tests).
+#include <cstddef>
+#include <vector>
+
+namespace slosh {
+
+// Raw fields of the grid (planes of (W+2)*(H+2) floats, j-major, border ring included).
+struct GridSnapshot {
+    int width = 0, height = 0;
+    std::vector<float> u, v, pressure;
+    std::vector<std::vector<float>> dye;
+};
+
+// Live particles: one row per particle, columns x, y, vx, vy, mass, fluid, density, pressure.
+struct ParticleSnapshot {
+    std::size_t count = 0;
+    std::vector<float> rows;   // count * 8
+};
+
+}  // namespace slosh
