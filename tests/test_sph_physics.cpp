@@ -20,6 +20,7 @@
 
 #include "slosh/simulation.hpp"
 #include "sph/emission.hpp"
+#include "sph/time_step.hpp"
 
 using namespace slosh;
 

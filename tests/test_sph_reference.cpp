@@ -239,7 +239,7 @@ Particles mixed_cloud(const ParticleConfig& cfg, bool with_dead) {
     for (int b = 0; b < 16; ++b)
         for (int a = 0; a < 16; ++a) {
             const int f = (a + 2 * b) % 3 == 0 ? 1 : 0;
-            const double m = lattice_mass(double(cfg.fluids[std::size_t(f)].rest_density), h, s) * (1.0 + 0.25 * u(rng));
+            const double m = lattice_mass(double(cfg.fluids[std::size_t(f)].rest_density), s, h) * (1.0 + 0.25 * u(rng));
             const glm::dvec2 x{5.0 + (a + 0.3 * u(rng)) * s, 5.0 + (b + 0.3 * u(rng)) * s};
             const glm::dvec2 v{u(rng), u(rng)};
             if (with_dead && (a * 16 + b) % 13 == 5) p.push(x + glm::dvec2{0.1 * s, 0.0}, v, 0.0, 1 - f);
@@ -376,7 +376,7 @@ TEST_CASE("SPH: a uniform lattice sits at rest density with zero pressure", "[re
     for (int b = -20; b <= 20; ++b)
         for (int a = -20; a <= 20; ++a) sum += W.poly6(std::hypot(a * s, b * s));
     const double m = rho0 / sum;
-    CHECK(std::abs(lattice_mass(rho0, h, s) / m - 1.0) < 1e-14);   // same sum, other order
+    CHECK(std::abs(lattice_mass(rho0, s, h) / m - 1.0) < 1e-14);   // same sum, other order
 
     const int N = 24;
     const glm::dvec2 v0{0.3, -0.1};
@@ -436,6 +436,12 @@ TEST_CASE("SPH obstacles: signed distances and gradients", "[reference][sph]") {
     CHECK(glm::length(n - glm::dvec2{0.6, 0.8}) < 1e-12);
     CHECK(std::abs(obstacle_distance(circle, {0.25, 0.7}, &n) - (0.05 - 0.125)) < 1e-12);
     CHECK(glm::length(n - glm::dvec2{0.0, -1.0}) < 1e-12);
+    // Equally near two faces (the medial axis of a square box): the bottom/top face wins, as
+    // in kernels/geometry.glsl and engine/geometry/distance.cpp.
+    CHECK(std::abs(obstacle_distance(box, {0.5, 0.5}, &n) - (0.5 - hi)) < 1e-12);
+    CHECK(n == glm::dvec2{0.0, 1.0});
+    CHECK(std::abs(obstacle_distance(box, {0.45, 0.45}, &n) - (lo - 0.45)) < 1e-12);
+    CHECK(n == glm::dvec2{0.0, -1.0});
 
     // The gradient is the unit gradient of the distance (central differences, away from the
     // medial axis and corners where d is not differentiable): 1e-6.
@@ -622,7 +628,7 @@ DamStats run_dam(const ParticleConfig& cfg, int steps, int second_fluid_every = 
     for (int j = 0; j < 20; ++j)
         for (int i = 0; i < 10; ++i) {
             const int f = second_fluid_every > 0 && (j / second_fluid_every) % 2 == 1 ? 1 : 0;
-            const double m = lattice_mass(double(cfg.fluids[std::size_t(f)].rest_density), h, s);
+            const double m = lattice_mass(double(cfg.fluids[std::size_t(f)].rest_density), s, h);
             p.push({(i + 0.5) * s, (j + 0.5) * s}, {0.0, 0.0}, m, f);
         }
     auto energy = [&] { return kinetic_energy(p) + potential_energy(p, g); };

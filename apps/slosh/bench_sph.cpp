@@ -17,6 +17,7 @@
 #include "slosh/simulation.hpp"
 #include "sph/cpu_sph.hpp"
 #include "sph/emission.hpp"
+#include "sph/time_step.hpp"
 
 namespace slosh::cli {
 

@@ -213,7 +213,7 @@ double obstacle_distance(const Obstacle& o, glm::dvec2 x, glm::dvec2* gradient) 
         if (q.x > 0.0 && q.y > 0.0) {                // outside, nearest to a corner
             dist = glm::length(q);
             grad = sgn * q / dist;
-        } else if (q.x >= q.y) {                     // nearest face is left/right (ties: x)
+        } else if (q.x > q.y) {                      // nearest face is left/right (ties: bottom/top)
             dist = q.x;
             grad = {sgn.x, 0.0};
         } else {                                     // nearest face is bottom/top
@@ -273,7 +273,7 @@ void step(const ParticleConfig& cfg, glm::dvec2 domain, Particles& p, double dt)
 
 // --- helpers -----------------------------------------------------------------------------------
 
-double lattice_mass(double rho0, double h, double s) {
+double lattice_mass(double rho0, double s, double h) {
     const Kernels W{h};
     const int n = int(std::ceil(h / s)) + 1;
     double sum = 0.0;
@@ -287,10 +287,14 @@ double lattice_mass(double rho0, double h, double s) {
 
 double adaptive_dt(const ParticleConfig& cfg, const Particles& p) {
     const double h = double(cfg.h);
-    double c_max = 0.0, rho0_min = std::numeric_limits<double>::infinity(), mu_max = 0.0;
+    // The viscous condition must hold at the smallest density a particle can have: alone, it
+    // sums only its own mass, rho_self = m W(0) with m the lattice mass.
+    const Kernels W{h};
+    double c_max = 0.0, rho_self_min = std::numeric_limits<double>::infinity(), mu_max = 0.0;
     for (const FluidType& f : cfg.fluids) {
         c_max = std::max(c_max, std::sqrt(double(f.stiffness)));
-        rho0_min = std::min(rho0_min, double(f.rest_density));
+        const double m = lattice_mass(double(f.rest_density), double(cfg.lattice()), h);
+        rho_self_min = std::min(rho_self_min, m * W.poly6(0.0));
         mu_max = std::max(mu_max, double(f.viscosity));
     }
     double v_max = 0.0, a_max = 0.0;
@@ -301,7 +305,7 @@ double adaptive_dt(const ParticleConfig& cfg, const Particles& p) {
     }
     double dt = std::numeric_limits<double>::infinity();
     if (c_max + v_max > 0.0) dt = std::min(dt, double(cfg.cfl) * h / (c_max + v_max));
-    if (mu_max > 0.0) dt = std::min(dt, 0.125 * h * h * rho0_min / mu_max);
+    if (mu_max > 0.0) dt = std::min(dt, 0.125 * h * h * rho_self_min / mu_max);
     if (a_max > 0.0) dt = std::min(dt, 0.25 * std::sqrt(h / a_max));
     return dt;
 }

@@ -48,12 +48,13 @@ void step(const ParticleConfig& cfg, glm::dvec2 domain, Particles& p, double dt)
 
 // Mass of a lattice particle (docs/kernels.md "Particle mass from a lattice"):
 // rho0 / sum_j W_poly6(|x_0 - x_j|) over the infinite square lattice of spacing s (j includes 0).
-double lattice_mass(double rho0, double h, double s);
+// (Same argument order as the engine's sph::lattice_mass.)
+double lattice_mass(double rho0, double s, double h);
 
 // Upper bound on an adaptive substep (docs/kernels.md "Time step") from the current state:
-// min(cfl h / (c_max + |v|_max), 0.125 h^2 min(rho0) / max(mu), 0.25 sqrt(h / |a|_max)),
-// c = sqrt(k), over cfg.fluids and the live particles; a term whose denominator is 0 is
-// dropped (infinity when all are).
+// min(cfl h / (c_max + |v|_max), 0.125 h^2 min(rho_self) / max(mu), 0.25 sqrt(h / |a|_max)),
+// c = sqrt(k), rho_self = m W(0) at the lattice mass m, over cfg.fluids and the live
+// particles; a term whose denominator is 0 is dropped (infinity when all are).
 double adaptive_dt(const ParticleConfig& cfg, const Particles& p);
 
 // Boundary skin b = 0.1 h.

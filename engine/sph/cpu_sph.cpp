@@ -1,5 +1,8 @@
 #include "sph/cpu_sph.hpp"
 
+#include "geometry/distance.hpp"
+#include "sph/kernels.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -18,27 +21,6 @@ glm::vec2 respond(glm::vec2 v, glm::vec2 n, float restitution, float friction) {
     if (!(vn < 0.0f)) return v;
     const glm::vec2 vt = v - vn * n;
     return (1.0f - friction) * vt - restitution * vn * n;
-}
-
-// Signed distance (> 0 outside the solid) and its unit gradient, as kernels/sph_integrate.comp.
-float solid_distance(const Obstacle& o, glm::vec2 x, glm::vec2& grad) {
-    if (o.shape == Obstacle::Shape::Circle) {
-        const glm::vec2 d = x - o.center;
-        const float len = glm::length(d);
-        grad = len > 0.0f ? d / len : glm::vec2(0.0f, 1.0f);
-        return len - o.radius;
-    }
-    const glm::vec2 c = 0.5f * (o.min + o.max), e = 0.5f * (o.max - o.min);
-    const glm::vec2 q = glm::abs(x - c) - e;
-    const glm::vec2 sgn{x.x < c.x ? -1.0f : 1.0f, x.y < c.y ? -1.0f : 1.0f};
-    if (q.x > 0.0f || q.y > 0.0f) {
-        const glm::vec2 out = glm::max(q, glm::vec2(0.0f));
-        const float len = glm::length(out);
-        grad = sgn * out / len;
-        return len;
-    }
-    grad = q.x > q.y ? glm::vec2(sgn.x, 0.0f) : glm::vec2(0.0f, sgn.y);   // inside: nearest face
-    return std::max(q.x, q.y);
 }
 
 }  // namespace
@@ -254,7 +236,7 @@ void CpuSph::integrate(float dt) {
         glm::vec2 xi = x[i] + dt * vi;
         for (const Obstacle& o : cfg_.obstacles) {
             glm::vec2 nrm;
-            const float d = solid_distance(o, xi, nrm);
+            const float d = geometry::signed_distance(o, xi, &nrm);
             if (d < skin_) {
                 xi += (skin_ - d) * nrm;
                 vi = respond(vi, nrm, e, fr);

@@ -4,32 +4,12 @@
 #include <cmath>
 #include <numbers>
 
+#include "sph/kernels.hpp"
+
 namespace slosh::sph {
 
 namespace {
 constexpr double kPi = std::numbers::pi;
-}
-
-KernelConstants::KernelConstants(double h_)
-    : h(h_),
-      poly6(4.0 / (kPi * std::pow(h_, 8))),
-      grad_poly6(-24.0 / (kPi * std::pow(h_, 8))),
-      lap_poly6(-48.0 / (kPi * std::pow(h_, 8))),
-      grad_spiky(-30.0 / (kPi * std::pow(h_, 5))),
-      lap_visc(40.0 / (kPi * std::pow(h_, 5))) {}
-
-double KernelConstants::W_poly6(double r2) const {
-    const double d = h * h - r2;
-    return d > 0 ? poly6 * d * d * d : 0.0;
-}
-
-double lattice_mass(double rest_density, double spacing, double h) {
-    const KernelConstants k(h);
-    const int reach = int(std::ceil(h / spacing));
-    double sum = 0;
-    for (int j = -reach; j <= reach; ++j)
-        for (int i = -reach; i <= reach; ++i) sum += k.W_poly6(spacing * spacing * double(i * i + j * j));
-    return rest_density / sum;
 }
 
 std::vector<NewParticle> block_particles(const ParticleConfig& cfg) {
@@ -96,24 +76,6 @@ std::vector<NewParticle> Emitters::emit(double t, double dt) {
         }
     }
     return out;
-}
-
-double adaptive_dt(const ParticleConfig& cfg, double max_speed, double max_accel) {
-    const double h = cfg.h;
-    // The viscous condition dt <= 0.125 h^2 rho / mu holds for the smallest density a
-    // particle can have, not the rest density: a lone particle or a thin splash sums only its
-    // own mass, rho >= m W(0) = m 4/(pi h^2) (about rho0/pi at the lattice mass).
-    double c = 0, rho_min = 1e300, mu_max = 0;
-    for (const FluidType& f : cfg.fluids) {
-        c = std::max(c, std::sqrt(double(f.stiffness)));
-        const double self = lattice_mass(double(f.rest_density), cfg.lattice(), h) * KernelConstants(h).poly6 * std::pow(h, 6);
-        rho_min = std::min(rho_min, self);
-        mu_max = std::max(mu_max, double(f.viscosity));
-    }
-    double dt = double(cfg.cfl) * h / (c + max_speed);
-    if (mu_max > 0) dt = std::min(dt, 0.125 * h * h * rho_min / mu_max);
-    if (max_accel > 0) dt = std::min(dt, 0.25 * std::sqrt(h / max_accel));
-    return dt;
 }
 
 }  // namespace slosh::sph

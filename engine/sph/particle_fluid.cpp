@@ -10,6 +10,8 @@
 #include "gpu/status.hpp"
 #include "render/color.hpp"
 #include "render/params.hpp"
+#include "sph/kernels.hpp"
+#include "sph/time_step.hpp"
 
 namespace slosh::sph {
 

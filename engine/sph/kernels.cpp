@@ -1,0 +1,34 @@
+#include "sph/kernels.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace slosh::sph {
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+}
+
+KernelConstants::KernelConstants(double h_)
+    : h(h_),
+      poly6(4.0 / (kPi * std::pow(h_, 8))),
+      grad_poly6(-24.0 / (kPi * std::pow(h_, 8))),
+      lap_poly6(-48.0 / (kPi * std::pow(h_, 8))),
+      grad_spiky(-30.0 / (kPi * std::pow(h_, 5))),
+      lap_visc(40.0 / (kPi * std::pow(h_, 5))) {}
+
+double KernelConstants::W_poly6(double r2) const {
+    const double d = h * h - r2;
+    return d > 0 ? poly6 * d * d * d : 0.0;
+}
+
+double lattice_mass(double rest_density, double spacing, double h) {
+    const KernelConstants k(h);
+    const int reach = int(std::ceil(h / spacing));
+    double sum = 0;
+    for (int j = -reach; j <= reach; ++j)
+        for (int i = -reach; i <= reach; ++i) sum += k.W_poly6(spacing * spacing * double(i * i + j * j));
+    return rest_density / sum;
+}
+
+}  // namespace slosh::sph
