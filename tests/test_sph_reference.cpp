@@ -438,7 +438,8 @@ TEST_CASE("SPH obstacles: signed distances and gradients", "[reference][sph]") {
     CHECK(glm::length(n - glm::dvec2{0.0, -1.0}) < 1e-12);
     // Equally near two faces (the medial axis of a square box): the bottom/top face wins, as
     // in kernels/geometry.glsl and engine/geometry/distance.cpp.
-    CHECK(std::abs(obstacle_distance(box, {0.5, 0.5}, &n) - (0.5 - hi)) < 1e-12);
+    const double mid = 0.5 * (lo + hi);   // the box's centre in double
+    CHECK(std::abs(obstacle_distance(box, {mid, mid}, &n) - (lo - mid)) < 1e-12);
     CHECK(n == glm::dvec2{0.0, 1.0});
     CHECK(std::abs(obstacle_distance(box, {0.45, 0.45}, &n) - (lo - 0.45)) < 1e-12);
     CHECK(n == glm::dvec2{0.0, -1.0});
