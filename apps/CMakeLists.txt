@@ -1,4 +1,6 @@
-add_executable(slosh slosh/main.cpp slosh/bench.cpp slosh/bench_sph.cpp slosh/bench_common.cpp)
-target_link_libraries(slosh PRIVATE slosh_engine slosh_engine_internal CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The apps use only the public engine (engine/include/slosh); the bench is its own target
+# (bench/), since it times single passes through the internals.
+add_executable(slosh slosh/main.cpp)
+target_link_libraries(slosh PRIVATE slosh_engine CLI11::CLI11)
 add_executable(slosh_game_loop examples/game_loop.cpp)
 target_link_libraries(slosh_game_loop PRIVATE slosh_engine)

@@ -2,9 +2,9 @@ find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(slosh_tests ${TEST_SOURCES})
-target_link_libraries(slosh_tests PRIVATE slosh_engine slosh_engine_internal Catch2::Catch2 nlohmann_json::nlohmann_json)
+target_link_libraries(slosh_tests PRIVATE slosh_engine slosh_engine_internal slosh_reference slosh_baselines Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_compile_definitions(slosh_tests PRIVATE SLOSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SLOSH_CLI="$<TARGET_FILE:slosh>")
-add_dependencies(slosh_tests slosh slosh_game_loop)
+add_dependencies(slosh_tests slosh slosh-bench slosh_game_loop)
 # GCC 12 reports a false -Wrestrict inside libstdc++'s std::string operator+ at -O3 (GCC bug
 # 105329); the tests build strings that way a lot.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)

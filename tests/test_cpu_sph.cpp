@@ -1,4 +1,4 @@
-// The single-thread float CPU SPH (engine/sph/cpu_sph.*, the CPU baseline of `slosh bench
+// The single-thread float CPU SPH (bench/cpu_sph.*, the CPU baseline of `slosh-bench
 // sph`) against the double-precision brute-force reference, one substep on ~300 particles of
 // three fluids with surface and interface tension, obstacles, walls, a kill zone, dead slots.
 #include <catch2/catch.hpp>
@@ -10,7 +10,7 @@
 #include <glm/geometric.hpp>
 
 #include "reference/sph_reference.hpp"
-#include "sph/cpu_sph.hpp"
+#include "bench/cpu_sph.hpp"
 
 using namespace slosh;
 namespace ref = slosh::reference::sph;
@@ -73,7 +73,7 @@ TEST_CASE("the CPU float SPH matches the double reference over one substep", "[s
     const std::vector<sph::NewParticle> ps = particles(rng);
     REQUIRE(ps.size() == 300);
 
-    sph::CpuSph cpu(cfg, kDomain);
+    bench::CpuSph cpu(cfg, kDomain);
     cpu.add(ps);
     ref::Particles rp = to_reference(ps);   // the same float inputs, in double
 
@@ -147,7 +147,7 @@ TEST_CASE("the CPU SPH's cell list covers a lattice at rest: density rho0, no ne
     cfg.fluids = {{"water", {0, 0, 1}, 1000, 200, 1.0f, 0.0f, 0.0f}};
     cfg.blocks = {{{0.0f, 0.0f}, {0.6f, 0.4f}, 0, {0.0f, 0.0f}}};
     const glm::vec2 domain{0.6f, 0.4f};
-    sph::CpuSph cpu(cfg, domain);
+    bench::CpuSph cpu(cfg, domain);
     cpu.add(sph::block_particles(cfg));
     REQUIRE(cpu.size() == 30 * 20);
     cpu.bin();

@@ -1,4 +1,4 @@
-// slosh: the command-line front end. run | validate | devices | bench
+// slosh: the command-line front end. run | validate | devices (benches: slosh-bench)
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -9,7 +9,6 @@
 #include <regex>
 #include <string>
 
-#include "cli.hpp"
 #include "slosh/output.hpp"
 #include "slosh/scene.hpp"
 #include "slosh/simulation.hpp"
@@ -19,12 +18,13 @@ using Clock = std::chrono::steady_clock;
 
 namespace slosh::cli {
 
+namespace {
+
+// True when SLOSH_VALIDATION is set to a non-empty value other than "0".
 bool validation_from_env() {
     const char* v = std::getenv("SLOSH_VALIDATION");
     return v && *v && std::string(v) != "0";
 }
-
-namespace {
 
 int fail(const std::string& message) {
     std::fprintf(stderr, "slosh: %s\n", message.c_str());
@@ -189,19 +189,6 @@ int main(int argc, char** argv) {
 
     auto* devices_cmd = app.add_subcommand("devices", "list Vulkan devices");
 
-    BenchOptions bo;
-    auto* bench_cmd = app.add_subcommand("bench", "benchmark a solver; writes JSON");
-    bench_cmd->add_option("what", bo.what, "grid | sph")->check(CLI::IsMember({"grid", "sph"}))->capture_default_str();
-    bench_cmd->add_option("--sizes", bo.sizes, "grid sizes N (N x N)")->delimiter(',')->capture_default_str();
-    bench_cmd->add_option("--steps", bo.steps, "measured steps per size")->check(CLI::Range(1, 100000))->capture_default_str();
-    bench_cmd->add_option("--out", bo.out, "JSON output file")->capture_default_str();
-    bench_cmd->add_option("--device", bo.device, "device index or part of its name");
-    bench_cmd->add_option("--cpu-max-size", bo.cpu_max_size, "largest N timed on the CPU")->capture_default_str();
-    bench_cmd->add_flag("!--no-cpu", bo.cpu, "skip the CPU baseline");
-    bench_cmd->add_option("--particles", bo.particles, "sph: approximate particle counts")->delimiter(',')->capture_default_str();
-    bench_cmd->add_option("--cpu-max", bo.cpu_max_particles, "sph: most particles timed on the CPU")->capture_default_str();
-    bench_cmd->add_flag("--overwrite", bo.overwrite, "replace an existing --out file");
-
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -210,6 +197,5 @@ int main(int argc, char** argv) {
     if (*run_cmd) return run(ro);
     if (*validate_cmd) return validate(files);
     if (*devices_cmd) return devices();
-    if (*bench_cmd) return bo.what == "sph" ? run_bench_sph(bo) : run_bench(bo);
     return 1;
 }

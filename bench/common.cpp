@@ -1,20 +1,45 @@
-#include "bench_common.hpp"
+#include "bench/common.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
-#include "cli.hpp"
+#include "bench/options.hpp"
 #include "gpu/context.hpp"
 
-namespace slosh::cli {
+namespace slosh::bench {
+
+bool validation_from_env() {
+    const char* v = std::getenv("SLOSH_VALIDATION");
+    return v && *v && std::string(v) != "0";
+}
 
 bool output_file_free(const std::string& out, bool overwrite) {
-    if (!std::filesystem::exists(out) || overwrite) return true;
-    std::fprintf(stderr, "slosh: --out %s: the file exists; allowed: a new file, or pass --overwrite\n", out.c_str());
-    return false;
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (out.empty()) {
+        std::fprintf(stderr, "slosh-bench: --out: empty; allowed: a file name, e.g. bench.json\n");
+        return false;
+    }
+    if (fs::exists(out, ec) && !overwrite) {
+        std::fprintf(stderr, "slosh-bench: --out %s: the file exists; allowed: a new file, or pass --overwrite\n", out.c_str());
+        return false;
+    }
+    // The folder must take the file now, not after the whole benchmark: try its temporary.
+    const std::string probe = out + ".tmp";
+    {
+        std::ofstream f(probe);
+        if (!f) {
+            std::fprintf(stderr, "slosh-bench: --out %s: cannot write there; allowed: a file in an existing, writable folder\n",
+                         out.c_str());
+            return false;
+        }
+    }
+    fs::remove(probe, ec);
+    return true;
 }
 
 nlohmann::json device_stamp(const std::string& device) {
@@ -47,7 +72,7 @@ void write_json(const std::string& path, const nlohmann::json& doc) {
         if (!f) throw std::runtime_error("cannot write " + tmp);
     }
     std::filesystem::rename(tmp, path);
-    std::fprintf(stderr, "bench: wrote %s\n", path.c_str());
+    std::fprintf(stderr, "slosh-bench: wrote %s\n", path.c_str());
 }
 
-}  // namespace slosh::cli
+}  // namespace slosh::bench

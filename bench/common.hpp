@@ -1,5 +1,5 @@
 #pragma once
-// What every `slosh bench` shares: the output-file rule, the device and date stamp, the
+// What every bench of `slosh-bench` shares: the output-file rule, the device and date stamp, the
 // atomic JSON write.
 #include <memory>
 #include <string>
@@ -8,9 +8,10 @@
 
 #include "slosh/simulation.hpp"
 
-namespace slosh::cli {
+namespace slosh::bench {
 
-// False (with a message on stderr) when `out` exists and `overwrite` is off.
+// False (with a message on stderr) when `out` exists and `overwrite` is off, or when its
+// folder does not exist or cannot be written: checked before any work starts.
 bool output_file_free(const std::string& out, bool overwrite);
 
 // {"device", "device_type", "driver", "date"} for the device `device` selects; throws
@@ -24,4 +25,4 @@ std::unique_ptr<Simulation> profiled_simulation(const SceneConfig& scene, const 
 // Writes `doc` to `path` through a temporary file and a rename: never half a file.
 void write_json(const std::string& path, const nlohmann::json& doc);
 
-}  // namespace slosh::cli
+}  // namespace slosh::bench

@@ -1,6 +1,6 @@
 #pragma once
 // The SPH substep on one CPU core, in float: the benchmark's CPU baseline ("the same
-// algorithm on one core", `slosh bench sph`). Same maths and pass order as the GPU kernels
+// algorithm on one core", `slosh-bench sph`). Same maths and pass order as the GPU kernels
 // (docs/kernels.md "Particle fluid"): bin into a uniform cell list of cell size h by
 // counting sort, density with the scene's equation of state, forces (pressure, viscosity,
 // surface and interface tension when enabled), semi-implicit Euler with obstacles, walls and
@@ -18,14 +18,14 @@
 #include "slosh/scene.hpp"
 #include "sph/emission.hpp"
 
-namespace slosh::sph {
+namespace slosh::bench {
 
 class CpuSph {
 public:
     CpuSph(const ParticleConfig& cfg, glm::vec2 domain);
 
     // Appends particles (slots in order); m == 0 marks a dead slot.
-    void add(const std::vector<NewParticle>& particles);
+    void add(const std::vector<sph::NewParticle>& particles);
 
     // bin -> density -> forces -> integrate.
     void substep(float dt);
@@ -61,4 +61,4 @@ private:
     std::vector<std::uint32_t> sfluid_;
 };
 
-}  // namespace slosh::sph
+}  // namespace slosh::bench

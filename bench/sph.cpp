@@ -1,4 +1,4 @@
-// `slosh bench sph`: cost of an SPH substep against particle count on the GPU and on one CPU
+// `slosh-bench sph`: cost of an SPH substep against particle count on the GPU and on one CPU
 // core (the same algorithm in float, engine/sph/cpu_sph), the engine's wall-time overhead over
 // GPU time, dispatches and device memory per particle, and the error of a small dam break
 // against its cost as the substep shrinks.
@@ -11,15 +11,15 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "bench_common.hpp"
-#include "cli.hpp"
+#include "bench/common.hpp"
+#include "bench/options.hpp"
 #include "gpu/context.hpp"
 #include "slosh/simulation.hpp"
-#include "sph/cpu_sph.hpp"
+#include "bench/cpu_sph.hpp"
 #include "sph/emission.hpp"
 #include "sph/time_step.hpp"
 
-namespace slosh::cli {
+namespace slosh::bench {
 
 namespace {
 
@@ -77,7 +77,7 @@ Dam dam_scene(int n, int substeps) {
     return d;
 }
 
-Simulation& create(std::unique_ptr<Simulation>& holder, const SceneConfig& scene, const BenchOptions& o) {
+Simulation& create(std::unique_ptr<Simulation>& holder, const SceneConfig& scene, const SphBenchOptions& o) {
     holder = profiled_simulation(scene, o.device);
     return *holder;
 }
@@ -85,7 +85,7 @@ Simulation& create(std::unique_ptr<Simulation>& holder, const SceneConfig& scene
 // Fewer measured steps above 16384 particles (lavapipe: the default run stays within minutes).
 int steps_for(int n, int steps) { return std::clamp(int(double(steps) * 16384.0 / double(n)), std::min(5, steps), steps); }
 
-json bench_size(int n_requested, const BenchOptions& o) {
+json bench_size(int n_requested, const SphBenchOptions& o) {
     const Dam dam = dam_scene(n_requested, kSubsteps);
     const ParticleConfig& cfg = *dam.scene.particles;
     const int n = dam.nx * dam.ny;
@@ -106,7 +106,7 @@ json bench_size(int n_requested, const BenchOptions& o) {
     r["requested"] = n_requested;
     r["lattice"] = {dam.nx, dam.ny};
     r["h"] = cfg.h;
-    const sph::CpuSph probe(cfg, cfg.domain);
+    const CpuSph probe(cfg, cfg.domain);
     r["cells"] = probe.cells().x * probe.cells().y;
     r["dt_substep"] = dam.dt_substep;
     r["steps"] = steps;
@@ -132,7 +132,7 @@ json bench_size(int n_requested, const BenchOptions& o) {
     } else if (n > o.cpu_max_particles) {
         r["cpu_skipped"] = "above --cpu-max " + std::to_string(o.cpu_max_particles);
     } else {
-        sph::CpuSph cpu(cfg, cfg.domain);
+        CpuSph cpu(cfg, cfg.domain);
         cpu.add(sph::block_particles(cfg));
         const float dt = float(dam.dt_substep);
         cpu.substep(dt);   // warm-up: first touch of the arrays
@@ -203,7 +203,7 @@ State measure(Simulation& s, const ParticleConfig& cfg, bool with_density) {
 }
 
 // One run of the small dam over kTradeoffSeconds at `substeps` per 1/60 s frame (0: adaptive).
-json tradeoff_run(const BenchOptions& o, int substeps, const std::string& label) {
+json tradeoff_run(const SphBenchOptions& o, int substeps, const std::string& label) {
     Dam dam = dam_scene(kTradeoffParticles, substeps);
     dam.scene.time.dt = 1.0f / 60.0f;
     const ParticleConfig& cfg = *dam.scene.particles;
@@ -274,7 +274,7 @@ json tradeoff_run(const BenchOptions& o, int substeps, const std::string& label)
     return row;
 }
 
-json tradeoff(const BenchOptions& o, json& meta) {
+json tradeoff(const SphBenchOptions& o, json& meta) {
     json out = json::array();
     const json adaptive = tradeoff_run(o, 0, "adaptive");
     out.push_back(adaptive);
@@ -314,17 +314,16 @@ json tradeoff(const BenchOptions& o, json& meta) {
 
 }  // namespace
 
-int run_bench_sph(const BenchOptions& options) {
-    BenchOptions o = options;
-    if (o.out == BenchOptions{}.out) o.out = "bench-sph.json";   // --out not given: not the grid's default
+int run_sph_bench(const SphBenchOptions& options) {
+    SphBenchOptions o = options;
     if (!output_file_free(o.out, o.overwrite)) return 1;
     for (int n : o.particles)
         if (n < kMinParticles || n > kMaxParticles) {
-            std::fprintf(stderr, "slosh: --particles: %d is out of range; allowed: %d..%d\n", n, kMinParticles, kMaxParticles);
+            std::fprintf(stderr, "slosh-bench: --particles: %d is out of range; allowed: %d..%d\n", n, kMinParticles, kMaxParticles);
             return 1;
         }
     if (o.particles.empty()) {
-        std::fprintf(stderr, "slosh: --particles: empty; allowed: a comma-separated list, e.g. 4096,16384\n");
+        std::fprintf(stderr, "slosh-bench: --particles: empty; allowed: a comma-separated list, e.g. 4096,16384\n");
         return 1;
     }
     std::sort(o.particles.begin(), o.particles.end());
@@ -354,9 +353,9 @@ int run_bench_sph(const BenchOptions& options) {
         write_json(o.out, doc);
         return 0;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "slosh: bench: %s\n", e.what());
+        std::fprintf(stderr, "slosh-bench: %s\n", e.what());
         return 1;
     }
 }
 
-}  // namespace slosh::cli
+}  // namespace slosh::bench

@@ -1,4 +1,4 @@
-#include "sph/cpu_sph.hpp"
+#include "bench/cpu_sph.hpp"
 
 #include "geometry/distance.hpp"
 #include "sph/kernels.hpp"
@@ -8,7 +8,7 @@
 
 #include <glm/geometric.hpp>
 
-namespace slosh::sph {
+namespace slosh::bench {
 
 namespace {
 
@@ -27,7 +27,7 @@ glm::vec2 respond(glm::vec2 v, glm::vec2 n, float restitution, float friction) {
 
 CpuSph::CpuSph(const ParticleConfig& cfg, glm::vec2 domain) : cfg_(cfg), domain_(domain) {
     cells_ = glm::ivec2(std::max(1, int(std::ceil(domain.x / cfg.h))), std::max(1, int(std::ceil(domain.y / cfg.h))));
-    const KernelConstants k(cfg.h);   // constants in double, used in float (as the GPU)
+    const sph::KernelConstants k(cfg.h);   // constants in double, used in float (as the GPU)
     h_ = cfg.h;
     h2_ = cfg.h * cfg.h;
     poly6_ = float(k.poly6);
@@ -49,8 +49,8 @@ CpuSph::CpuSph(const ParticleConfig& cfg, glm::vec2 domain) : cfg_(cfg), domain_
     cell_start_.assign(std::size_t(cells_.x) * std::size_t(cells_.y) + 1, 0);
 }
 
-void CpuSph::add(const std::vector<NewParticle>& particles) {
-    for (const NewParticle& q : particles) {
+void CpuSph::add(const std::vector<sph::NewParticle>& particles) {
+    for (const sph::NewParticle& q : particles) {
         x.push_back(glm::vec2(q.x));
         v.push_back(glm::vec2(q.v));
         a.push_back(glm::vec2(0.0f));
@@ -262,4 +262,4 @@ void CpuSph::integrate(float dt) {
     max_accel = std::sqrt(amax2);
 }
 
-}  // namespace slosh::sph
+}  // namespace slosh::bench

@@ -1,4 +1,4 @@
-// `slosh bench grid`: cost of a full Stam step against grid size on the GPU and on one CPU
+// `slosh-bench grid`: cost of a full Stam step against grid size on the GPU and on one CPU
 // core (same algorithm, float), the engine's wall-time overhead over GPU time, dispatches
 // per step, and the solvers' error against cost for their iteration counts.
 #include <algorithm>
@@ -11,15 +11,15 @@
 #include <numbers>
 #include <nlohmann/json.hpp>
 
-#include "bench_common.hpp"
-#include "cli.hpp"
+#include "bench/common.hpp"
+#include "bench/options.hpp"
 #include "gpu/context.hpp"
 #include "gpu/recorder.hpp"
 #include "grid/grid_fluid.hpp"
 #include "reference/grid_reference.hpp"
 #include "slosh/simulation.hpp"
 
-namespace slosh::cli {
+namespace slosh::bench {
 
 namespace {
 
@@ -54,7 +54,7 @@ SceneConfig bench_scene(int n, Solver solver) {
     return s;
 }
 
-json bench_size(int n, const BenchOptions& o) {
+json bench_size(int n, const GridBenchOptions& o) {
     const SceneConfig scene = bench_scene(n, Solver::Jacobi);
     const std::unique_ptr<Simulation> sim = profiled_simulation(scene, o.device);
     Simulation& s = *sim;
@@ -139,7 +139,7 @@ double timed_once(gpu::Context& ctx, const std::function<void(gpu::Recorder&)>& 
     return pool.read(stamps).back() * 1e-6;
 }
 
-json tradeoff(const BenchOptions& o, int n) {
+json tradeoff(const GridBenchOptions& o, int n) {
     json out = json::array();
     auto ctx_r = gpu::Context::create({o.device, validation_from_env()});
     if (!ctx_r) throw std::runtime_error(ctx_r.error());
@@ -225,7 +225,7 @@ json tradeoff(const BenchOptions& o, int n) {
 // at each pressure iteration count; the divergence left after the last step (h |div u| / |u|)
 // against GPU ms per step. Warm start costs nothing per step, so at equal cost it is the
 // accuracy difference alone.
-json warm_start(const BenchOptions& o) {
+json warm_start(const GridBenchOptions& o) {
     json out = json::array();
     for (bool warm : {false, true})
         for (int iters : {5, 10, 20, 40, 80}) {
@@ -252,11 +252,11 @@ json warm_start(const BenchOptions& o) {
 
 }  // namespace
 
-int run_bench(const BenchOptions& o) {
+int run_grid_bench(const GridBenchOptions& o) {
     if (!output_file_free(o.out, o.overwrite)) return 1;
     for (int n : o.sizes)
         if (n < 8 || n > kMaxGridSide) {
-            std::fprintf(stderr, "slosh: --sizes: %d is out of range; allowed: 8..%d\n", n, kMaxGridSide);
+            std::fprintf(stderr, "slosh-bench: --sizes: %d is out of range; allowed: 8..%d\n", n, kMaxGridSide);
             return 1;
         }
     try {
@@ -269,9 +269,9 @@ int run_bench(const BenchOptions& o) {
         write_json(o.out, doc);
         return 0;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "slosh: bench: %s\n", e.what());
+        std::fprintf(stderr, "slosh-bench: %s\n", e.what());
         return 1;
     }
 }
 
-}  // namespace slosh::cli
+}  // namespace slosh::bench

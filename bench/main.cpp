@@ -1,0 +1,40 @@
+// slosh-bench: benchmarks of the solvers (docs/benchmarks.md). Each writes one JSON file
+// that tools/plot-bench turns into the plots and tables of the docs.
+#include <CLI/CLI.hpp>
+
+#include "bench/options.hpp"
+
+int main(int argc, char** argv) {
+    using namespace slosh::bench;
+    CLI::App app{"slosh-bench: benchmark the slosh solvers; writes JSON (docs/benchmarks.md)"};
+    app.require_subcommand(1);
+
+    GridBenchOptions go;
+    auto* grid = app.add_subcommand("grid", "the grid fluid: cost per step and pass, growth with N, error against cost");
+    grid->add_option("--sizes", go.sizes, "grid sizes N (N x N)")->delimiter(',')->capture_default_str();
+    grid->add_option("--steps", go.steps, "measured steps per size")->check(CLI::Range(1, 100000))->capture_default_str();
+    grid->add_option("--out", go.out, "JSON output file")->capture_default_str();
+    grid->add_option("--device", go.device, "device index or part of its name");
+    grid->add_option("--cpu-max-size", go.cpu_max_size, "largest N timed on the CPU")->capture_default_str();
+    grid->add_flag("!--no-cpu", go.cpu, "skip the CPU baseline");
+    grid->add_flag("--overwrite", go.overwrite, "replace an existing --out file");
+
+    SphBenchOptions so;
+    auto* sph = app.add_subcommand("sph", "the particle fluid: cost per substep and pass, growth with N, error against cost");
+    sph->add_option("--particles", so.particles, "approximate particle counts")->delimiter(',')->capture_default_str();
+    sph->add_option("--steps", so.steps, "measured steps per size")->check(CLI::Range(1, 100000))->capture_default_str();
+    sph->add_option("--out", so.out, "JSON output file")->capture_default_str();
+    sph->add_option("--device", so.device, "device index or part of its name");
+    sph->add_option("--cpu-max", so.cpu_max_particles, "most particles timed on the CPU")->capture_default_str();
+    sph->add_flag("!--no-cpu", so.cpu, "skip the CPU baseline");
+    sph->add_flag("--overwrite", so.overwrite, "replace an existing --out file");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    }
+    if (*grid) return run_grid_bench(go);
+    if (*sph) return run_sph_bench(so);
+    return 1;
+}

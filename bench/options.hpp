@@ -1,0 +1,35 @@
+#pragma once
+// The command line of `slosh-bench` (bench/main.cpp): one options struct per bench, each
+// with its own defaults.
+#include <string>
+#include <vector>
+
+namespace slosh::bench {
+
+struct GridBenchOptions {
+    std::vector<int> sizes{128, 256, 512, 1024};
+    int steps = 20;             // measured steps per size (after warm-up)
+    std::string out = "bench-grid.json";
+    std::string device;
+    bool cpu = true;            // also time the single-thread CPU solver
+    int cpu_max_size = 1024;    // CPU baseline above this size is skipped (time)
+    bool overwrite = false;
+};
+
+struct SphBenchOptions {
+    std::vector<int> particles{4096, 16384, 65536, 262144};   // approximate particle counts
+    int steps = 20;
+    std::string out = "bench-sph.json";
+    std::string device;
+    bool cpu = true;
+    int cpu_max_particles = 262144;   // CPU baseline above this is skipped (time)
+    bool overwrite = false;
+};
+
+int run_grid_bench(const GridBenchOptions& options);   // bench/grid.cpp
+int run_sph_bench(const SphBenchOptions& options);     // bench/sph.cpp
+
+// True when SLOSH_VALIDATION is set to a non-empty value other than "0".
+bool validation_from_env();
+
+}  // namespace slosh::bench
