@@ -8,6 +8,7 @@
 
 #include "gpu/context.hpp"
 #include "gpu/recorder.hpp"
+#include "gpu/status.hpp"
 
 namespace slosh::test {
 
@@ -17,8 +18,8 @@ public:
         auto r = gpu::Context::create({"", /*validation=*/true});
         if (!r) FAIL("cannot create a Vulkan context: " << r.error());
         ctx = std::move(r.value());
-        // The Status header (kernels/common.glsl) and room for 4096 killed particles.
-        status = gpu::Buffer(*ctx, 32 + 4 * 4096, gpu::Memory::Readback);
+        // The frame's status header (gpu/status.hpp).
+        status = gpu::Buffer(*ctx, sizeof(gpu::StatusHeader), gpu::Memory::Readback);
         clear_status();
     }
     ~GpuFixture() {
@@ -37,8 +38,8 @@ public:
     }
 
     void clear_status() {
-        const std::uint32_t none[8] = {0xffffffffu, 0, 0, 0, 0, 0xffffffffu, 0, 0};
-        status.upload(none, sizeof(none));
+        const gpu::StatusHeader none;
+        status.upload(&none, sizeof(none));
     }
     std::uint32_t first_bad_tag() const { return status.download_as<std::uint32_t>(0, 1)[0]; }
 
