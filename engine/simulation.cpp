@@ -164,4 +164,53 @@ std::size_t Simulation::validation_messages() const { return impl_->ctx->validat
 std::vector<std::string> Simulation::validation_message_texts() const { return impl_->ctx->validation_messages(); }
 const SceneConfig& Simulation::scene() const { return impl_->scene; }
 
+int Simulation::frames_in_flight() { return frame::kFramesInFlight; }
+void Simulation::prepare() { impl_->pipeline->prepare(); }
+
+void Simulation::set_particle_export(const ExportRequest& request) {
+    if (impl_->particles) impl_->particles->set_export(request);
+}
+const ParticleExport* Simulation::particle_export() const {
+    if (!impl_->particles || impl_->particles->latest_export().frame < 0) return nullptr;
+    return &impl_->particles->latest_export();
+}
+std::vector<ParticleId> Simulation::add_particles(std::span<const ParticleSpawn> particles) {
+    if (!impl_->particles) return std::vector<ParticleId>(particles.size(), kNoParticle);
+    // Slots freed in the frames the next advance() waits for are reused: harvest them first,
+    // so the ids handed out do not depend on when the caller last waited.
+    prepare();
+    return impl_->particles->spawn(particles, impl_->pipeline->frames() - frame::kFramesInFlight);
+}
+void Simulation::edit_particles(std::span<const ParticleEdit> edits) {
+    if (impl_->particles) impl_->particles->edit(edits);
+}
+void Simulation::remove_particles(std::span<const ParticleId> ids) {
+    std::vector<ParticleEdit> edits;
+    for (ParticleId id : ids) edits.push_back({id, kRemove});
+    edit_particles(edits);
+}
+void Simulation::push_particles(glm::vec2 center, float radius, glm::vec2 dv) {
+    if (impl_->particles) impl_->particles->push(center, radius, dv);
+}
+bool Simulation::move_obstacle(std::size_t index, const Obstacle& where, glm::vec2 velocity) {
+    return impl_->particles && impl_->particles->move_obstacle(index, where, velocity);
+}
+std::vector<Rejection> Simulation::take_particle_rejections() {
+    return impl_->particles ? impl_->particles->take_rejections() : std::vector<Rejection>{};
+}
+bool Simulation::deposit_dye(int layer, const Box& region, double amount) {
+    return impl_->grid && impl_->grid->deposit_dye(layer, region, amount);
+}
+std::uint64_t Simulation::take_dye(int layer, const Box& region, double up_to) {
+    return impl_->grid ? impl_->grid->take_dye(layer, region, up_to) : 0;
+}
+std::vector<DyeTake> Simulation::take_dye_reports() {
+    return impl_->grid ? impl_->grid->take_reports() : std::vector<DyeTake>{};
+}
+void Simulation::splat(const Splat& s) {
+    if (impl_->grid) impl_->grid->splat(s);
+}
+std::uint64_t Simulation::fence_waits() const { return impl_->pipeline->fence_waits(); }
+std::uint64_t Simulation::blocking_submits() const { return impl_->ctx->blocking_submits(); }
+
 }  // namespace slosh

@@ -3,9 +3,10 @@
 // host by engine/geometry/distance.hpp, used by every kernel that needs a solid's distance.
 
 struct Solid {
-    vec4 shape;   // box: min.xy, max.xy; circle: centre.xy, radius, 0
-    uint kind;    // 0 box, 1 circle
-    uint pad0, pad1, pad2;
+    vec4 shape;      // box: min.xy, max.xy; circle: centre.xy, radius, 0
+    uint kind;       // 0 box, 1 circle
+    uint pad0;
+    vec2 velocity;   // of a moving (kinematic) solid, m/s; 0 for a still one
 };
 layout(buffer_reference, std430, buffer_reference_align = 16) buffer Solids { Solid s[]; };
 

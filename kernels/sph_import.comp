@@ -1,12 +1,12 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
-// Import: writes particle records (new particles from emitters, or changed ones from the
-// host) into the structure-of-arrays buffers at their slots.
+// Import: writes new particles (from emitters and from the host) into the structure-of-arrays
+// buffers at their slots, with their stable ids.
 #include "common.glsl"
 #include "sph_types.glsl"
 layout(local_size_x_id = 0) in;
-struct Record { vec2 x; vec2 v; float m; uint fluid; uint index; uint pad; };
+struct Record { vec2 x; vec2 v; float m; uint fluid; uint slot; uint id; };
 layout(buffer_reference, std430, buffer_reference_align = 8) buffer Records { Record r[]; };
 layout(push_constant) uniform Push {
     SPH_HEADER
@@ -18,7 +18,7 @@ void main() {
     uint k = gl_GlobalInvocationID.x;
     if (k >= pc.count) return;
     Record r = pc.records.r[k];
-    uint i = r.index;
+    uint i = r.slot;
     pc.sys.pos.v[i] = r.x;
     pc.sys.vel.v[i] = r.v;
     pc.sys.acc.v[i] = vec2(0.0);
@@ -26,4 +26,6 @@ void main() {
     pc.sys.fluid.v[i] = r.fluid;
     pc.sys.density.v[i] = pc.sys.fluids.f[r.fluid].rest_density;
     pc.sys.pressure.v[i] = 0.0;
+    pc.sys.id.v[i] = r.id;
+    pc.sys.slot_of.v[r.id & ID_INDEX_MASK] = i;
 }

@@ -9,13 +9,15 @@ layout(local_size_x_id = 0) in;
 layout(push_constant) uniform Push { SPH_HEADER } pc;
 #include "sph.glsl"
 
-// The velocity after contact with a surface of unit normal n: only an approaching particle
-// (v.n < 0) changes, v <- (1 - friction) v_t - restitution v_n.
-vec2 respond(vec2 v, vec2 n) {
-    float vn = dot(v, n);
-    if (vn >= 0.0) return v;
-    vec2 vt = v - vn * n;
-    return (1.0 - pc.sys.friction) * vt - pc.sys.restitution * vn * n;
+// The velocity after contact with a surface of unit normal n moving at `wall`: only a
+// particle approaching it (relative velocity u = v - wall, u.n < 0) changes,
+// u <- (1 - friction) u_t - restitution u_n.
+vec2 respond(vec2 v, vec2 n, vec2 wall) {
+    vec2 u = v - wall;
+    float un = dot(u, n);
+    if (un >= 0.0) return v;
+    vec2 ut = u - un * n;
+    return wall + (1.0 - pc.sys.friction) * ut - pc.sys.restitution * un * n;
 }
 
 void main() {
@@ -26,18 +28,19 @@ void main() {
     vec2 x = pc.sys.pos.v[i] + pc.dt * v;
     for (uint k = 0u; k < pc.sys.n_solids; ++k) {
         vec2 n;
-        float dist = solid_distance(pc.sys.solids.s[k], x, n);
+        Solid s = pc.sys.solids.s[k];
+        float dist = solid_distance(s, x, n);
         if (dist < pc.sys.skin) {
             x += (pc.sys.skin - dist) * n;   // onto the skin
-            v = respond(v, n);
+            v = respond(v, n, s.velocity);
         }
     }
     // Domain walls last, so no particle ever leaves the box.
     vec2 lo = vec2(pc.sys.skin), hi = pc.sys.domain - pc.sys.skin;
-    if (x.x < lo.x) v = respond(v, vec2(1.0, 0.0));
-    if (x.x > hi.x) v = respond(v, vec2(-1.0, 0.0));
-    if (x.y < lo.y) v = respond(v, vec2(0.0, 1.0));
-    if (x.y > hi.y) v = respond(v, vec2(0.0, -1.0));
+    if (x.x < lo.x) v = respond(v, vec2(1.0, 0.0), vec2(0.0));
+    if (x.x > hi.x) v = respond(v, vec2(-1.0, 0.0), vec2(0.0));
+    if (x.y < lo.y) v = respond(v, vec2(0.0, 1.0), vec2(0.0));
+    if (x.y > hi.y) v = respond(v, vec2(0.0, -1.0), vec2(0.0));
     x = clamp(x, lo, hi);
     pc.sys.pos.v[i] = x;
     pc.sys.vel.v[i] = v;
@@ -55,6 +58,7 @@ void main() {
         vec4 b = pc.sys.kill.b[k];
         if (all(greaterThanEqual(x, b.xy)) && all(lessThanEqual(x, b.zw))) {
             pc.sys.mass.v[i] = 0.0;
+            pc.sys.id.v[i] = NO_PARTICLE;
             uint slot = atomicAdd(pc.stats.killed, 1u);
             if (slot < pc.extra) pc.stats.killed_index[slot] = i;
             break;

@@ -19,6 +19,8 @@ layout(buffer_reference, std430, buffer_reference_align = 16) buffer SphSystem {
     Vec2s pos; Vec2s vel; Vec2s acc;
     Floats mass; Uints fluid; Floats density; Floats pressure;
     Uints cell; Uints sorted; Uints cell_start; Uints cell_count; Uints block_sums; Uints cursor;
+    Uints id;        // per slot: the particle's stable id (0xffffffff: free slot)
+    Uints slot_of;   // per id index (id & 0xffffff): the slot that holds it
     Fluids fluids; Solids solids; Boxes kill;
     vec2 domain; vec2 gravity;
     float h, h2, poly6, grad_poly6;     // support, h^2, 4/(pi h^8), -24/(pi h^8)
@@ -31,10 +33,13 @@ layout(buffer_reference, std430, buffer_reference_align = 16) buffer SphSystem {
 layout(buffer_reference, std430, buffer_reference_align = 4) buffer SphStats {
     uint max_speed;   // float bits of max |v| (non-negative floats order as uints)
     uint max_accel;   // float bits of max |a|
-    uint killed;      // particles removed by kill zones (their indices follow)
+    uint killed;      // slots freed by kill zones and removals (their indices follow)
     uint pad0;
     uint killed_index[];
 };
+
+const uint NO_PARTICLE = 0xffffffffu;
+const uint ID_INDEX_MASK = 0x00ffffffu;
 
 #define SPH_HEADER Status status; SphSystem sys; SphStats stats; uint count; uint tag; float dt; uint extra;
 

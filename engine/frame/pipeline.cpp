@@ -132,7 +132,7 @@ bool Pipeline::advance(bool render) {
     if (blowup_) return false;
     const int k = frames_ % kFramesInFlight;
     Slot& s = *slots_[std::size_t(k)];
-    while (s.in_flight) retire_oldest();
+    prepare();
     if (blowup_) return false;
     s.uploads.reset();
     s.readbacks.reset();
@@ -156,6 +156,10 @@ bool Pipeline::advance(bool render) {
             systems_[i]->record_step(frame, step);
         }
         ++steps_;
+    }
+    for (std::size_t i = 0; i < systems_.size(); ++i) {
+        FrameContext frame{rec, frames_, s.status.address() + region_offset_[i], &s.uploads, &s.readbacks};
+        systems_[i]->record_frame_end(frame);
     }
     s.rendered = render;
     if (render) {
@@ -191,6 +195,12 @@ std::optional<Image> Pipeline::take_image(bool wait) {
     Image img = std::move(ready_.front());
     ready_.pop_front();
     return img;
+}
+
+void Pipeline::prepare() {
+    if (blowup_) return;
+    const Slot& s = *slots_[std::size_t(frames_ % kFramesInFlight)];
+    while (s.in_flight) retire_oldest();
 }
 
 void Pipeline::finish() {

@@ -48,6 +48,8 @@ public:
     std::optional<Image> take_image(bool wait);
     // Waits for every frame in flight and harvests it.
     void finish();
+    // Harvests the frames the next advance() would wait for (its slot's previous frame).
+    void prepare();
 
     const std::optional<Blowup>& blowup() const { return blowup_; }
     int frames() const { return frames_; }

@@ -31,6 +31,10 @@ public:
     // Records one step [step.t, step.t + step.dt) of the frame.
     virtual void record_step(FrameContext& frame, const Step& step) = 0;
 
+    // After the frame's last step, before rendering: copies of the frame's end state for the
+    // host (exports), read back in harvest().
+    virtual void record_frame_end(FrameContext& frame) { (void)frame; }
+
     // A frame this system recorded has finished on the GPU and reported no blow-up: its
     // status words (status_bytes() of them) and its readback spans can be read now.
     virtual void harvest(const Retired& retired) { (void)retired; }

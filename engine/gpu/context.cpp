@@ -320,6 +320,7 @@ void Context::run_now(const std::function<void(VkCommandBuffer)>& record) {
     si.pCommandBuffers = &cmd;
     SLOSH_VK(vkQueueSubmit(queue_, 1, &si, VK_NULL_HANDLE));
     SLOSH_VK(vkQueueWaitIdle(queue_));   // one-shot work only (uploads, downloads, tests)
+    ++blocking_submits_;
     vkFreeCommandBuffers(device_, pool_, 1, &cmd);
 }
 

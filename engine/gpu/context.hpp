@@ -50,6 +50,8 @@ public:
     // Records with `record`, submits, and waits: uploads, downloads and tests only,
     // never the per-frame path.
     void run_now(const std::function<void(VkCommandBuffer)>& record);
+    // How many times run_now() has waited for the queue.
+    std::uint64_t blocking_submits() const { return blocking_submits_; }
 
     std::uint32_t memory_type(std::uint32_t allowed, VkMemoryPropertyFlags want,
                               VkMemoryPropertyFlags prefer = 0) const;
@@ -72,6 +74,7 @@ private:
     VkPhysicalDeviceMemoryProperties memory_{};
     mutable std::mutex messages_mutex_;
     std::vector<std::string> messages_;
+    std::uint64_t blocking_submits_ = 0;
 };
 
 }  // namespace slosh::gpu

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <utility>
 
 #include "geometry/solid_mask.hpp"
@@ -30,8 +31,8 @@ frame::MemoryNeed GridFluid::memory_need(const GridConfig& g) {
 
 GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const RenderConfig& render)
     : ctx_(ctx), cfg_(cfg), dt_(dt), splat_done_(cfg.splats.size(), false) {
-    const std::vector<std::uint8_t> mask = geometry::solid_mask(cfg);
-    std::vector<std::uint32_t> mask32(mask.begin(), mask.end());
+    mask_ = geometry::solid_mask(cfg);
+    std::vector<std::uint32_t> mask32(mask_.begin(), mask_.end());
     solid_ = gpu::Buffer(ctx, mask32.size() * 4);
     solid_.upload(mask32);
 
@@ -51,6 +52,10 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
     render_params_.upload(&params, sizeof(params));
 
     add_source_ = std::make_unique<gpu::Kernel>(ctx, "add_source", sizeof(AddSourcePush), kLocal, kLocal);
+    if (dye_) {
+        take_dye_ = std::make_unique<gpu::Kernel>(ctx, "take_dye", sizeof(TakeDyePush), 256, 1);
+        deposit_dye_ = std::make_unique<gpu::Kernel>(ctx, "deposit_dye", sizeof(DepositDyePush), kLocal, kLocal);
+    }
     render_ = std::make_unique<gpu::Kernel>(ctx, "render_grid", sizeof(RenderPush), kLocal, kLocal,
                                             std::vector<std::uint32_t>{std::uint32_t(dye_.planes)});
     if (velocity_) {
@@ -106,8 +111,84 @@ std::array<float, 8> GridFluid::dye_coefficients() const {
 // --- the step, as Stam wrote it ------------------------------------------------------
 
 void GridFluid::record_step(frame::FrameContext& frame, const frame::Step& step) {
-    record_step(frame.rec, step.t, step.index);
+    if (step.index == 0) record_host_writes(frame, step.index);
+    std::vector<Source> due = due_sources(step.t);
+    if (step.index == 0) {
+        due.insert(due.end(), queued_splats_.begin(), queued_splats_.end());
+        queued_splats_.clear();
+    }
+    record_step(frame.rec, due, step.index);
 }
+
+void GridFluid::record_host_writes(frame::FrameContext& frame, int step) {
+    if (queued_deposits_.empty() && queued_takes_.empty()) return;
+    gpu::Recorder& rec = frame.rec;
+    rec.pass("edit_dye", step);
+    for (const Deposit& d : queued_deposits_) {
+        DepositDyePush p{header(rec), dye_.current().address(), {d.lo.x, d.lo.y}, {d.hi.x, d.hi.y}, d.per_cell, d.layer};
+        rec.dispatch(*deposit_dye_, std::uint32_t(d.hi.x - d.lo.x + 1), std::uint32_t(d.hi.y - d.lo.y + 1), p);
+    }
+    queued_deposits_.clear();
+    std::vector<Take>& pending = pending_takes_[frame.frame];
+    for (Take& t : queued_takes_) {
+        t.report = frame.readback(16);
+        TakeDyePush p{header(rec), dye_.current().address(), t.report.address, {t.lo.x, t.lo.y}, {t.hi.x, t.hi.y},
+                      float(t.up_to), t.layer};
+        rec.dispatch(*take_dye_, 256, 1, p);
+        pending.push_back(t);
+    }
+    queued_takes_.clear();
+}
+
+void GridFluid::harvest(const frame::Retired& retired) {
+    auto it = pending_takes_.find(retired.frame);
+    if (it == pending_takes_.end()) return;
+    for (const Take& t : it->second) {
+        float taken = 0;
+        std::memcpy(&taken, t.report.host, 4);
+        reports_.push_back({t.ticket, retired.frame, t.layer, t.up_to, double(taken)});
+    }
+    pending_takes_.erase(it);
+}
+
+std::optional<std::pair<glm::ivec2, glm::ivec2>> GridFluid::cells_in(const Box& region) const {
+    const float h = cfg_.h();
+    // Cell i has its centre at (i - 0.5) h.
+    const glm::ivec2 lo{std::max(1, int(std::ceil(region.min.x / h + 0.5f))), std::max(1, int(std::ceil(region.min.y / h + 0.5f)))};
+    const glm::ivec2 hi{std::min(cfg_.width, int(std::floor(region.max.x / h + 0.5f))),
+                        std::min(cfg_.height, int(std::floor(region.max.y / h + 0.5f)))};
+    if (hi.x < lo.x || hi.y < lo.y) return std::nullopt;
+    return std::make_pair(lo, hi);
+}
+
+int GridFluid::fluid_cells_in(glm::ivec2 lo, glm::ivec2 hi) const {
+    int n = 0;
+    for (int j = lo.y; j <= hi.y; ++j)
+        for (int i = lo.x; i <= hi.x; ++i) n += mask_[std::size_t(i) + std::size_t(cfg_.width + 2) * std::size_t(j)] == 0;
+    return n;
+}
+
+bool GridFluid::deposit_dye(int layer, const Box& region, double amount) {
+    if (!dye_ || layer < 0 || layer >= dye_.planes || !(amount > 0)) return false;
+    const auto cells = cells_in(region);
+    if (!cells) return false;
+    const int n = fluid_cells_in(cells->first, cells->second);
+    if (n == 0) return false;
+    queued_deposits_.push_back({layer, cells->first, cells->second, float(amount / n)});
+    return true;
+}
+
+std::uint64_t GridFluid::take_dye(int layer, const Box& region, double up_to) {
+    if (!dye_ || layer < 0 || layer >= dye_.planes || !(up_to > 0)) return 0;
+    const auto cells = cells_in(region);
+    if (!cells || fluid_cells_in(cells->first, cells->second) == 0) return 0;
+    queued_takes_.push_back({next_ticket_, layer, cells->first, cells->second, up_to, {}});
+    return next_ticket_++;
+}
+
+void GridFluid::splat(const Splat& s) { queued_splats_.push_back({s.position, s.radius, s.layer, s.amount, s.velocity}); }
+
+std::vector<DyeTake> GridFluid::take_reports() { return std::exchange(reports_, {}); }
 
 void GridFluid::record_step(gpu::Recorder& rec, double t, int step) { record_step(rec, due_sources(t), step); }
 

@@ -2,6 +2,8 @@
 // Stam's grid fluid on the GPU. Owns the fields the scene needs and records its passes;
 // the step reads like Stam's vel_step / dens_step.
 #include <array>
+#include <map>
+#include <optional>
 #include <cstdint>
 #include <memory>
 #include <string_view>
@@ -14,6 +16,7 @@
 #include "gpu/kernel.hpp"
 #include "gpu/recorder.hpp"
 #include "grid/push.hpp"
+#include "slosh/exchange.hpp"
 #include "slosh/scene.hpp"
 
 namespace slosh::gpu { class Context; }
@@ -34,11 +37,29 @@ public:
     // --- the solver contract -------------------------------------------------------------
     std::string_view name() const override { return "grid"; }
     void record_step(frame::FrameContext& frame, const frame::Step& step) override;
+    void harvest(const frame::Retired& retired) override;
     render::Layer layer() const override { return render::Layer::Dye; }
     // Composites the dye layers (and the obstacles) into the target.
     void record_render(gpu::Recorder& rec, const render::Target& target) const override;
     std::vector<std::string_view> step_passes() override;
     std::size_t device_bytes() const override;
+
+    // --- live exchange (slosh/exchange.hpp), applied at the start of the next frame recorded:
+    // takes and deposits in the "edit_dye" pass, splats with the step's "sources".
+    // Adds `amount` of layer `layer` spread evenly over the fluid cells whose centres lie in
+    // `region`; false (nothing queued) when there is no such layer or no such cell.
+    bool deposit_dye(int layer, const Box& region, double amount);
+    // Takes up to `up_to` of layer `layer` from the fluid cells in `region`, in proportion to
+    // what each holds; the amount really taken is reported when the frame retires (take_reports()).
+    // Returns the request's ticket, or 0 when there is no such layer or cell.
+    std::uint64_t take_dye(int layer, const Box& region, double up_to);
+    // A one-shot source (dye and/or velocity) at the next step.
+    void splat(const Splat& s);
+    // Answers to take_dye() from retired frames, oldest first; taken once.
+    std::vector<DyeTake> take_reports();
+    // The fluid cells whose centres lie in `region` (inclusive cell range), if any.
+    std::optional<std::pair<glm::ivec2, glm::ivec2>> cells_in(const Box& region) const;
+    int fluid_cells_in(glm::ivec2 lo, glm::ivec2 hi) const;
 
     // --- the passes: the step is written in these; tests and the bench run them one by one
     // One time step starting at time t: sources, velocity step, density step.
@@ -89,6 +110,19 @@ private:
         int velocity = 0, dye = 0, pressure[2] = {0, 0};
     };
 
+    struct Deposit {
+        int layer;
+        glm::ivec2 lo, hi;
+        float per_cell;
+    };
+    struct Take {
+        std::uint64_t ticket;
+        int layer;
+        glm::ivec2 lo, hi;
+        double up_to;
+        frame::Span report;
+    };
+    void record_host_writes(frame::FrameContext& frame, int step);
     std::vector<Source> due_sources(double t);   // marks the due splats as done
     std::vector<Source> every_source() const;    // every splat and emitter (dry recordings)
     void record_step(gpu::Recorder& rec, const std::vector<Source>& due, int step);
@@ -113,6 +147,14 @@ private:
     Field velocity_, dye_, divergence_field_;
     std::array<Field, 2> pressure_fields_;   // [1] only with warm start
     std::vector<bool> splat_done_;
+    std::vector<std::uint8_t> mask_;         // the solid mask, as uploaded
+    std::vector<Source> queued_splats_;
+    std::vector<Deposit> queued_deposits_;
+    std::vector<Take> queued_takes_;
+    std::map<int, std::vector<Take>> pending_takes_;
+    std::vector<DyeTake> reports_;
+    std::uint64_t next_ticket_ = 1;
+    std::unique_ptr<gpu::Kernel> take_dye_, deposit_dye_;
     std::unique_ptr<gpu::Kernel> add_source_, divergence_, pressure_, subtract_gradient_, render_;
 };
 

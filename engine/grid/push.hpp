@@ -73,4 +73,22 @@ struct RenderPush {
 };
 static_assert(offsetof(RenderPush, out_h) == 60);
 
+struct TakeDyePush {
+    GridHeader g;
+    VkDeviceAddress dye, report;
+    std::int32_t lo[2], hi[2];
+    float up_to;
+    std::int32_t layer;
+};
+static_assert(offsetof(TakeDyePush, lo) == 48 && sizeof(TakeDyePush) == 72);
+
+struct DepositDyePush {
+    GridHeader g;
+    VkDeviceAddress dye;
+    std::int32_t lo[2], hi[2];
+    float per_cell;
+    std::int32_t layer;
+};
+static_assert(offsetof(DepositDyePush, lo) == 40 && sizeof(DepositDyePush) == 64);
+
 }  // namespace slosh::grid

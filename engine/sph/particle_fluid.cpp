@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <utility>
 
 #include <glm/geometric.hpp>
 
@@ -20,8 +21,8 @@ namespace {
 constexpr std::uint32_t kLocal = 128;            // particles per workgroup
 constexpr std::uint32_t kScanBlock = 1024;       // values per scan_blocks workgroup
 // Bytes per particle slot: pos, vel, acc (vec2), mass, fluid, density, pressure, cell,
-// sorted (4 bytes each). The one rule behind the buffers below and memory_need().
-constexpr std::size_t kBytesPerParticle = 3 * 8 + 6 * 4;
+// sorted, id, slot_of (4 bytes each). The one rule behind the buffers below and memory_need().
+constexpr std::size_t kBytesPerParticle = 3 * 8 + 8 * 4;
 // Bytes per neighbour-grid cell: cell_start, cell_count, cursor.
 constexpr std::size_t kBytesPerCell = 3 * 4;
 
@@ -32,6 +33,14 @@ struct RenderPush {
     std::uint32_t clear, pad;
 };
 static_assert(sizeof(RenderPush) == 72);
+
+SolidBlock solid_block(const Obstacle& o, glm::vec2 velocity) {
+    return o.shape == Obstacle::Shape::Box ? SolidBlock{{o.min.x, o.min.y, o.max.x, o.max.y}, 0, 0, {velocity.x, velocity.y}}
+                                           : SolidBlock{{o.center.x, o.center.y, o.radius, 0.0f}, 1, 0, {velocity.x, velocity.y}};
+}
+
+constexpr std::uint32_t kIndexBits = 24;
+ParticleId make_id(std::uint32_t index, std::uint8_t generation) { return std::uint32_t(generation) << kIndexBits | index; }
 
 glm::ivec2 neighbour_cells(const ParticleConfig& cfg, glm::vec2 domain) {
     return {std::max(1, int(std::ceil(domain.x / cfg.h))), std::max(1, int(std::ceil(domain.y / cfg.h)))};
@@ -61,6 +70,9 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
     pressure_ = device(cap * 4);
     cell_ = device(cap * 4);
     sorted_ = device(cap * 4);
+    id_ = device(cap * 4);
+    slot_of_ = device(cap * 4);
+    generation_.assign(cap, 0);
     cell_start_ = device(n_cells_ * 4);
     cell_count_ = device(n_cells_ * 4);
     cursor_ = device(n_cells_ * 4);
@@ -69,6 +81,7 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
         for (const gpu::Buffer* b : {&pos_, &vel_, &acc_, &mass_, &fluid_, &density_, &pressure_, &cell_, &sorted_,
                                      &cell_start_, &cell_count_, &cursor_, &block_sums_})
             vkCmdFillBuffer(cmd, b->handle(), 0, VK_WHOLE_SIZE, 0);
+        for (const gpu::Buffer* b : {&id_, &slot_of_}) vkCmdFillBuffer(cmd, b->handle(), 0, VK_WHOLE_SIZE, kNoParticle);
     });
 
     std::vector<FluidBlock> fluids;
@@ -78,11 +91,8 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
                            render::linear_from_srgb(f.color.z), 1.0f}});
     fluids_ = device(fluids.size() * sizeof(FluidBlock));
     fluids_.upload(fluids);
-    std::vector<SolidBlock> solids;
-    for (const Obstacle& o : cfg.obstacles)
-        solids.push_back(o.shape == Obstacle::Shape::Box
-                             ? SolidBlock{{o.min.x, o.min.y, o.max.x, o.max.y}, 0, {}}
-                             : SolidBlock{{o.center.x, o.center.y, o.radius, 0.0f}, 1, {}});
+    for (const Obstacle& o : cfg.obstacles) solids_host_.push_back(solid_block(o, {0.0f, 0.0f}));
+    const std::vector<SolidBlock>& solids = solids_host_;
     solids_ = device(solids.size() * sizeof(SolidBlock));
     solids_.upload(solids);
     std::vector<float> kill;
@@ -94,7 +104,7 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
     SystemBlock sys{pos_.address(), vel_.address(), acc_.address(), mass_.address(), fluid_.address(),
                     density_.address(), pressure_.address(), cell_.address(), sorted_.address(),
                     cell_start_.address(), cell_count_.address(), block_sums_.address(), cursor_.address(),
-                    fluids_.address(), solids_.address(), kill_.address(),
+                    id_.address(), slot_of_.address(), fluids_.address(), solids_.address(), kill_.address(),
                     {domain.x, domain.y}, {cfg.gravity.x, cfg.gravity.y},
                     cfg.h, cfg.h * cfg.h, float(k.poly6), float(k.grad_poly6),
                     float(k.lap_poly6), float(k.grad_spiky), float(k.lap_visc), 0.1f * cfg.h,
@@ -124,6 +134,9 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
                      {surface ? 1u : 0u, cfg.interface_tension > 0 ? 1u : 0u, viscous ? 1u : 0u});
     integrate_ = kernel("sph_integrate", sizeof(SphPush));
     render_ = std::make_unique<gpu::Kernel>(ctx, "render_particles", sizeof(RenderPush), 16, 16);
+    edit_ = kernel("sph_edit", sizeof(EditPush));
+    impulse_ = kernel("sph_push", sizeof(ImpulsePush));
+    export_ = kernel("sph_export", sizeof(ExportPush));
     scratch_stats_ = device(status_bytes());
     stats_target_ = scratch_stats_.address();
 
@@ -142,8 +155,8 @@ std::size_t ParticleFluid::status_bytes() const { return sizeof(SphStatsHeader) 
 std::size_t ParticleFluid::device_bytes() const {
     std::size_t total = 0;
     for (const gpu::Buffer* b : {&pos_, &vel_, &acc_, &mass_, &fluid_, &density_, &pressure_, &cell_, &sorted_,
-                                 &cell_start_, &cell_count_, &cursor_, &block_sums_, &fluids_, &solids_, &kill_,
-                                 &system_, &render_params_, &scratch_stats_})
+                                 &id_, &slot_of_, &cell_start_, &cell_count_, &cursor_, &block_sums_, &fluids_,
+                                 &solids_, &kill_, &system_, &render_params_, &scratch_stats_})
         total += b->size();
     return total;
 }
@@ -158,7 +171,10 @@ std::vector<ParticleRecord> ParticleFluid::allocate(const std::vector<NewParticl
     // Slots freed by kill zones in retired frames are known by now, whatever the caller's
     // pattern of waits (frame/frame.hpp kFramesInFlight).
     for (auto it = stats_.begin(); it != stats_.end() && it->first <= retired;) {
-        for (std::uint32_t i : it->second.killed) free_slots_.push_back(i);
+        for (std::uint32_t i : it->second.killed) {
+            free_slots_.push_back(i);
+            ++generation_[i];   // the old id names nothing from now on
+        }
         it->second.killed.clear();
         ++it;
     }
@@ -176,7 +192,8 @@ std::vector<ParticleRecord> ParticleFluid::allocate(const std::vector<NewParticl
             continue;
         }
         ++alive_;
-        out.push_back({{float(p.x.x), float(p.x.y)}, {float(p.v.x), float(p.v.y)}, float(p.m), std::uint32_t(p.fluid), slot, 0});
+        out.push_back({{float(p.x.x), float(p.x.y)}, {float(p.v.x), float(p.v.y)}, float(p.m), std::uint32_t(p.fluid), slot,
+                       make_id(slot, generation_[slot])});
     }
     return out;
 }
@@ -223,16 +240,119 @@ void ParticleFluid::harvest(const frame::Retired& retired) {
     std::sort(s.killed.begin(), s.killed.end());
     alive_ -= std::uint32_t(s.killed.size());   // now; the slots are reused once the frame counts as retired
     stats_[retired.frame] = std::move(s);
+    harvest_edits(retired.frame);
+    harvest_export(retired.frame);
     // Statistics older than the ones substeps_for() will still ask for are dropped once
     // their kills have been returned to the free list.
     for (auto it = stats_.begin(); it != stats_.end() && it->first < retired.frame - 2 * frame::kFramesInFlight;)
         it = it->second.killed.empty() ? stats_.erase(it) : std::next(it);
 }
 
+void ParticleFluid::harvest_edits(int frame) {
+    auto it = pending_edits_.find(frame);
+    if (it == pending_edits_.end()) return;
+    const PendingEdits& p = it->second;
+    std::uint32_t n = 0;
+    std::memcpy(&n, p.rejected.host, 4);
+    n = std::min<std::uint32_t>(n, std::uint32_t(p.edits.size()));
+    std::vector<std::uint32_t> index(n);
+    if (n) std::memcpy(index.data(), p.rejected.host + 4, std::size_t(n) * 4);
+    std::sort(index.begin(), index.end());   // the GPU's order is arbitrary; the edits' is not
+    for (std::uint32_t k : index) rejections_.push_back({frame, p.edits[k]});
+    pending_edits_.erase(it);
+}
+
+void ParticleFluid::harvest_export(int frame) {
+    auto it = pending_exports_.find(frame);
+    if (it == pending_exports_.end()) return;
+    const PendingExport& p = it->second;
+    ParticleExport out;
+    out.frame = frame;
+    if (!p.region) {
+        // Slot order; free slots (id kNoParticle) dropped.
+        const auto* ids = reinterpret_cast<const std::uint32_t*>(p.columns[0].host);
+        std::vector<std::uint32_t> live;
+        for (std::uint32_t i = 0; i < p.slots; ++i)
+            if (ids[i] != kNoParticle) live.push_back(i);
+        out.rows = std::uint32_t(live.size());
+        for (int a = 0; a < kAttributeCount; ++a) {
+            if (!(p.mask & (1u << unsigned(a)))) continue;
+            const int w = attribute_width(Attribute(a));
+            const auto* src = reinterpret_cast<const std::uint32_t*>(p.columns[std::size_t(a)].host);
+            std::vector<std::uint32_t> words(live.size() * std::size_t(w));
+            for (std::size_t r = 0; r < live.size(); ++r)
+                for (int c = 0; c < w; ++c) words[r * std::size_t(w) + std::size_t(c)] = src[std::size_t(live[r]) * std::size_t(w) + std::size_t(c)];
+            out.set_column(Attribute(a), std::move(words));
+        }
+    } else {
+        // Rows in the GPU's (atomic, arbitrary) order: sorted by id.
+        const auto* words = reinterpret_cast<const std::uint32_t*>(p.words.host);
+        const std::uint32_t matched = words[0];
+        out.rows = std::min(matched, p.max_rows);
+        out.truncated = matched > p.max_rows;
+        const std::uint32_t* ids = words + p.column_word[0];
+        std::vector<std::uint32_t> order(out.rows);
+        for (std::uint32_t r = 0; r < out.rows; ++r) order[r] = r;
+        std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return ids[a] < ids[b]; });
+        for (int a = 0; a < kAttributeCount; ++a) {
+            if (!(p.mask & (1u << unsigned(a)))) continue;
+            const int w = attribute_width(Attribute(a));
+            const std::uint32_t* src = words + p.column_word[std::size_t(a)];
+            std::vector<std::uint32_t> column(std::size_t(out.rows) * std::size_t(w));
+            for (std::uint32_t r = 0; r < out.rows; ++r)
+                for (int c = 0; c < w; ++c) column[std::size_t(r) * std::size_t(w) + std::size_t(c)] = src[std::size_t(order[r]) * std::size_t(w) + std::size_t(c)];
+            out.set_column(Attribute(a), std::move(column));
+        }
+    }
+    latest_export_ = std::move(out);
+    pending_exports_.erase(it);
+}
+
+// --- live exchange ---------------------------------------------------------------------
+
+void ParticleFluid::set_export(const ExportRequest& request) { export_request_ = request; }
+
+std::vector<ParticleId> ParticleFluid::spawn(std::span<const ParticleSpawn> particles, int retired) {
+    std::vector<NewParticle> news;
+    for (const ParticleSpawn& p : particles)
+        news.push_back({glm::dvec2(p.position), glm::dvec2(p.velocity), double(p.mass), int(p.fluid)});
+    std::vector<ParticleRecord> records = allocate(news, retired);
+    // allocate() keeps the order and drops the refused ones from the end (capacity is full
+    // from the first refusal on): the ids of the first records.size() particles, then none.
+    std::vector<ParticleId> ids(particles.size(), kNoParticle);
+    for (std::size_t k = 0; k < records.size(); ++k) ids[k] = records[k].id;
+    queued_spawns_.insert(queued_spawns_.end(), records.begin(), records.end());
+    return ids;
+}
+
+void ParticleFluid::edit(std::span<const ParticleEdit> edits) {
+    queued_edits_.insert(queued_edits_.end(), edits.begin(), edits.end());
+}
+
+void ParticleFluid::push(glm::vec2 center, float radius, glm::vec2 dv) {
+    if (radius > 0.0f) queued_impulses_.push_back({center, radius, dv});
+}
+
+bool ParticleFluid::move_obstacle(std::size_t index, const Obstacle& where, glm::vec2 velocity) {
+    if (index >= solids_host_.size()) return false;
+    const std::uint32_t kind = where.shape == Obstacle::Shape::Box ? 0u : 1u;
+    if (solids_host_[index].kind != kind) return false;
+    solids_host_[index] = solid_block(where, velocity);
+    solids_moved_ = true;
+    return true;
+}
+
+std::vector<Rejection> ParticleFluid::take_rejections() { return std::exchange(rejections_, {}); }
+
 // --- the passes ------------------------------------------------------------------------
 
 void ParticleFluid::record_step(frame::FrameContext& frame, const frame::Step& step) {
-    const std::vector<ParticleRecord> records = allocate(emitters_.emit(step.t, step.dt), frame.retired());
+    if (step.index == 0) record_host_writes(frame, step.index);
+    std::vector<ParticleRecord> records = allocate(emitters_.emit(step.t, step.dt), frame.retired());
+    if (step.index == 0) {
+        records.insert(records.end(), queued_spawns_.begin(), queued_spawns_.end());
+        queued_spawns_.clear();
+    }
     VkDeviceAddress address = 0;
     if (!records.empty()) {
         const frame::Span span = frame.upload(records.size() * sizeof(ParticleRecord));
@@ -243,6 +363,76 @@ void ParticleFluid::record_step(frame::FrameContext& frame, const frame::Step& s
     stats_target_ = frame.region;
     record(frame.rec, address, std::uint32_t(records.size()), last_substeps_, step.dt, step.index);
     stats_target_ = scratch_stats_.address();
+}
+
+void ParticleFluid::record_host_writes(frame::FrameContext& frame, int step) {
+    if (!solids_moved_ && queued_edits_.empty() && queued_impulses_.empty()) return;
+    gpu::Recorder& rec = frame.rec;
+    rec.pass("edit", step);
+    stats_target_ = frame.region;   // removals join the frame's kill list
+    if (solids_moved_) {
+        rec.update(solids_, solids_host_.data(), std::uint32_t(solids_host_.size() * sizeof(SolidBlock)));
+        solids_moved_ = false;
+    }
+    if (!queued_edits_.empty()) {
+        std::vector<EditRecord> records;
+        for (const ParticleEdit& e : queued_edits_)
+            records.push_back({{e.position.x, e.position.y}, {e.velocity.x, e.velocity.y}, e.mass, e.fluid, e.id, e.set});
+        const frame::Span edits = frame.upload(records.size() * sizeof(EditRecord));
+        std::memcpy(edits.host, records.data(), edits.bytes);
+        PendingEdits& pending = pending_edits_[frame.frame];
+        pending.rejected = frame.readback((records.size() + 1) * 4);
+        rec.fill(*pending.rejected.buffer, pending.rejected.offset, 4, 0);
+        EditPush p{push(rec, 0.0f, std::uint32_t(cfg_.capacity)), edits.address, pending.rejected.address};
+        p.s.count = std::uint32_t(records.size());
+        rec.dispatch(*edit_, p.s.count, 1, p);
+        pending.edits = std::move(queued_edits_);
+        queued_edits_.clear();
+    }
+    for (const Impulse& q : queued_impulses_) {
+        ImpulsePush p{push(rec), {q.center.x, q.center.y}, {q.dv.x, q.dv.y}, q.radius};
+        rec.dispatch(*impulse_, threads(), 1, p);
+    }
+    queued_impulses_.clear();
+    stats_target_ = scratch_stats_.address();
+}
+
+void ParticleFluid::record_frame_end(frame::FrameContext& frame) {
+    if (export_request_.attributes.empty() || count_ == 0) return;
+    gpu::Recorder& rec = frame.rec;
+    rec.pass("export");
+    PendingExport pending;
+    pending.slots = count_;
+    pending.mask = 1u << unsigned(Attribute::Id);
+    for (Attribute a : export_request_.attributes) pending.mask |= 1u << unsigned(a);
+    const gpu::Buffer* sources[kAttributeCount] = {&id_, &pos_, &vel_, &acc_, &mass_, &fluid_, &density_, &pressure_};
+    if (!export_request_.region) {
+        // Whole columns, straight copies: no dispatch.
+        for (int a = 0; a < kAttributeCount; ++a) {
+            if (!(pending.mask & (1u << unsigned(a)))) continue;
+            const std::size_t bytes = std::size_t(count_) * std::size_t(attribute_width(Attribute(a))) * 4;
+            pending.columns[std::size_t(a)] = frame.readback(bytes);
+            const frame::Span& span = pending.columns[std::size_t(a)];
+            rec.copy(*sources[a], *span.buffer, bytes, 0, span.offset);
+        }
+    } else {
+        pending.region = true;
+        pending.max_rows = export_request_.max_rows ? std::min(export_request_.max_rows, count_) : count_;
+        std::uint32_t word = 4;   // a counter and padding first
+        for (int a = 0; a < kAttributeCount; ++a) {
+            if (!(pending.mask & (1u << unsigned(a)))) continue;
+            pending.column_word[std::size_t(a)] = word;
+            word += pending.max_rows * std::uint32_t(attribute_width(Attribute(a)));
+        }
+        pending.words = frame.readback(std::size_t(word) * 4);
+        rec.fill(*pending.words.buffer, pending.words.offset, 4, 0);
+        const Box& b = *export_request_.region;
+        ExportPush p{push(rec), pending.words.address, {b.min.x, b.min.y, b.max.x, b.max.y}, pending.mask, pending.max_rows,
+                     {}};
+        for (int a = 0; a < kAttributeCount; ++a) p.column[a] = pending.column_word[std::size_t(a)];
+        rec.dispatch(*export_, threads(), 1, p);
+    }
+    pending_exports_[frame.frame] = pending;
 }
 
 void ParticleFluid::record(gpu::Recorder& rec, VkDeviceAddress records, std::uint32_t import_count, int substeps,

@@ -2,8 +2,10 @@
 // Multi-fluid SPH on the GPU (Müller et al. 2003, 2005; docs/kernels.md "Particle fluid").
 // Owns the particle buffers (structure of arrays) and the neighbour grid, records the
 // passes of a substep, imports new particles written by the host, renders the liquid.
+#include <array>
 #include <cstdint>
 #include <map>
+#include <span>
 #include <memory>
 #include <string_view>
 #include <vector>
@@ -14,6 +16,7 @@
 #include "gpu/buffer.hpp"
 #include "gpu/kernel.hpp"
 #include "gpu/recorder.hpp"
+#include "slosh/exchange.hpp"
 #include "slosh/scene.hpp"
 #include "sph/emission.hpp"
 #include "sph/push.hpp"
@@ -47,10 +50,30 @@ public:
     void record_step(frame::FrameContext& frame, const frame::Step& step) override;
     // What a finished frame reported (kills, max speed and acceleration).
     void harvest(const frame::Retired& retired) override;
+    // The frame's export (export_request()), when one is asked for.
+    void record_frame_end(frame::FrameContext& frame) override;
     render::Layer layer() const override { return render::Layer::Liquid; }
     void record_render(gpu::Recorder& rec, const render::Target& target) const override;
     std::vector<std::string_view> step_passes() override;
     std::size_t device_bytes() const override;
+
+    // --- live exchange (slosh/exchange.hpp): host writes are applied at the start of the next
+    // frame recorded, in the "edit" pass (moved obstacles, edits, impulses) and the "import"
+    // pass (new particles), before its first substep.
+    void set_export(const ExportRequest& request);          // from the next frame; no attributes = off
+    const ExportRequest& export_request() const { return export_request_; }
+    const ParticleExport& latest_export() const { return latest_export_; }
+    // New particles for the next frame; their ids (kNoParticle for one refused: capacity full).
+    // Slots freed in frames up to `retired` are reused.
+    std::vector<ParticleId> spawn(std::span<const ParticleSpawn> particles, int retired);
+    void edit(std::span<const ParticleEdit> edits);
+    void push(glm::vec2 center, float radius, glm::vec2 dv);
+    // Moves obstacle `index` of the particle system (a kinematic solid: particles it meets take
+    // its velocity into account); false when there is no such obstacle or the shape differs.
+    bool move_obstacle(std::size_t index, const Obstacle& where, glm::vec2 velocity);
+    std::size_t obstacle_count() const { return solids_host_.size(); }
+    // Edits the GPU rejected, from retired frames, oldest first; taken once.
+    std::vector<Rejection> take_rejections();
 
     // --- the passes: a substep is written in these; tests run them one by one ------------
     void record_bin(gpu::Recorder& rec, int step = 0);   // bin, prefix_sum, scatter, sort_cells
@@ -84,6 +107,10 @@ private:
         float max_speed = 0, max_accel = 0;
         std::vector<std::uint32_t> killed;
     };
+    // The host's writes queued for the next frame: the "edit" pass.
+    void record_host_writes(frame::FrameContext& frame, int step);
+    void harvest_edits(int frame);
+    void harvest_export(int frame);
     // Records the step's passes: the import (when `import_count` > 0) and the substeps.
     void record(gpu::Recorder& rec, VkDeviceAddress records, std::uint32_t import_count, int substeps, double dt,
                 int step);
@@ -101,18 +128,49 @@ private:
     int last_substeps_ = 0;
     Emitters emitters_;
     std::vector<std::uint32_t> free_slots_;          // sorted descending: back() is the lowest
+    // A particle's id is (generation << 24) | index; a freed index comes back with the next
+    // generation, so an old id never names a new particle (for 256 reuses of one index).
+    std::vector<std::uint8_t> generation_;
+    std::vector<ParticleRecord> queued_spawns_;
+    std::vector<ParticleEdit> queued_edits_;
+    struct Impulse {
+        glm::vec2 center;
+        float radius;
+        glm::vec2 dv;
+    };
+    std::vector<Impulse> queued_impulses_;
+    std::vector<SolidBlock> solids_host_;
+    bool solids_moved_ = false;
+    ExportRequest export_request_;
+    // What a recorded frame will hand back when it retires.
+    struct PendingExport {
+        bool region = false;
+        std::uint32_t slots = 0, max_rows = 0;
+        std::uint32_t mask = 0;
+        std::array<frame::Span, kAttributeCount> columns{};   // without a region: per attribute
+        std::array<std::uint32_t, kAttributeCount> column_word{};   // with a region: offsets in `words`
+        frame::Span words;
+    };
+    std::map<int, PendingExport> pending_exports_;
+    struct PendingEdits {
+        std::vector<ParticleEdit> edits;
+        frame::Span rejected;
+    };
+    std::map<int, PendingEdits> pending_edits_;
+    ParticleExport latest_export_;
+    std::vector<Rejection> rejections_;
     std::map<int, FrameStats> stats_;                // by frame, until used
     float initial_speed_ = 0;
 
     gpu::Buffer pos_, vel_, acc_, mass_, fluid_, density_, pressure_;
-    gpu::Buffer cell_, sorted_, cell_start_, cell_count_, block_sums_, cursor_;
+    gpu::Buffer cell_, sorted_, cell_start_, cell_count_, block_sums_, cursor_, id_, slot_of_;
     gpu::Buffer fluids_, solids_, kill_, system_, render_params_;
     // Where the integrate pass writes its statistics: the frame's region while a frame is
     // recorded, else this scratch buffer (passes run one by one, blocking imports).
     gpu::Buffer scratch_stats_;
     VkDeviceAddress stats_target_ = 0;
     std::unique_ptr<gpu::Kernel> import_, bin_, scan_blocks_, scan_sums_, scan_add_, scatter_, sort_cells_,
-        density_k_, forces_, integrate_, render_;
+        density_k_, forces_, integrate_, render_, edit_, impulse_, export_;
 };
 
 }  // namespace slosh::sph

@@ -11,6 +11,7 @@ namespace slosh::sph {
 struct SystemBlock {
     VkDeviceAddress pos, vel, acc, mass, fluid, density, pressure;
     VkDeviceAddress cell, sorted, cell_start, cell_count, block_sums, cursor;
+    VkDeviceAddress id, slot_of;
     VkDeviceAddress fluids, solids, kill;
     float domain[2], gravity[2];
     float h, h2, poly6, grad_poly6;
@@ -19,7 +20,7 @@ struct SystemBlock {
     std::uint32_t n_solids, n_kill;
     float interface_tension, restitution, friction, normal_threshold;
 };
-static_assert(offsetof(SystemBlock, domain) == 128 && sizeof(SystemBlock) == 208);
+static_assert(offsetof(SystemBlock, domain) == 144 && sizeof(SystemBlock) == 224);
 
 struct FluidBlock {   // std430 Fluid
     float rest_density, stiffness, viscosity, surface_tension;
@@ -28,11 +29,12 @@ struct FluidBlock {   // std430 Fluid
 };
 static_assert(sizeof(FluidBlock) == 48);
 
-struct SolidBlock {   // std430 Solid
+struct SolidBlock {   // std430 Solid (kernels/geometry.glsl)
     float shape[4];
-    std::uint32_t kind, pad[3];
+    std::uint32_t kind, pad;
+    float velocity[2];   // of a moving (kinematic) solid
 };
-static_assert(sizeof(SolidBlock) == 32);
+static_assert(offsetof(SolidBlock, velocity) == 24 && sizeof(SolidBlock) == 32);
 
 // std430 SphStats: the statistics one frame's substeps report (atomics), in the frame's
 // status region of the particle system; killed_index[] follows.
@@ -65,12 +67,42 @@ struct ScanPush {
 };
 static_assert(sizeof(ScanPush) == 32);
 
-// A particle as the host writes it (import) — Record in kernels/sph_import.comp.
+// A new particle as the host writes it (import) — Record in kernels/sph_import.comp.
 struct ParticleRecord {
     float x[2], v[2];
     float m;
-    std::uint32_t fluid, index, pad;
+    std::uint32_t fluid, slot, id;
 };
 static_assert(sizeof(ParticleRecord) == 32);
+
+// A write to a live particle — Edit in kernels/sph_edit.comp.
+struct EditRecord {
+    float x[2], v[2];
+    float m;
+    std::uint32_t fluid, id, set;   // set: slosh::EditBits
+};
+static_assert(sizeof(EditRecord) == 32);
+
+struct EditPush {
+    SphPush s;
+    VkDeviceAddress edits, rejected;
+};
+static_assert(sizeof(EditPush) == 56);
+
+struct ImpulsePush {
+    SphPush s;
+    float center[2], dv[2];
+    float radius;
+};
+static_assert(offsetof(ImpulsePush, center) == 40 && offsetof(ImpulsePush, radius) == 56);
+
+struct ExportPush {
+    SphPush s;
+    VkDeviceAddress out;
+    float region[4];
+    std::uint32_t mask, max_rows;
+    std::uint32_t column[8];
+};
+static_assert(offsetof(ExportPush, region) == 48 && offsetof(ExportPush, column) == 72 && sizeof(ExportPush) == 104);
 
 }  // namespace slosh::sph

@@ -5,10 +5,12 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "slosh/device.hpp"
+#include "slosh/exchange.hpp"
 #include "slosh/image.hpp"
 #include "slosh/result.hpp"
 #include "slosh/scene.hpp"
@@ -86,6 +88,32 @@ public:
     std::size_t validation_messages() const;
     std::vector<std::string> validation_message_texts() const;
     const SceneConfig& scene() const;
+
+    // --- live exchange with game logic (slosh/exchange.hpp) ---------------------------------
+    // Frames the GPU may be behind the CPU: an export is this many frames old when read.
+    static int frames_in_flight();
+    // Harvests the frames the next advance() would wait for (never more), so their exports and
+    // reports can be read before it records: the deterministic point for game logic.
+    void prepare();
+    // Particles. A scene without particles ignores these (empty results, false).
+    void set_particle_export(const ExportRequest& request);   // from the next frame on
+    const ParticleExport* particle_export() const;            // the newest harvested; null before one
+    std::vector<ParticleId> add_particles(std::span<const ParticleSpawn> particles);   // kNoParticle: refused
+    void edit_particles(std::span<const ParticleEdit> edits);
+    void remove_particles(std::span<const ParticleId> ids);
+    void push_particles(glm::vec2 center, float radius, glm::vec2 dv);
+    bool move_obstacle(std::size_t index, const Obstacle& where, glm::vec2 velocity);
+    std::vector<Rejection> take_particle_rejections();
+    // Grid dye and velocity.
+    bool deposit_dye(int layer, const Box& region, double amount);
+    std::uint64_t take_dye(int layer, const Box& region, double up_to);   // 0: refused
+    std::vector<DyeTake> take_dye_reports();
+    void splat(const Splat& splat);
+    // Waits on the GPU so far: fence waits of the frame pipeline (one per retired frame) and
+    // blocking submissions (uploads, downloads, snapshots). Tests use it to prove that the
+    // exchange adds none on the hot path.
+    std::uint64_t fence_waits() const;
+    std::uint64_t blocking_submits() const;
 
 private:
     struct Impl;

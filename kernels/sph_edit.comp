@@ -1,0 +1,44 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
+// Edit: applies the host's writes to given particles (by stable id) at the start of a frame:
+// set position, velocity, mass or fluid, or remove the particle. An edit whose particle no
+// longer lives (killed or removed since the host saw it) is rejected: its index goes to the
+// rejection list, so the host can undo its bookkeeping. A removed particle's slot joins the
+// frame's kill list and is reused once the frame has retired.
+#include "common.glsl"
+#include "sph_types.glsl"
+layout(local_size_x_id = 0) in;
+struct Edit { vec2 x; vec2 v; float m; uint fluid; uint id; uint set; };
+layout(buffer_reference, std430, buffer_reference_align = 8) buffer Edits { Edit e[]; };
+layout(push_constant) uniform Push {
+    SPH_HEADER
+    Edits edits;        // 'count' of them
+    Uints rejected;     // [0]: how many; then their indices
+} pc;
+#include "sph.glsl"
+
+const uint SET_POSITION = 1u, SET_VELOCITY = 2u, SET_MASS = 4u, SET_FLUID = 8u, REMOVE = 16u;
+
+void main() {
+    uint k = gl_GlobalInvocationID.x;
+    if (k >= pc.count) return;
+    Edit e = pc.edits.e[k];
+    uint i = e.id == NO_PARTICLE ? NO_PARTICLE : pc.sys.slot_of.v[e.id & ID_INDEX_MASK];
+    if (i == NO_PARTICLE || pc.sys.id.v[i] != e.id || pc.sys.mass.v[i] <= 0.0) {
+        pc.rejected.v[1u + atomicAdd(pc.rejected.v[0], 1u)] = k;
+        return;
+    }
+    if ((e.set & REMOVE) != 0u) {
+        pc.sys.mass.v[i] = 0.0;
+        pc.sys.id.v[i] = NO_PARTICLE;
+        uint slot = atomicAdd(pc.stats.killed, 1u);
+        if (slot < pc.extra) pc.stats.killed_index[slot] = i;
+        return;
+    }
+    if ((e.set & SET_POSITION) != 0u) pc.sys.pos.v[i] = e.x;
+    if ((e.set & SET_VELOCITY) != 0u) pc.sys.vel.v[i] = e.v;
+    if ((e.set & SET_MASS) != 0u) pc.sys.mass.v[i] = e.m;
+    if ((e.set & SET_FLUID) != 0u) pc.sys.fluid.v[i] = e.fluid;
+    check_finite(e.x.x + e.x.y + e.v.x + e.v.y + e.m);
+}
