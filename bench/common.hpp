@@ -22,6 +22,16 @@ nlohmann::json device_stamp(const std::string& device);
 // std::runtime_error with the engine's message when it cannot be created.
 std::unique_ptr<Simulation> profiled_simulation(const SceneConfig& scene, const std::string& device);
 
+// The dam break of `slosh-bench sph` and `exchange`: a 0.5 m x 0.6 m water column in the
+// corner of a 1.6 m x 0.8 m tank (scenes/dam_break.json), resolved with about n particles.
+struct Dam {
+    SceneConfig scene;
+    int nx = 0, ny = 0;
+    double spacing = 0, dt_substep = 0;
+};
+inline constexpr double kTankW = 1.6, kTankH = 0.8, kBlockW = 0.5, kBlockH = 0.6;
+Dam dam_scene(int n, int substeps);
+
 // Writes `doc` to `path` through a temporary file and a rename: never half a file.
 void write_json(const std::string& path, const nlohmann::json& doc);
 

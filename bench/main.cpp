@@ -29,6 +29,14 @@ int main(int argc, char** argv) {
     sph->add_flag("!--no-cpu", so.cpu, "skip the CPU baseline");
     sph->add_flag("--overwrite", so.overwrite, "replace an existing --out file");
 
+    ExchangeBenchOptions xo;
+    auto* exchange = app.add_subcommand("exchange", "live export and import: bytes and ms per frame, on against off");
+    exchange->add_option("--particles", xo.particles, "approximate particle counts")->delimiter(',')->capture_default_str();
+    exchange->add_option("--frames", xo.frames, "measured frames per mode and round")->check(CLI::Range(2, 100000))->capture_default_str();
+    exchange->add_option("--out", xo.out, "JSON output file")->capture_default_str();
+    exchange->add_option("--device", xo.device, "device index or part of its name");
+    exchange->add_flag("--overwrite", xo.overwrite, "replace an existing --out file");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -36,5 +44,6 @@ int main(int argc, char** argv) {
     }
     if (*grid) return run_grid_bench(go);
     if (*sph) return run_sph_bench(so);
+    if (*exchange) return run_exchange_bench(xo);
     return 1;
 }

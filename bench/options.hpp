@@ -26,8 +26,17 @@ struct SphBenchOptions {
     bool overwrite = false;
 };
 
+struct ExchangeBenchOptions {
+    std::vector<int> particles{16384, 65536, 262144};
+    int frames = 24;            // measured frames per mode and round (fewer above 64k particles)
+    std::string out = "bench-exchange.json";
+    std::string device;
+    bool overwrite = false;
+};
+
 int run_grid_bench(const GridBenchOptions& options);   // bench/grid.cpp
 int run_sph_bench(const SphBenchOptions& options);     // bench/sph.cpp
+int run_exchange_bench(const ExchangeBenchOptions& options);   // bench/exchange.cpp
 
 // True when SLOSH_VALIDATION is set to a non-empty value other than "0".
 bool validation_from_env();

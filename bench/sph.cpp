@@ -29,53 +29,11 @@ using json = nlohmann::json;
 constexpr int kSubsteps = 8;          // per step, at every size
 constexpr int kWarmup = 3;            // steps before timing (pipelines, caches)
 constexpr int kMinParticles = 64, kMaxParticles = 1 << 22;
-// The dam: a 0.5 m x 0.6 m water column in the corner of a 1.6 m x 0.8 m tank
-// (scenes/dam_break.json), resolved with about N particles.
-constexpr double kTankW = 1.6, kTankH = 0.8, kBlockW = 0.5, kBlockH = 0.6;
 constexpr int kTradeoffParticles = 1000;
 constexpr double kTradeoffSeconds = 0.5;   // simulated: the front reaches the far wall at ~0.3 s
 constexpr int kTradeoffCheckEvery = 6;     // frames between density checkpoints (0.1 s)
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-struct Dam {
-    SceneConfig scene;
-    int nx = 0, ny = 0;
-    double spacing = 0, dt_substep = 0;
-};
-
-// The dam break with about n particles: an nx x ny lattice (nx / ny = 5/6) of spacing s = h/2
-// filling the same 0.5 x 0.6 m block, so h = 2 s shrinks as n grows and the tank, fixed in
-// metres, holds more cells. The step is `substeps` substeps of the adaptive rule's bound for
-// this h (CFL with the front's speed sqrt(2 g H), the viscous and force rules with |a| = g),
-// so every size does the same substeps per step and each is stable.
-Dam dam_scene(int n, int substeps) {
-    Dam d;
-    d.nx = std::max(2, int(std::lround(std::sqrt(double(n) * kBlockW / kBlockH))));
-    d.ny = std::max(2, int(std::lround(double(n) / d.nx)));
-    d.spacing = std::sqrt(kBlockW * kBlockH / (double(d.nx) * d.ny));
-    SceneConfig& s = d.scene;
-    s.name = "bench-sph-" + std::to_string(d.nx * d.ny);
-    ParticleConfig p;
-    p.domain = {float(kTankW), float(kTankH)};
-    p.h = float(2.0 * d.spacing);
-    p.spacing = float(d.spacing);
-    p.capacity = d.nx * d.ny;
-    // Viscosity at twice the stability floor for this h (docs/stability.md): nu = 0.01 h c,
-    // so every size is the same fluid in units of its resolution.
-    const float mu = float(0.01 * 1000.0 * double(p.h) * std::sqrt(800.0));
-    p.fluids = {{"water", {0.15f, 0.45f, 0.95f}, 1000.0f, 800.0f, mu, 0.0f, 0.0f}};
-    // The block's corners are whole lattice steps, so block_particles places exactly nx x ny.
-    p.blocks = {{{0.0f, 0.0f}, {float(d.nx * d.spacing), float(d.ny * d.spacing)}, 0, {0.0f, 0.0f}}};
-    p.substeps = substeps;
-    const double g = 9.81;
-    d.dt_substep = sph::adaptive_dt(p, std::sqrt(2.0 * g * kBlockH), g);
-    s.particles = p;
-    s.time.dt = float(d.dt_substep * std::max(substeps, 1));
-    s.time.steps_per_frame = 1;
-    s.render.width = s.render.height = 64;   // never rendered
-    return d;
-}
 
 Simulation& create(std::unique_ptr<Simulation>& holder, const SceneConfig& scene, const SphBenchOptions& o) {
     holder = profiled_simulation(scene, o.device);
