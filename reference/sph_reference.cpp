@@ -30,12 +30,16 @@ bool within(glm::dvec2 d, double h) { return glm::dot(d, d) <= h * h; }
 // docs/kernels.md "integrate": with d(x) < b the particle has been moved onto the skin; its
 // velocity splits along the unit normal n into v_n and v_t, and only an approaching particle
 // (v.n < 0) is changed: v <- (1 - friction) v_t - restitution v_n.
-void respond(glm::dvec2& v, glm::dvec2 n, double restitution, double friction) {
-    const double vn = glm::dot(v, n);
-    if (!(vn < 0.0)) return;
-    const glm::dvec2 v_n = vn * n;
-    const glm::dvec2 v_t = v - v_n;
-    v = (1.0 - friction) * v_t - restitution * v_n;
+// Contact with a surface of normal n moving at `wall`: in the surface's frame (u = v - wall),
+// an approaching particle keeps (1 - friction) of its tangential and reverses restitution of
+// its normal velocity.
+void respond(glm::dvec2& v, glm::dvec2 n, double restitution, double friction, glm::dvec2 wall = {0.0, 0.0}) {
+    const glm::dvec2 u = v - wall;
+    const double un = glm::dot(u, n);
+    if (!(un < 0.0)) return;
+    const glm::dvec2 u_n = un * n;
+    const glm::dvec2 u_t = u - u_n;
+    v = wall + (1.0 - friction) * u_t - restitution * u_n;
 }
 
 }  // namespace
@@ -226,6 +230,11 @@ double obstacle_distance(const Obstacle& o, glm::dvec2 x, glm::dvec2* gradient) 
 }
 
 void integrate(const ParticleConfig& cfg, glm::dvec2 domain, Particles& p, double dt) {
+    integrate(cfg, domain, p, dt, {});
+}
+
+void integrate(const ParticleConfig& cfg, glm::dvec2 domain, Particles& p, double dt,
+               const std::vector<glm::dvec2>& obstacle_velocity) {
     const double b = skin(cfg);
     const double e = double(cfg.restitution), fr = double(cfg.friction);
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -238,12 +247,12 @@ void integrate(const ParticleConfig& cfg, glm::dvec2 domain, Particles& p, doubl
         x += dt * v;
 
         // Obstacles, in scene order, one pass.
-        for (const Obstacle& o : cfg.obstacles) {
+        for (std::size_t k = 0; k < cfg.obstacles.size(); ++k) {
             glm::dvec2 n;
-            const double d = obstacle_distance(o, x, &n);
+            const double d = obstacle_distance(cfg.obstacles[k], x, &n);
             if (d < b) {
                 x += (b - d) * n;
-                respond(v, n, e, fr);
+                respond(v, n, e, fr, k < obstacle_velocity.size() ? obstacle_velocity[k] : glm::dvec2{0.0, 0.0});
             }
         }
 

@@ -39,6 +39,10 @@ void density(const ParticleConfig& cfg, Particles& p);
 void forces(const ParticleConfig& cfg, Particles& p);
 // Semi-implicit Euler, then obstacles, walls, kill zones.
 void integrate(const ParticleConfig& cfg, glm::dvec2 domain, Particles& p, double dt);
+// The same with moving obstacles: obstacle k moves at obstacle_velocity[k] (missing: still);
+// the contact response works on the velocity relative to the obstacle.
+void integrate(const ParticleConfig& cfg, glm::dvec2 domain, Particles& p, double dt,
+               const std::vector<glm::dvec2>& obstacle_velocity);
 
 // Signed distance to an obstacle (> 0 outside) and its unit gradient.
 double obstacle_distance(const Obstacle& o, glm::dvec2 x, glm::dvec2* gradient);
