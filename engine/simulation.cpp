@@ -8,6 +8,7 @@
 #include "grid/grid_fluid.hpp"
 #include "render/params.hpp"
 #include "sph/particle_fluid.hpp"
+#include "sph/time_step.hpp"
 
 namespace slosh {
 
@@ -151,7 +152,7 @@ ParticleSnapshot Simulation::particle_snapshot() {
 std::optional<ParticleStats> Simulation::particle_stats() const {
     if (!impl_->particles) return std::nullopt;
     const sph::ParticleFluid& p = *impl_->particles;
-    return ParticleStats{p.alive(), p.refused(), p.last_substeps()};
+    return ParticleStats{p.alive(), p.refused(), p.last_substeps(), p.capped_steps()};
 }
 
 const DeviceInfo& Simulation::device() const { return impl_->ctx->info(); }

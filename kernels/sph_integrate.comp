@@ -48,9 +48,11 @@ void main() {
     // A particle that crossed more than its kernel radius in one substep has outrun every
     // neighbour it should have felt: the time step is beyond the CFL condition (the adaptive
     // rule keeps |v| dt < 0.4 h), and the flow is unstable even while its values stay finite.
+    // Counted in the first pass that flags any (passes run in tag order): the count is of
+    // particles, not of particle-substeps.
     if (length(v) * pc.dt > pc.sys.h) {
-        atomicMin(pc.status.unstable_tag, pc.tag);
-        atomicAdd(pc.status.unstable_count, 1u);
+        uint first = atomicMin(pc.status.unstable_tag, pc.tag);
+        if (first >= pc.tag) atomicAdd(pc.status.unstable_count, 1u);
     }
     atomicMax(pc.stats.max_speed, floatBitsToUint(length(v)));
     atomicMax(pc.stats.max_accel, floatBitsToUint(length(a)));

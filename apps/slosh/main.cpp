@@ -78,17 +78,17 @@ int run(const RunOptions& o) {
     const int frames = o.frames > 0 ? o.frames : scene->time.frames;
     auto sim = Simulation::create(*scene, so);
     if (!sim) return fail(sim.error());
+    // Both output folders are checked before any work; each is created (and its old frames
+    // removed with --overwrite) only when its first file is written.
     if (auto r = check_output_dir(o.out, o.overwrite); !r) return fail(r.error());
     if (!o.dump.empty())
         if (auto r = check_output_dir(o.dump, o.overwrite); !r) return fail(r.error());
-    if (auto r = prepare_output_dir(o.out, o.overwrite); !r) return fail(r.error());
-    if (!o.dump.empty())
-        if (auto r = prepare_output_dir(o.dump, o.overwrite); !r) return fail(r.error());
+    bool dump_ready = false;
 
     Simulation& s = **sim;
     std::fprintf(stderr, "slosh: %s on %s (%s), %d frames -> %s/\n", scene->name.c_str(), s.device().name.c_str(),
                  s.device().type.c_str(), frames, o.out.c_str());
-    FrameWriter writer(o.out);
+    FrameWriter writer(o.out, o.overwrite);
     const auto start = Clock::now();
     int done = 0;
     for (int f = 0; f < frames; ++f) {
@@ -96,10 +96,19 @@ int run(const RunOptions& o) {
         if (!o.dump.empty()) {
             char stem[32];
             std::snprintf(stem, sizeof(stem), "frame_%05d", f);
+            // The snapshots finish every frame in flight, so a blow-up in this frame is known
+            // before anything of it is written: no output of any kind from a blown-up frame.
+            const GridSnapshot grid = scene->grid ? s.snapshot() : GridSnapshot{};
+            const ParticleSnapshot particles = scene->particles ? s.particle_snapshot() : ParticleSnapshot{};
+            if (s.blowup()) break;
+            if (!dump_ready) {
+                if (auto r = prepare_output_dir(o.dump, o.overwrite); !r) return fail(r.error());
+                dump_ready = true;
+            }
             if (scene->grid)
-                if (auto r = dump_grid(o.dump, stem, s.snapshot()); !r) return fail(r.error());
+                if (auto r = dump_grid(o.dump, stem, grid); !r) return fail(r.error());
             if (scene->particles)
-                if (auto r = dump_particles(o.dump, stem, s.particle_snapshot()); !r) return fail(r.error());
+                if (auto r = dump_particles(o.dump, stem, particles); !r) return fail(r.error());
         }
         while (auto img = s.take_image(false)) {
             writer.write(std::move(*img));
@@ -122,6 +131,10 @@ int run(const RunOptions& o) {
         std::fprintf(stderr, "slosh: %u particles alive, %d substeps per step at the end, %llu emissions refused "
                              "(capacity %d)\n", ps->alive, ps->substeps, (unsigned long long)ps->refused,
                      scene->particles->capacity);
+    if (auto ps = s.particle_stats(); ps && ps->capped_steps)
+        std::fprintf(stderr, "slosh: warning: particles: %llu step(s) needed more than 1000 substeps and ran at 1000, each "
+                             "substep longer than the stable one; lower time.dt or raise particles.cfl\n",
+                     (unsigned long long)ps->capped_steps);
     if (o.profile) {
         const Profile p = s.profile();
         std::fprintf(stderr, "profile: %d frames, GPU %.3f ms/frame (median), %.0f dispatches/frame\n", p.frames,

@@ -6,6 +6,7 @@
 #include <vulkan/vulkan.h>
 
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 #include "gpu/buffer.hpp"
@@ -31,14 +32,16 @@ public:
     void reset();
     // Makes device writes visible to host reads (readback arenas, before harvesting).
     void invalidate() const;
-    std::size_t capacity() const { return current_.size(); }
+    std::size_t capacity() const { return current_ ? current_->size() : 0; }
 
 private:
     gpu::Context* ctx_;
     gpu::Memory memory_;
-    gpu::Buffer current_;
+    // Behind pointers, so a Span's `buffer` stays the buffer it was cut from when the arena
+    // grows.
+    std::unique_ptr<gpu::Buffer> current_;
     std::size_t used_ = 0, peak_ = 0;
-    std::vector<gpu::Buffer> outgrown_;
+    std::vector<std::unique_ptr<gpu::Buffer>> outgrown_;
 };
 
 }  // namespace slosh::frame

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <system_error>
 
+#include <unistd.h>
+
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #define STBI_WRITE_NO_STDIO_EXTRA
 #include <stb_image_write.h>
@@ -38,8 +40,17 @@ std::vector<fs::path> old_frames(const fs::path& dir) {
 
 Result<bool> check_output_dir(const fs::path& dir, bool overwrite) {
     std::error_code ec;
+    if (dir.empty())
+        return Result<bool>::failure(ErrorKind::Io, "the output folder is an empty path; allowed: a folder name, e.g. frames");
     if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
         return Result<bool>::failure(ErrorKind::Io, dir.string() + ": exists and is not a folder; allowed: a folder for the frames");
+    // The folder, or the nearest ancestor that exists, must take new files.
+    fs::path probe = fs::absolute(dir, ec);
+    while (!probe.empty() && !fs::exists(probe, ec) && probe.has_parent_path() && probe.parent_path() != probe)
+        probe = probe.parent_path();
+    if (!fs::is_directory(probe, ec) || ::access(probe.c_str(), W_OK | X_OK) != 0)
+        return Result<bool>::failure(ErrorKind::Io, dir.string() + ": cannot be written (" + probe.string() +
+                                                        " is not a writable folder); allowed: a folder this user can write");
     const std::vector<fs::path> old = old_frames(dir);
     if (!old.empty() && !overwrite)
         return Result<bool>::failure(ErrorKind::Io, dir.string() + ": already holds " + std::to_string(old.size()) +
@@ -57,13 +68,21 @@ Result<bool> prepare_output_dir(const fs::path& dir, bool overwrite) {
     return true;
 }
 
-FrameWriter::FrameWriter(fs::path dir, std::size_t max_queued)
-    : dir_(std::move(dir)), max_queued_(max_queued), worker_([this] { run(); }) {}
+FrameWriter::FrameWriter(fs::path dir, bool overwrite, std::size_t max_queued)
+    : dir_(std::move(dir)), overwrite_(overwrite), max_queued_(max_queued), worker_([this] { run(); }) {}
 
 FrameWriter::~FrameWriter() { close(); }
 
 void FrameWriter::write(Image image) {
+    if (!prepared_) {
+        prepared_ = true;
+        if (auto r = prepare_output_dir(dir_, overwrite_); !r) {
+            std::lock_guard lock(mutex_);
+            if (error_.empty()) error_ = r.error();
+        }
+    }
     std::unique_lock lock(mutex_);
+    if (!error_.empty()) return;   // the folder could not be prepared: nothing more is written
     changed_.wait(lock, [&] { return queue_.size() < max_queued_; });
     queue_.push_back(std::move(image));
     changed_.notify_all();

@@ -24,10 +24,12 @@ double KernelConstants::W_poly6(double r2) const {
 
 double lattice_mass(double rest_density, double spacing, double h) {
     const KernelConstants k(h);
-    const int reach = int(std::ceil(h / spacing));
+    // Lattice points within h of the origin: |i|, |j| <= reach. The scene's bounds keep
+    // h / spacing small (docs/scenes.md); the sum is in double, indices never overflow.
+    const long reach = long(std::ceil(h / spacing));
     double sum = 0;
-    for (int j = -reach; j <= reach; ++j)
-        for (int i = -reach; i <= reach; ++i) sum += k.W_poly6(spacing * spacing * double(i * i + j * j));
+    for (long j = -reach; j <= reach; ++j)
+        for (long i = -reach; i <= reach; ++i) sum += k.W_poly6(spacing * spacing * (double(i) * double(i) + double(j) * double(j)));
     return rest_density / sum;
 }
 

@@ -225,7 +225,8 @@ int ParticleFluid::substeps_for(int retired, double dt) const {
         a = std::max(a, it->second.max_accel);
     }
     const double sub = adaptive_dt(cfg_, v, a);
-    return std::clamp(int(std::ceil(dt / sub - 1e-9)), 1, 1000);
+    const double asked = std::ceil(dt / sub - 1e-9);
+    return asked >= double(kMaxSubsteps) ? kMaxSubsteps + 1 : std::max(1, int(asked));   // kMaxSubsteps + 1: "more"
 }
 
 void ParticleFluid::harvest(const frame::Retired& retired) {
@@ -360,6 +361,10 @@ void ParticleFluid::record_step(frame::FrameContext& frame, const frame::Step& s
         address = span.address;
     }
     last_substeps_ = substeps_for(frame.retired(), step.dt);
+    if (last_substeps_ > kMaxSubsteps) {
+        ++capped_steps_;
+        last_substeps_ = kMaxSubsteps;
+    }
     stats_target_ = frame.region;
     record(frame.rec, address, std::uint32_t(records.size()), last_substeps_, step.dt, step.index);
     stats_target_ = scratch_stats_.address();

@@ -96,8 +96,11 @@ public:
     std::uint32_t count() const { return count_; }      // slots in use or used (high-water mark)
     std::uint32_t alive() const { return alive_; }
     std::uint64_t refused() const { return refused_; }
-    // Substeps for a step of `dt` from the statistics of frame `retired`.
+    // Substeps for a step of `dt` from the statistics of frame `retired`; kMaxSubsteps + 1
+    // when the rule asks for more than kMaxSubsteps (sph/time_step.hpp).
     int substeps_for(int retired, double dt) const;
+    // Steps that asked for more than kMaxSubsteps and ran at the cap.
+    std::uint64_t capped_steps() const { return capped_steps_; }
     int last_substeps() const { return last_substeps_; }
     glm::ivec2 cells() const { return cells_; }
 
@@ -126,6 +129,7 @@ private:
     std::uint32_t count_ = 0, alive_ = 0;
     std::uint64_t refused_ = 0;
     int last_substeps_ = 0;
+    std::uint64_t capped_steps_ = 0;
     Emitters emitters_;
     std::vector<std::uint32_t> free_slots_;          // sorted descending: back() is the lowest
     // A particle's id is (generation << 24) | index; a freed index comes back with the next

@@ -19,16 +19,20 @@ namespace slosh {
 // "<dir>/frame_00042.png"
 std::filesystem::path frame_path(const std::filesystem::path& dir, int frame);
 
-// Checks, without changing anything, that `dir` can take a new frame sequence: it is missing
-// or a folder, and holds no frames (frame_*.png or dump files) unless `overwrite`.
+// Checks, without changing anything, that `dir` can take a new frame sequence: the path is not
+// empty; it is a writable folder, or missing with a writable folder as its nearest existing
+// ancestor; and it holds no frames (frame_*.png or dump files) unless `overwrite`.
 Result<bool> check_output_dir(const std::filesystem::path& dir, bool overwrite);
 // check_output_dir, then creates the folder and removes the old frames it holds. Nothing
 // else in the folder is touched.
 Result<bool> prepare_output_dir(const std::filesystem::path& dir, bool overwrite);
 
+// Writes frames as "<dir>/frame_NNNNN.png". The folder is prepared (prepare_output_dir) when
+// the first frame arrives, not before: a run that is refused or stops before its first frame
+// creates and removes nothing.
 class FrameWriter {
 public:
-    explicit FrameWriter(std::filesystem::path dir, std::size_t max_queued = 4);
+    explicit FrameWriter(std::filesystem::path dir, bool overwrite = false, std::size_t max_queued = 4);
     ~FrameWriter();   // drains the queue
     // Queues an image; blocks while `max_queued` are waiting (back-pressure, bounded memory).
     void write(Image image);
@@ -38,6 +42,7 @@ public:
 private:
     void run();
     std::filesystem::path dir_;
+    bool overwrite_ = false, prepared_ = false;
     std::size_t max_queued_;
     std::mutex mutex_;
     std::condition_variable changed_;

@@ -44,6 +44,7 @@ struct ParticleStats {
     std::uint32_t alive = 0;
     std::uint64_t refused = 0;     // emissions refused because the scene's capacity was full
     int substeps = 0;              // per grid step, last frame
+    std::uint64_t capped_steps = 0;   // steps whose adaptive rule asked for more substeps than the cap (1000)
 };
 
 // A numerical blow-up: the first pass that wrote a non-finite value, or (particles) the
