@@ -2,6 +2,8 @@ find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(slosh_tests ${TEST_SOURCES})
+# Shared helpers are included as "support/<name>.hpp" (tests/README.md).
+target_include_directories(slosh_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(slosh_tests PRIVATE slosh_engine slosh_engine_internal slosh_reference slosh_baselines Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_compile_definitions(slosh_tests PRIVATE SLOSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SLOSH_CLI="$<TARGET_FILE:slosh>")
 add_dependencies(slosh_tests slosh slosh-bench slosh_game_loop)

@@ -9,7 +9,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "gpu_fixture.hpp"
+#include "support/gpu_fixture.hpp"
 #include "reference/sph_reference.hpp"
 #include "sph/particle_fluid.hpp"
 

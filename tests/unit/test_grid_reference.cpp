@@ -8,7 +8,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "analytic.hpp"
+#include "support/analytic.hpp"
 #include "reference/grid_reference.hpp"
 
 using namespace slosh;

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <random>
 
-#include "gpu_fixture.hpp"
+#include "support/gpu_fixture.hpp"
 #include "grid/grid_fluid.hpp"
 #include "reference/grid_reference.hpp"
 

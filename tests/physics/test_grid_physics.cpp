@@ -6,8 +6,8 @@
 #include <numbers>
 #include <random>
 
-#include "analytic.hpp"
-#include "gpu_fixture.hpp"
+#include "support/analytic.hpp"
+#include "support/gpu_fixture.hpp"
 #include "grid/grid_fluid.hpp"
 #include "reference/grid_reference.hpp"
 #include "slosh/simulation.hpp"
