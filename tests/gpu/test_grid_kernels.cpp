@@ -6,11 +6,15 @@
 #include <random>
 
 #include "support/gpu_fixture.hpp"
+#include "support/grid.hpp"
 #include "grid/grid_fluid.hpp"
 #include "reference/grid_reference.hpp"
 
 using namespace slosh;
 using reference::Plane;
+using test::max_diff;
+using test::random_plane;
+using test::to_float;
 
 namespace {
 
@@ -39,31 +43,6 @@ GridConfig small_config(Solver solver) {
     e.force = {1.0f, 0.0f};
     g.emitters = {e};
     return g;
-}
-
-// Random values on fluid cells, 0 on solid ones.
-Plane<double> random_plane(const reference::Grid<double>& g, std::mt19937& rng, double lo, double hi) {
-    std::uniform_real_distribution<double> d(lo, hi);
-    Plane<double> x(std::size_t(g.cells()), 0.0);
-    for (int j = 1; j <= g.H; ++j)
-        for (int i = 1; i <= g.W; ++i)
-            if (!g.is_solid(i, j)) x[std::size_t(g.idx(i, j))] = d(rng);
-    return x;
-}
-
-std::vector<float> to_float(std::initializer_list<const Plane<double>*> planes) {
-    std::vector<float> out;
-    for (const Plane<double>* p : planes)
-        for (double v : *p) out.push_back(float(v));
-    return out;
-}
-
-// max |gpu - ref| over plane `plane` of a downloaded field.
-double max_diff(const std::vector<float>& gpu, int plane, const Plane<double>& ref) {
-    double worst = 0;
-    const std::size_t n = ref.size();
-    for (std::size_t k = 0; k < n; ++k) worst = std::max(worst, std::abs(double(gpu[std::size_t(plane) * n + k]) - ref[k]));
-    return worst;
 }
 
 struct Setup {

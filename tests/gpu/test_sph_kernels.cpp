@@ -10,26 +10,22 @@
 #include <glm/geometric.hpp>
 
 #include "support/gpu_fixture.hpp"
+#include "support/sph.hpp"
 #include "reference/sph_reference.hpp"
 #include "sph/particle_fluid.hpp"
 
 using namespace slosh;
 namespace ref = slosh::reference::sph;
+using slosh::test::to_reference;
 
 namespace {
 
 const glm::vec2 kDomain{1.0f, 0.7f};
 
-// Three fluids with different densities, stiffness, viscosity, surface tension.
+// The three fluids (support/sph.hpp) with a box, a circle and a kill zone.
 ParticleConfig three_fluids() {
-    ParticleConfig c;
-    c.domain = kDomain;
-    c.h = 0.05f;
+    ParticleConfig c = test::three_fluids(kDomain);
     c.capacity = 1024;
-    c.interface_tension = 2.0f;
-    c.fluids = {{"water", {0, 0, 1}, 1000, 400, 1.0f, 0.5f, 0.0f},
-                {"oil", {1, 1, 0}, 800, 300, 3.0f, 0.0f, 1.0f},
-                {"brine", {0, 1, 0}, 1300, 500, 0.5f, 1.0f, 2.0f}};
     Obstacle box;
     box.min = {0.6f, 0.1f};
     box.max = {0.7f, 0.3f};
@@ -55,17 +51,6 @@ std::vector<sph::NewParticle> random_particles(std::mt19937& rng, int n) {
         out.push_back({x, {vel(rng), vel(rng)}, 0.6 + 0.1 * u(rng), int(u(rng) * 3) % 3});
     }
     return out;
-}
-
-ref::Particles to_reference(const sph::ParticleData& d) {
-    ref::Particles p;
-    for (std::size_t i = 0; i < d.m.size(); ++i) {
-        p.push(glm::dvec2(d.x[i]), glm::dvec2(d.v[i]), double(d.m[i]), int(d.fluid[i]));
-        p.rho[i] = d.rho[i];
-        p.p[i] = d.p[i];
-        p.a[i] = glm::dvec2(d.a[i]);
-    }
-    return p;
 }
 
 struct System {

@@ -8,46 +8,16 @@
 
 #include "support/analytic.hpp"
 #include "support/gpu_fixture.hpp"
+#include "support/grid.hpp"
 #include "grid/grid_fluid.hpp"
 #include "reference/grid_reference.hpp"
 #include "slosh/simulation.hpp"
 
 using namespace slosh;
 using reference::Plane;
-
-namespace {
-
-double sum_fluid(const reference::Grid<double>& g, const std::vector<float>& field, int plane) {
-    double s = 0;
-    const auto n = std::size_t(g.cells());
-    for (std::size_t c = 0; c < n; ++c)
-        if (!g.solid[c]) s += double(field[std::size_t(plane) * n + c]);
-    return s;
-}
-
-std::vector<float> to_float(const std::vector<const Plane<double>*>& planes) {
-    std::vector<float> out;
-    for (const Plane<double>* p : planes) out.insert(out.end(), p->begin(), p->end());
-    return out;
-}
-
-Plane<double> plane_of(const std::vector<float>& field, int plane, int cells) {
-    const auto n = std::size_t(cells);
-    return Plane<double>(field.begin() + std::ptrdiff_t(std::size_t(plane) * n),
-                         field.begin() + std::ptrdiff_t(std::size_t(plane + 1) * n));
-}
-
-// An emitter that never starts but has a force: the scene has a velocity field and no sources.
-Emitter dormant_force() {
-    Emitter e;
-    e.position = {0.5f, 0.5f};
-    e.radius = 0.01f;
-    e.force = {1.0f, 0.0f};
-    e.start = 1e6f;
-    return e;
-}
-
-}  // namespace
+using test::dormant_force;
+using test::plane_of;
+using test::to_float;
 
 TEST_CASE_METHOD(test::GpuFixture, "diffusion with closed walls conserves each dye's total", "[physics][grid]") {
     const Solver solver = GENERATE(Solver::Jacobi, Solver::RedBlackGaussSeidel);
@@ -75,7 +45,7 @@ TEST_CASE_METHOD(test::GpuFixture, "diffusion with closed walls conserves each d
     const std::vector<float> after = fluid.download(grid::FieldId::Dye);
     for (int l = 0; l < 3; ++l) {
         const double before = reference::fluid_sum(g, dye[std::size_t(l)]);
-        const double rel = std::abs(sum_fluid(g, after, l) - before) / before;
+        const double rel = std::abs(reference::fluid_sum(g, plane_of(after, l, g.cells())) - before) / before;
         INFO("layer " << l << " relative change " << rel);
         // Jacobi conserves the sum exactly in exact arithmetic (docs/kernels.md), so only
         // float rounding is left: 1e-5 relative over 40 steps x 20 iterations.

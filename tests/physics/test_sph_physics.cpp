@@ -21,87 +21,15 @@
 #include "slosh/simulation.hpp"
 #include "sph/emission.hpp"
 #include "sph/time_step.hpp"
+#include "support/simulation.hpp"
+#include "support/sph.hpp"
 
 using namespace slosh;
+using namespace slosh::test;
 
 namespace {
 
 constexpr double kG = 9.81;
-
-FluidType fluid(const char* name, float rho0, float k, float mu, float sigma = 0.0f, float colour = 0.0f) {
-    FluidType f;
-    f.name = name;
-    f.rest_density = rho0;
-    f.stiffness = k;
-    f.viscosity = mu;
-    f.surface_tension = sigma;
-    f.interface_color = colour;
-    return f;
-}
-
-SceneConfig scene_of(const ParticleConfig& pc, float dt = 1.0f / 60.0f) {
-    SceneConfig s;
-    s.name = "sph-physics";
-    s.particles = pc;
-    s.time.dt = dt;
-    s.time.steps_per_frame = 1;
-    s.render.width = s.render.height = 32;
-    return s;
-}
-
-std::unique_ptr<Simulation> start(const SceneConfig& scene, bool profile = false, int px = 32) {
-    auto r = Simulation::create(scene, {.validation = true, .profile = profile, .render_width = px, .render_height = px});
-    if (!r) FAIL("cannot create the simulation: " << r.error());
-    return std::move(r.value());
-}
-
-void check_validation(Simulation& sim) {
-    for (const std::string& m : sim.validation_message_texts()) UNSCOPED_INFO(m);
-    CHECK(sim.validation_messages() == 0);
-}
-
-// One live particle of a snapshot, in double.
-struct P {
-    glm::dvec2 x, v;
-    double m;
-    int fluid;
-    double rho, p;
-};
-
-std::vector<P> particles(Simulation& sim) {
-    const ParticleSnapshot s = sim.particle_snapshot();
-    std::vector<P> out;
-    for (std::size_t i = 0; i < s.count; ++i) {
-        const float* r = &s.rows[i * 8];
-        out.push_back({{r[0], r[1]}, {r[2], r[3]}, r[4], int(r[5]), r[6], r[7]});
-    }
-    return out;
-}
-
-double kinetic(const std::vector<P>& ps) {
-    double e = 0;
-    for (const P& p : ps) e += 0.5 * p.m * glm::dot(p.v, p.v);
-    return e;
-}
-
-double max_speed(const std::vector<P>& ps) {
-    double v = 0;
-    for (const P& p : ps) v = std::max(v, glm::length(p.v));
-    return v;
-}
-
-// Sum of the live masses in snapshot (slot) order: the same float values in the same order
-// give the same double, bit for bit.
-double total_mass(const std::vector<P>& ps) {
-    double m = 0;
-    for (const P& p : ps) m += p.m;
-    return m;
-}
-
-bool finite(const P& p) {
-    return std::isfinite(p.x.x) && std::isfinite(p.x.y) && std::isfinite(p.v.x) && std::isfinite(p.v.y) &&
-           std::isfinite(p.rho) && std::isfinite(p.p);
-}
 
 // Exact signed distance (> 0 outside) to an obstacle, in double.
 double distance(const Obstacle& o, glm::dvec2 x) {

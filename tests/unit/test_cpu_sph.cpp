@@ -11,25 +11,21 @@
 
 #include "reference/sph_reference.hpp"
 #include "bench/cpu_sph.hpp"
+#include "support/sph.hpp"
 
 using namespace slosh;
 namespace ref = slosh::reference::sph;
+using slosh::test::to_reference;
 
 namespace {
 
 const glm::vec2 kDomain{0.6f, 0.5f};
 
 ParticleConfig config(EquationOfState eos) {
-    ParticleConfig c;
-    c.domain = kDomain;
-    c.h = 0.05f;
+    ParticleConfig c = test::three_fluids(kDomain);
     c.eos = eos;
-    c.interface_tension = 2.0f;
     c.restitution = 0.3f;
     c.friction = 0.2f;
-    c.fluids = {{"water", {0, 0, 1}, 1000, 400, 1.0f, 0.5f, 0.0f},
-                {"oil", {1, 1, 0}, 800, 300, 3.0f, 0.0f, 1.0f},
-                {"brine", {0, 1, 0}, 1300, 500, 0.5f, 1.0f, 2.0f}};
     Obstacle box;
     box.min = {0.42f, 0.05f};
     box.max = {0.5f, 0.2f};
@@ -56,12 +52,6 @@ std::vector<sph::NewParticle> particles(std::mt19937& rng) {
             out.push_back({x, {vel(rng), vel(rng)}, m, int(u(rng) * 3) % 3});
         }
     return out;
-}
-
-ref::Particles to_reference(const std::vector<sph::NewParticle>& ps) {
-    ref::Particles p;
-    for (const sph::NewParticle& q : ps) p.push(glm::dvec2(glm::vec2(q.x)), glm::dvec2(glm::vec2(q.v)), double(float(q.m)), q.fluid);
-    return p;
 }
 
 }  // namespace

@@ -9,10 +9,12 @@
 #include <catch2/catch.hpp>
 
 #include "support/analytic.hpp"
+#include "support/grid.hpp"
 #include "reference/grid_reference.hpp"
 
 using namespace slosh;
 using namespace slosh::reference;
+using namespace slosh::test;
 
 namespace {
 
@@ -32,32 +34,6 @@ GridConfig obstacle_config() {
     circle.radius = 0.12f;
     cfg.obstacles = {box, circle};
     return cfg;
-}
-
-Plane<double> random_plane(const Grid<double>& g, std::mt19937& rng, double lo, double hi) {
-    std::uniform_real_distribution<double> dist(lo, hi);
-    return analytic::sample(g, [&](glm::dvec2) { return dist(rng); });
-}
-
-double fluid_min(const Grid<double>& g, const Plane<double>& x) {
-    double m = INFINITY;
-    for (int c = 0; c < g.cells(); ++c)
-        if (!g.solid[c]) m = std::min(m, x[c]);
-    return m;
-}
-
-double fluid_max(const Grid<double>& g, const Plane<double>& x) {
-    double m = -INFINITY;
-    for (int c = 0; c < g.cells(); ++c)
-        if (!g.solid[c]) m = std::max(m, x[c]);
-    return m;
-}
-
-double max_solid_abs(const Grid<double>& g, const Plane<double>& x) {
-    double m = 0;
-    for (int c = 0; c < g.cells(); ++c)
-        if (g.solid[c]) m = std::max(m, std::abs(x[c]));
-    return m;
 }
 
 double relative_sum_change(const Grid<double>& g, const Plane<double>& x, const Plane<double>& x0) {

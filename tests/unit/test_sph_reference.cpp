@@ -15,9 +15,11 @@
 #include <catch2/catch.hpp>
 
 #include "reference/sph_reference.hpp"
+#include "support/sph.hpp"
 
 using namespace slosh;
 using namespace slosh::reference::sph;
+using slosh::test::fluid;
 
 namespace {
 
@@ -44,20 +46,10 @@ double midpoint2d(F f, double h, int n) {
     return s * dx * dx;
 }
 
-FluidType fluid(double rho0, double k, double mu, double sigma = 0.0, double colour = 0.0) {
-    FluidType f;
-    f.rest_density = float(rho0);
-    f.stiffness = float(k);
-    f.viscosity = float(mu);
-    f.surface_tension = float(sigma);
-    f.interface_color = float(colour);
-    return f;
-}
-
 ParticleConfig one_fluid_config() {
     ParticleConfig cfg;
     cfg.h = 0.04f;
-    cfg.fluids = {fluid(1000.0, 200.0, 1.0)};
+    cfg.fluids = {fluid("water", 1000.0, 200.0, 1.0)};
     return cfg;
 }
 
@@ -263,7 +255,7 @@ TEST_CASE("SPH forces: pressure and viscosity conserve momentum", "[reference][s
     ParticleConfig cfg;
     cfg.h = 0.04f;
     cfg.gravity = {0.0f, 0.0f};
-    cfg.fluids = {fluid(1000.0, 300.0, 1.0), fluid(600.0, 150.0, 3.0)};
+    cfg.fluids = {fluid("heavy", 1000.0, 300.0, 1.0), fluid("light", 600.0, 150.0, 3.0)};
     for (EquationOfState eos : {EquationOfState::Linear, EquationOfState::Clamped, EquationOfState::Tait}) {
         cfg.eos = eos;
         Particles p = mixed_cloud(cfg, true);
@@ -339,7 +331,7 @@ TEST_CASE("SPH forces: pressure and viscosity conserve momentum", "[reference][s
 TEST_CASE("SPH: dead particles contribute nothing and are not updated", "[reference][sph]") {
     ParticleConfig cfg;
     cfg.h = 0.04f;
-    cfg.fluids = {fluid(1000.0, 300.0, 1.0, 0.5, 0.0), fluid(600.0, 150.0, 3.0, 0.2, 1.0)};
+    cfg.fluids = {fluid("heavy", 1000.0, 300.0, 1.0, 0.5, 0.0), fluid("light", 600.0, 150.0, 3.0, 0.2, 1.0)};
     cfg.interface_tension = 0.3f;
     cfg.eos = EquationOfState::Linear;
     Particles with = mixed_cloud(cfg, true), without = mixed_cloud(cfg, false);
@@ -384,7 +376,7 @@ TEST_CASE("SPH: a uniform lattice sits at rest density with zero pressure", "[re
         cfg.eos = eos;
         // Surface and interface tension on, and a uniform velocity with viscosity: in the
         // interior none of them may act (|n| = 0 < 0.1/h, v_j - v_i = 0).
-        cfg.fluids = {fluid(rho0, k, 2.0, 0.5, 1.0)};
+        cfg.fluids = {fluid("water", rho0, k, 2.0, 0.5, 1.0)};
         cfg.interface_tension = 0.7f;
         Particles p;
         for (int b = 0; b < N; ++b)
@@ -668,7 +660,7 @@ TEST_CASE("SPH dam break: inside, finite, and mechanical energy does not grow", 
     cfg.h = 0.04f;
     cfg.eos = EquationOfState::Clamped;
     // c = sqrt(k) = 31.6 m/s, ten times the ~3 m/s a 0.4 m column reaches.
-    cfg.fluids = {fluid(1000.0, 1000.0, 1.0)};
+    cfg.fluids = {fluid("water", 1000.0, 1000.0, 1.0)};
     const double s = 0.5 * double(cfg.h);
     const DamStats st = run_dam(cfg, 200);
     const double pe0 = st.e0;   // at rest; the floor is y = 0, so this is m g (height) > 0
@@ -687,7 +679,7 @@ TEST_CASE("SPH dam break, long and with two fluids: bounded energy", "[reference
     ParticleConfig cfg;
     cfg.h = 0.04f;
     cfg.eos = EquationOfState::Clamped;
-    cfg.fluids = {fluid(1000.0, 1000.0, 1.0)};
+    cfg.fluids = {fluid("water", 1000.0, 1000.0, 1.0)};
     const double s = 0.5 * double(cfg.h);
 
     SECTION("one fluid, 3000 steps: through the collapse and the run-up on the far wall") {
@@ -700,7 +692,7 @@ TEST_CASE("SPH dam break, long and with two fluids: bounded energy", "[reference
     SECTION("two fluids, surface and interface tension: stays finite and inside") {
         // Same rest density (see the next section for why), different stiffness, viscosity,
         // surface tension and interface colour, in alternating 4-row layers.
-        cfg.fluids = {fluid(1000.0, 1000.0, 1.0, 0.5, 0.0), fluid(1000.0, 800.0, 2.0, 0.3, 1.0)};
+        cfg.fluids = {fluid("a", 1000.0, 1000.0, 1.0, 0.5, 0.0), fluid("b", 1000.0, 800.0, 2.0, 0.3, 1.0)};
         cfg.interface_tension = 0.5f;
         const DamStats st = run_dam(cfg, 3000, 4);
         INFO("t = " << st.t << " s, worst energy rise / PE0 = " << st.worst_rise / st.e0
@@ -719,7 +711,7 @@ TEST_CASE("SPH dam break, long and with two fluids: bounded energy", "[reference
         // next to heavy ones is above its rho0 (the density-ratio artefact of Müller 2005 SPH).
         // Both turn into kinetic energy. Only finiteness and the domain (in run_dam) are checked.
         cfg.eos = EquationOfState::Tait;
-        cfg.fluids = {fluid(1000.0, 1000.0, 1.0, 0.5, 0.0), fluid(700.0, 800.0, 2.0, 0.3, 1.0)};
+        cfg.fluids = {fluid("heavy", 1000.0, 1000.0, 1.0, 0.5, 0.0), fluid("light", 700.0, 800.0, 2.0, 0.3, 1.0)};
         cfg.interface_tension = 0.5f;
         const DamStats st = run_dam(cfg, 3000, 4);
         INFO("t = " << st.t << " s, worst energy rise / PE0 = " << st.worst_rise / st.e0);

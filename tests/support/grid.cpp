@@ -1,0 +1,66 @@
+#include "support/grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+
+#include "support/analytic.hpp"
+
+namespace slosh::test {
+
+Plane<double> random_plane(const reference::Grid<double>& g, std::mt19937& rng, double lo, double hi) {
+    std::uniform_real_distribution<double> d(lo, hi);
+    return analytic::sample(g, [&](glm::dvec2) { return d(rng); });
+}
+
+std::vector<float> to_float(std::initializer_list<const Plane<double>*> planes) {
+    std::vector<float> out;
+    for (const Plane<double>* p : planes)
+        for (double v : *p) out.push_back(float(v));
+    return out;
+}
+
+Plane<double> plane_of(const std::vector<float>& field, int plane, int cells) {
+    const auto n = std::size_t(cells);
+    return Plane<double>(field.begin() + std::ptrdiff_t(std::size_t(plane) * n),
+                         field.begin() + std::ptrdiff_t(std::size_t(plane + 1) * n));
+}
+
+double max_diff(const std::vector<float>& gpu, int plane, const Plane<double>& ref) {
+    double worst = 0;
+    const std::size_t n = ref.size();
+    for (std::size_t k = 0; k < n; ++k) worst = std::max(worst, std::abs(double(gpu[std::size_t(plane) * n + k]) - ref[k]));
+    return worst;
+}
+
+double fluid_min(const reference::Grid<double>& g, const Plane<double>& x) {
+    double m = INFINITY;
+    for (int c = 0; c < g.cells(); ++c)
+        if (!g.solid[std::size_t(c)]) m = std::min(m, x[std::size_t(c)]);
+    return m;
+}
+
+double fluid_max(const reference::Grid<double>& g, const Plane<double>& x) {
+    double m = -INFINITY;
+    for (int c = 0; c < g.cells(); ++c)
+        if (!g.solid[std::size_t(c)]) m = std::max(m, x[std::size_t(c)]);
+    return m;
+}
+
+double max_solid_abs(const reference::Grid<double>& g, const Plane<double>& x) {
+    double m = 0;
+    for (int c = 0; c < g.cells(); ++c)
+        if (g.solid[std::size_t(c)]) m = std::max(m, std::abs(x[std::size_t(c)]));
+    return m;
+}
+
+Emitter dormant_force() {
+    Emitter e;
+    e.position = {0.5f, 0.5f};
+    e.radius = 0.01f;
+    e.force = {1.0f, 0.0f};
+    e.start = 1e6f;
+    return e;
+}
+
+}  // namespace slosh::test

@@ -1,0 +1,36 @@
+#pragma once
+// Helpers the grid tests share: planes to and from what GridFluid uploads and downloads,
+// random planes, extrema over fluid cells, and a scene piece (a dormant force).
+#include <initializer_list>
+#include <random>
+#include <vector>
+
+#include "reference/grid_reference.hpp"
+#include "slosh/scene.hpp"
+
+namespace slosh::test {
+
+using reference::Plane;
+
+// Values uniform in [lo, hi) on the fluid cells (drawn row by row from the bottom), 0 on
+// solid ones.
+Plane<double> random_plane(const reference::Grid<double>& g, std::mt19937& rng, double lo, double hi);
+
+// The planes one after the other, in float: a field as GridFluid::upload takes it.
+std::vector<float> to_float(std::initializer_list<const Plane<double>*> planes);
+
+// Plane `plane` of a downloaded field with `cells` cells per plane, in double.
+Plane<double> plane_of(const std::vector<float>& field, int plane, int cells);
+
+// max |gpu − ref| over every cell of plane `plane` of a downloaded field.
+double max_diff(const std::vector<float>& gpu, int plane, const Plane<double>& ref);
+
+// Smallest and largest value over the fluid cells; largest |value| over the solid ones.
+double fluid_min(const reference::Grid<double>& g, const Plane<double>& x);
+double fluid_max(const reference::Grid<double>& g, const Plane<double>& x);
+double max_solid_abs(const reference::Grid<double>& g, const Plane<double>& x);
+
+// An emitter that never starts but has a force: the scene has a velocity field and no sources.
+Emitter dormant_force();
+
+}  // namespace slosh::test

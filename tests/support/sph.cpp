@@ -1,0 +1,94 @@
+#include "support/sph.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include <glm/geometric.hpp>
+
+namespace slosh::test {
+
+FluidType fluid(std::string name, double rho0, double k, double mu, double sigma, double colour) {
+    FluidType f;
+    f.name = std::move(name);
+    f.rest_density = float(rho0);
+    f.stiffness = float(k);
+    f.viscosity = float(mu);
+    f.surface_tension = float(sigma);
+    f.interface_color = float(colour);
+    return f;
+}
+
+ParticleConfig three_fluids(glm::vec2 domain) {
+    ParticleConfig c;
+    c.domain = domain;
+    c.h = 0.05f;
+    c.interface_tension = 2.0f;
+    c.fluids = {{"water", {0, 0, 1}, 1000, 400, 1.0f, 0.5f, 0.0f},
+                {"oil", {1, 1, 0}, 800, 300, 3.0f, 0.0f, 1.0f},
+                {"brine", {0, 1, 0}, 1300, 500, 0.5f, 1.0f, 2.0f}};
+    return c;
+}
+
+reference::sph::Particles to_reference(const sph::ParticleData& d) {
+    reference::sph::Particles p;
+    for (std::size_t i = 0; i < d.m.size(); ++i) {
+        p.push(glm::dvec2(d.x[i]), glm::dvec2(d.v[i]), double(d.m[i]), int(d.fluid[i]));
+        p.rho[i] = d.rho[i];
+        p.p[i] = d.p[i];
+        p.a[i] = glm::dvec2(d.a[i]);
+    }
+    return p;
+}
+
+reference::sph::Particles to_reference(const std::vector<sph::NewParticle>& ps) {
+    reference::sph::Particles p;
+    for (const sph::NewParticle& q : ps)
+        p.push(glm::dvec2(glm::vec2(q.x)), glm::dvec2(glm::vec2(q.v)), double(float(q.m)), q.fluid);
+    return p;
+}
+
+SceneConfig scene_of(const ParticleConfig& pc, float dt) {
+    SceneConfig s;
+    s.name = "sph-physics";
+    s.particles = pc;
+    s.time.dt = dt;
+    s.time.steps_per_frame = 1;
+    s.render.width = s.render.height = 32;
+    return s;
+}
+
+std::vector<P> particles(Simulation& sim) {
+    const ParticleSnapshot s = sim.particle_snapshot();
+    std::vector<P> out;
+    for (std::size_t i = 0; i < s.count; ++i) {
+        const float* r = &s.rows[i * 8];
+        out.push_back({{r[0], r[1]}, {r[2], r[3]}, r[4], int(r[5]), r[6], r[7]});
+    }
+    return out;
+}
+
+double kinetic(const std::vector<P>& ps) {
+    double e = 0;
+    for (const P& p : ps) e += 0.5 * p.m * glm::dot(p.v, p.v);
+    return e;
+}
+
+double max_speed(const std::vector<P>& ps) {
+    double v = 0;
+    for (const P& p : ps) v = std::max(v, glm::length(p.v));
+    return v;
+}
+
+double total_mass(const std::vector<P>& ps) {
+    double m = 0;
+    for (const P& p : ps) m += p.m;
+    return m;
+}
+
+bool finite(const P& p) {
+    return std::isfinite(p.x.x) && std::isfinite(p.x.y) && std::isfinite(p.v.x) && std::isfinite(p.v.y) &&
+           std::isfinite(p.rho) && std::isfinite(p.p);
+}
+
+}  // namespace slosh::test
