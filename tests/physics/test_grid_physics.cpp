@@ -1,8 +1,11 @@
 // The GPU grid fluid against physics: conservation, analytic solutions, projection,
-// stability at large time steps, blow-up detection, and the passes a scene records.
+// stability at large time steps and blow-up detection. The passes, memory and determinism of
+// a grid scene are in gpu/test_grid_engine.cpp.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -285,142 +288,6 @@ TEST_CASE("a blow-up stops the simulation and names the pass and step", "[stabil
     CHECK(delivered == b.frame);   // every frame before the blow-up, none from it on
     CHECK(b.message().find("step " + std::to_string(b.step)) != std::string::npos);
     CHECK((*sim)->validation_messages() == 0);
-}
-
-TEST_CASE("a scene records only the passes it needs", "[passes][grid]") {
-    SceneConfig scene;
-    GridConfig cfg;
-    cfg.width = cfg.height = 16;
-    cfg.layers = {{"a", {1, 1, 1}, 1e-4f}, {"b", {1, 0, 0}, 0.0f}};
-    Emitter e;
-    e.position = {0.5f, 0.5f};
-    e.radius = 0.1f;
-    e.layer = 0;
-    e.rate = 1.0f;
-    cfg.emitters = {e};
-
-    auto passes = [&](const GridConfig& g) {
-        scene.grid = g;
-        auto sim = Simulation::create(scene, {.validation = true, .profile = true, .render_width = 8, .render_height = 8});
-        REQUIRE(sim);
-        (*sim)->advance(false);
-        (*sim)->advance(true);
-        (*sim)->finish();
-        std::vector<std::string> recorded;
-        for (const PassProfile& p : (*sim)->profile().passes) recorded.push_back(p.name);
-        CHECK((*sim)->validation_messages() == 0);
-        return std::make_pair((*sim)->step_passes(), recorded);
-    };
-    using V = std::vector<std::string>;
-
-    SECTION("dye only, no force: no velocity step, no advection") {
-        auto [step, recorded] = passes(cfg);
-        CHECK(step == V{"sources", "diffuse_dye"});
-        CHECK(recorded == V{"sources", "diffuse_dye", "render"});
-    }
-    SECTION("no diffusion anywhere: no diffusion pass") {
-        GridConfig g = cfg;
-        g.layers[0].diffusion = 0.0f;
-        auto [step, recorded] = passes(g);
-        CHECK(step == V{"sources"});
-    }
-    SECTION("force and viscosity: the full Stam step") {
-        GridConfig g = cfg;
-        g.emitters[0].force = {1.0f, 0.0f};
-        g.viscosity = 1e-4f;
-        auto [step, recorded] = passes(g);
-        CHECK(step == V{"sources", "diffuse_velocity", "divergence", "pressure", "subtract_gradient", "advect_velocity",
-                        "divergence", "pressure", "subtract_gradient", "diffuse_dye", "advect_dye"});
-        // Passes repeat within a step (two projections); the profile lists each name once, in
-        // the order first recorded.
-        CHECK(recorded == V{"sources", "diffuse_velocity", "divergence", "pressure", "subtract_gradient",
-                            "advect_velocity", "diffuse_dye", "advect_dye", "render"});
-    }
-    SECTION("zero viscosity: no velocity diffusion") {
-        GridConfig g = cfg;
-        g.emitters[0].force = {1.0f, 0.0f};
-        auto [step, recorded] = passes(g);
-        CHECK(std::find(step.begin(), step.end(), "diffuse_velocity") == step.end());
-        CHECK(step.front() == "sources");
-        CHECK(step.back() == "advect_dye");
-    }
-}
-
-TEST_CASE("memory is allocated only for what the scene names", "[passes][grid]") {
-    SceneConfig scene;
-    GridConfig cfg;
-    cfg.width = cfg.height = 64;
-    cfg.layers = {{"a", {1, 1, 1}, 0.0f}};
-    scene.grid = cfg;
-    auto still = Simulation::create(scene, {.validation = true});
-    REQUIRE(still);
-    const std::size_t cells = 66 * 66 * 4;
-    // Solid mask + 2 dye buffers (no diffusion: no third) + render parameters.
-    CHECK((*still)->device_bytes() == cells + 2 * cells + 176);
-
-    cfg.layers.push_back({"b", {1, 0, 0}, 1e-4f});
-    cfg.emitters = {dormant_force()};
-    scene.grid = cfg;
-    auto moving = Simulation::create(scene, {.validation = true});
-    REQUIRE(moving);
-    // + velocity (2 planes x 2 buffers, no viscosity), pressure x 2, divergence x 1,
-    //   dye 2 planes x 3 buffers (Jacobi diffusion).
-    CHECK((*moving)->device_bytes() == cells + 2 * 2 * cells + 2 * cells + cells + 2 * 3 * cells + 176);
-}
-
-TEST_CASE("the same scene gives identical frames", "[determinism][grid]") {
-    SceneConfig scene = default_scene();
-    scene.grid->width = scene.grid->height = 48;
-    auto frames = [&] {
-        auto sim = Simulation::create(scene, {.validation = true, .render_width = 48, .render_height = 48});
-        REQUIRE(sim);
-        std::vector<std::vector<std::uint8_t>> out;
-        for (int f = 0; f < 6; ++f) (*sim)->advance(true);
-        while (auto img = (*sim)->take_image(true)) out.push_back(img->rgba);
-        CHECK((*sim)->validation_messages() == 0);
-        return out;
-    };
-    const auto a = frames(), b = frames();
-    REQUIRE(a.size() == 6);
-    CHECK(a == b);
-    CHECK(a.front() != a.back());   // the frames do change
-}
-
-TEST_CASE("the validation net catches a deliberate error", "[validation]") {
-    auto ctx = gpu::Context::create({"", true});
-    REQUIRE(ctx);
-    VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
-    bi.size = 0;   // VUID-VkBufferCreateInfo-size-00912: size must be greater than 0
-    bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
-    VkBuffer buffer = VK_NULL_HANDLE;
-    vkCreateBuffer((*ctx)->device(), &bi, nullptr, &buffer);
-    if (buffer) vkDestroyBuffer((*ctx)->device(), buffer, nullptr);
-    CHECK((*ctx)->validation_message_count() >= 1);
-}
-
-TEST_CASE("a grid beyond the device's memory is refused before anything is allocated", "[passes][grid]") {
-    SceneConfig scene;
-    scene.name = "huge";
-    GridConfig cfg;
-    cfg.width = cfg.height = kMaxGridSide;   // 8192^2 cells, 8 layers: ~9 GiB of fields
-    for (int l = 0; l < kMaxDyeLayers; ++l) cfg.layers.push_back({"l" + std::to_string(l), {1, 1, 1}, 1e-4f});
-    cfg.emitters = {dormant_force()};
-    scene.grid = cfg;
-    auto probe = gpu::Context::create({"", false});
-    REQUIRE(probe);
-    const std::uint64_t device = (*probe)->info().device_local_bytes;
-    probe.value().reset();
-    auto sim = Simulation::create(scene, {.validation = true});
-    if (device > 0 && device < (std::uint64_t(12) << 30)) {
-        REQUIRE_FALSE(sim);
-        INFO(sim.error());
-        CHECK(sim.error().find("huge: grid.size: 8192x8192 needs") != std::string::npos);
-        CHECK(sim.error().find("allowed: at most 80%") != std::string::npos);
-    } else {
-        // A device with more than 12 GiB takes it: then it must run.
-        REQUIRE(sim);
-        CHECK((*sim)->advance(false));
-    }
 }
 
 TEST_CASE_METHOD(test::GpuFixture, "a warm-started pressure leaves less divergence at the same iterations", "[physics][grid]") {

@@ -1,7 +1,8 @@
 // The GPU particle fluid (SPH, docs/kernels.md "Particle fluid") against physics, through the
 // public Simulation: a settled column (density, hydrostatic pressure), conservation and
 // boundaries, buoyancy of two fluids, surface tension rounding a square, stability and blow-up
-// detection, determinism, emitters and kill zones, and the passes a scene records.
+// detection, emitters and kill zones. Determinism and the passes a particle scene records are
+// in gpu/test_sph_engine.cpp.
 //
 // Lavapipe runs Vulkan on the CPU (~60 us per dispatch, ~1 us per particle per pass), so every
 // system is small: 36 to 600 particles, each chosen so that the property still has a scale to
@@ -484,45 +485,7 @@ TEST_CASE("the viscous drop in a cup stays bounded at the adaptive substep", "[s
     check_validation(*sim);
 }
 
-// --- 6. determinism --------------------------------------------------------------------------
-
-TEST_CASE("the same particle scene gives identical frames and particles", "[sph][determinism]") {
-    // A two-fluid dam (water with surface tension and oil, interface tension, a circle in the
-    // way, adaptive substeps): every pass with a sum over neighbours and every atomic counter
-    // is exercised. 12 frames: the flow is well under way (frames differ).
-    ParticleConfig pc;
-    pc.domain = {0.6f, 0.4f};
-    pc.h = 0.04f;
-    pc.capacity = 512;
-    pc.interface_tension = 0.5f;
-    pc.fluids = {fluid("water", 1000, 600, 1.0f, 0.5f, 0.0f), fluid("oil", 800, 500, 2.0f, 0.0f, 1.0f)};
-    pc.blocks = {{{0.0f, 0.0f}, {0.16f, 0.3f}, 0, {0, 0}}, {{0.16f, 0.0f}, {0.24f, 0.3f}, 1, {0, 0}}};
-    Obstacle circle;
-    circle.shape = Obstacle::Shape::Circle;
-    circle.center = {0.45f, 0.08f};
-    circle.radius = 0.04f;
-    pc.obstacles = {circle};
-    auto run = [&] {
-        auto sim = start(scene_of(pc), false, 48);
-        std::vector<std::vector<std::uint8_t>> frames;
-        for (int f = 0; f < 12; ++f) sim->advance(true);
-        while (auto img = sim->take_image(true)) frames.push_back(img->rgba);
-        const ParticleSnapshot s = sim->particle_snapshot();
-        check_validation(*sim);
-        return std::make_pair(frames, s);
-    };
-    const auto [frames_a, snap_a] = run();
-    const auto [frames_b, snap_b] = run();
-    REQUIRE(frames_a.size() == 12);
-    REQUIRE(frames_b.size() == 12);
-    CHECK(frames_a == frames_b);
-    CHECK(frames_a.front() != frames_a.back());   // the frames do change
-    REQUIRE(snap_a.count == snap_b.count);
-    REQUIRE(snap_a.rows.size() == snap_b.rows.size());
-    CHECK(std::memcmp(snap_a.rows.data(), snap_b.rows.data(), snap_a.rows.size() * sizeof(float)) == 0);
-}
-
-// --- 7. emitters, kill zones, capacity -------------------------------------------------------
+// --- 6. emitters, kill zones, capacity -------------------------------------------------------
 
 TEST_CASE("a hose emits at its rate", "[sph][physics]") {
     // 300 particles/s through a 0.06 m nozzle (3 across at spacing 0.02) for 0.5 s: 150
@@ -670,89 +633,5 @@ TEST_CASE("emission past capacity is refused and counted and never overruns", "[
     CHECK(worst_alive <= std::uint32_t(pc.capacity));
     CHECK(live == std::size_t(pc.capacity));          // full, not overrun
     CHECK(st.refused == emitted - std::uint64_t(pc.capacity));   // every emission accounted for
-    check_validation(*sim);
-}
-
-// --- 8. the passes a particle scene records --------------------------------------------------
-
-namespace {
-
-std::vector<std::string> profiled_passes(const ParticleConfig& pc, int frames) {
-    auto sim = start(scene_of(pc), /*profile=*/true, 16);
-    for (int f = 0; f < frames; ++f) sim->advance(f == frames - 1);
-    sim->finish();
-    std::vector<std::string> names;
-    for (const PassProfile& p : sim->profile().passes) names.push_back(p.name);
-    CHECK(sim->profile().frames == frames);
-    check_validation(*sim);
-    return names;
-}
-
-ParticleConfig small_tank() {
-    ParticleConfig pc;
-    pc.domain = {0.4f, 0.4f};
-    pc.h = 0.04f;
-    pc.capacity = 256;
-    pc.substeps = 16;   // c dt / h = 14 m/s * (1/960 s) / 0.04 m = 0.36: inside the CFL rule
-    pc.fluids = {fluid("water", 1000, 200, 4.0f)};
-    pc.blocks = {{{0.0f, 0.0f}, {0.2f, 0.1f}, 0, {0, 0}}};
-    return pc;
-}
-
-bool has(const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); }
-
-}  // namespace
-
-TEST_CASE("a particle scene lists its step passes and records import only when emitting", "[sph][physics]") {
-    using V = std::vector<std::string>;
-    SceneConfig scene = scene_of(small_tank());
-    auto sim = start(scene);
-    CHECK(sim->step_passes() == V{"import", "bin", "prefix_sum", "scatter", "sort_cells", "density", "forces", "integrate"});
-    check_validation(*sim);
-
-    SECTION("blocks only: placed before the first frame, no import pass in any frame") {
-        const V names = profiled_passes(small_tank(), 4);
-        INFO("recorded:" << [&] { std::string s; for (auto& n : names) s += " " + n; return s; }());
-        CHECK_FALSE(has(names, "import"));
-        CHECK(has(names, "density"));
-        CHECK(has(names, "forces"));
-        CHECK(has(names, "integrate"));
-        CHECK(names.back() == "render");
-    }
-    SECTION("a hose: every frame imports (the check above can fail)") {
-        ParticleConfig pc = small_tank();
-        Hose hose;
-        hose.position = {0.3f, 0.3f};
-        hose.rate = 600.0f;
-        pc.hoses = {hose};
-        const V names = profiled_passes(pc, 4);
-        CHECK(has(names, "import"));
-        CHECK(names.front() == "import");
-    }
-    SECTION("a burst after t = 0: import only in its frame, not before") {
-        ParticleConfig pc = small_tank();
-        Burst burst;
-        burst.time = 1.0f;   // never reached in 4 frames
-        burst.position = {0.3f, 0.3f};
-        burst.count = 10;
-        pc.bursts = {burst};
-        CHECK_FALSE(has(profiled_passes(pc, 4), "import"));
-    }
-}
-
-// step_passes() are exactly the names recorded (and profiled, and named in a blow-up), as for
-// the grid.
-TEST_CASE("every pass step_passes() names is recorded under that name", "[sph][physics]") {
-    ParticleConfig pc = small_tank();
-    Hose hose;
-    hose.position = {0.3f, 0.3f};
-    hose.rate = 600.0f;
-    pc.hoses = {hose};
-    const std::vector<std::string> names = profiled_passes(pc, 3);
-    auto sim = start(scene_of(pc));
-    std::vector<std::string> expected = sim->step_passes();
-    expected.push_back("render");
-    INFO("recorded:" << [&] { std::string s; for (auto& n : names) s += " " + n; return s; }());
-    CHECK(names == expected);
     check_validation(*sim);
 }
