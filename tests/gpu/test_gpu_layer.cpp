@@ -629,9 +629,12 @@ TEST_CASE_METHOD(GpuFixture, "HostArena: allocations are 16-aligned and distinct
     CHECK(big.address == big.buffer->address() + big.offset);
     CHECK((big.address + big.bytes <= spans[0].address || spans[4].address + spans[4].bytes <= big.address));
     std::memset(big.host, 0x77, big.bytes);
-    // The earlier spans still hold what was written, for the host ...
+    // The earlier spans still hold what was written, for the host, and still name the buffer
+    // they were cut from (so a copy or fill through span.buffer hits the right memory) ...
     for (std::size_t k = 0; k < 4; ++k) {
         INFO("span " << k);
+        CHECK(spans[k].address == spans[k].buffer->address() + spans[k].offset);
+        CHECK(spans[k].host == static_cast<std::byte*>(spans[k].buffer->mapped()) + spans[k].offset);
         CHECK(std::all_of(spans[k].host, spans[k].host + spans[k].bytes,
                           [&](std::byte b) { return b == std::byte(0x10 + k); }));
     }
