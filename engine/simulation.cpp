@@ -14,6 +14,12 @@ namespace slosh {
 
 namespace {
 
+std::string number(double v) {
+    char text[32];
+    std::snprintf(text, sizeof(text), "%g", v);
+    return text;
+}
+
 std::string gib(double bytes) {
     char text[32];
     std::snprintf(text, sizeof(text), "%.2f GiB", bytes / (1024.0 * 1024.0 * 1024.0));
@@ -72,6 +78,17 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const SceneConfig& scene,
         if (domain.x <= 0 || domain.y <= 0)
             return R::failure(ErrorKind::BadScene, scene.name + ": particles.domain: not set and there is no grid to "
                                                                 "take it from; allowed: [width, height] in metres, both > 0");
+    }
+    if (scene.particles) {
+        const std::uint64_t cells = sph::ParticleFluid::neighbour_cells_needed(*scene.particles, domain);
+        if (cells > sph::kMaxNeighbourCells) {
+            const std::string where = scene.name;
+            return R::failure(ErrorKind::BadScene,
+                              where + ": particles.h: " + number(scene.particles->h) + " m over a " +
+                                  number(domain.x) + " x " + number(domain.y) + " m domain needs " +
+                                  std::to_string(cells) + " neighbour-grid cells; allowed: at most " +
+                                  std::to_string(sph::kMaxNeighbourCells) + " (a larger h or a smaller domain)");
+        }
     }
     std::vector<frame::MemoryNeed> needs;
     if (scene.grid) needs.push_back(grid::GridFluid::memory_need(*scene.grid));

@@ -48,6 +48,13 @@ glm::ivec2 neighbour_cells(const ParticleConfig& cfg, glm::vec2 domain) {
 
 }  // namespace
 
+std::uint64_t ParticleFluid::neighbour_cells_needed(const ParticleConfig& cfg, glm::vec2 domain) {
+    const double nx = std::max(1.0, std::ceil(double(domain.x) / double(cfg.h)));
+    const double ny = std::max(1.0, std::ceil(double(domain.y) / double(cfg.h)));
+    const double cells = nx * ny;
+    return cells >= 1.8e19 ? ~std::uint64_t(0) : std::uint64_t(cells);
+}
+
 frame::MemoryNeed ParticleFluid::memory_need(const ParticleConfig& cfg, glm::vec2 domain) {
     const glm::ivec2 c = neighbour_cells(cfg, domain);
     const std::size_t cells = std::size_t(c.x) * std::size_t(c.y);

@@ -32,8 +32,14 @@ struct ParticleData {
     std::vector<std::uint32_t> fluid;
 };
 
+// The neighbour grid's prefix sum runs in two levels of 1024-value blocks (scan_blocks, then
+// scan_sums over the block totals in one workgroup): at most 1024 × 4096 cells.
+inline constexpr std::uint64_t kMaxNeighbourCells = 1024ull * 4096ull;
+
 class ParticleFluid final : public frame::System {
 public:
+    // The neighbour-grid cells a configuration needs (ceil(w/h) × ceil(h_domain/h)), in 64 bits.
+    static std::uint64_t neighbour_cells_needed(const ParticleConfig& cfg, glm::vec2 domain);
     // Device memory a particle system of this configuration allocates, and the share of the
     // device it may take (checked before anything is allocated).
     static frame::MemoryNeed memory_need(const ParticleConfig& cfg, glm::vec2 domain);

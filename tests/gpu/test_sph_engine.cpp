@@ -137,3 +137,48 @@ TEST_CASE("every pass step_passes() names is recorded under that name", "[sph][p
     CHECK(names == expected);
     check_validation(*sim);
 }
+
+// The neighbour grid's prefix sum holds at most kMaxNeighbourCells cells: a scene that needs
+// more is refused before anything is allocated (it used to run with wrong densities: 6,160 of
+// 6,400 particles at density 0), and one just inside the limit finds every neighbour, wherever
+// its particles sit in the domain.
+TEST_CASE("a neighbour grid beyond the prefix sum's capacity is refused, one just inside is right", "[sph][passes]") {
+    ParticleConfig pc;
+    pc.h = 0.0005f;
+    pc.spacing = 0.00025f;
+    pc.capacity = 1024;
+    pc.substeps = 1;
+    pc.fluids = {test::fluid("water", 1000, 200, 0.001)};
+    SECTION("1.6 x 0.8 m at h = 0.5 mm: 5.12 M cells, refused") {
+        pc.domain = {1.6f, 0.8f};
+        pc.blocks = {{{0.7f, 0.6f}, {0.705f, 0.605f}, 0, {0, 0}}};
+        SceneConfig scene = test::scene_of(pc);
+        scene.name = "fine";
+        auto sim = Simulation::create(scene, {.validation = true});
+        REQUIRE_FALSE(sim);
+        INFO(sim.error());
+        CHECK(sim.kind() == ErrorKind::BadScene);
+        CHECK(sim.error().find("fine: particles.h: 0.0005 m over a 1.6 x 0.8 m domain needs 5120000 neighbour-grid cells") !=
+              std::string::npos);
+        CHECK(sim.error().find("allowed: at most 4194304") != std::string::npos);
+    }
+    SECTION("1 x 1 m at h = 0.5 mm: 4 M cells, a block high in the domain has its neighbours") {
+        pc.domain = {1.0f, 1.0f};
+        // 20 x 20 particles near the top right: cells far past the first 4096 scan blocks'
+        // worth of rows that the old bug lost.
+        pc.blocks = {{{0.9f, 0.9f}, {0.905f, 0.905f}, 0, {0, 0}}};
+        auto sim = test::start(test::scene_of(pc, 1e-5f));
+        sim->set_particle_export({{Attribute::Position, Attribute::Mass, Attribute::Density}, std::nullopt, 0});
+        sim->advance(false);
+        sim->finish();
+        const ParticleExport& e = *sim->particle_export();
+        REQUIRE(e.rows == 400);
+        reference::sph::Particles p;
+        for (std::size_t r = 0; r < e.rows; ++r) p.push(glm::dvec2(e.positions()[r]), {0.0, 0.0}, double(e.masses()[r]), 0);
+        reference::sph::density(pc, p);
+        double worst = 0;
+        for (std::size_t r = 0; r < e.rows; ++r) worst = std::max(worst, std::abs(double(e.densities()[r]) - p.rho[r]) / 1000.0);
+        CHECK(worst < 1e-4);   // float sums of ~13 neighbours of mass ~6e-5, relative to rho0
+        test::check_validation(*sim);
+    }
+}
