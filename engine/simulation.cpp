@@ -189,7 +189,7 @@ void Simulation::set_particle_export(const ExportRequest& request) {
     if (impl_->particles) impl_->particles->set_export(request);
 }
 const ParticleExport* Simulation::particle_export() const {
-    if (!impl_->particles || impl_->particles->latest_export().frame < 0) return nullptr;
+    if (!impl_->particles || impl_->particles->latest_export().frame < 0) return nullptr;   // the game's (owner 0)
     return &impl_->particles->latest_export();
 }
 std::vector<ParticleId> Simulation::add_particles(std::span<const ParticleSpawn> particles) {
@@ -216,8 +216,8 @@ bool Simulation::move_obstacle(std::size_t index, const Obstacle& where, glm::ve
 std::vector<Rejection> Simulation::take_particle_rejections() {
     return impl_->particles ? impl_->particles->take_rejections() : std::vector<Rejection>{};
 }
-bool Simulation::deposit_dye(int layer, const Box& region, double amount) {
-    return impl_->grid && impl_->grid->deposit_dye(layer, region, amount);
+double Simulation::deposit_dye(int layer, const Box& region, double amount) {
+    return impl_->grid ? impl_->grid->deposit_dye(layer, region, amount) : 0.0;
 }
 std::uint64_t Simulation::take_dye(int layer, const Box& region, double up_to) {
     return impl_->grid ? impl_->grid->take_dye(layer, region, up_to) : 0;

@@ -146,7 +146,7 @@ void GridFluid::harvest(const frame::Retired& retired) {
     for (const Take& t : it->second) {
         float taken = 0;
         std::memcpy(&taken, t.report.host, 4);
-        reports_.push_back({t.ticket, retired.frame, t.layer, t.up_to, double(taken)});
+        reports_.push_back({t.ticket, t.owner, retired.frame, t.layer, t.up_to, double(taken)});
     }
     pending_takes_.erase(it);
 }
@@ -168,27 +168,36 @@ int GridFluid::fluid_cells_in(glm::ivec2 lo, glm::ivec2 hi) const {
     return n;
 }
 
-bool GridFluid::deposit_dye(int layer, const Box& region, double amount) {
-    if (!dye_ || layer < 0 || layer >= dye_.planes || !(amount > 0)) return false;
+double GridFluid::deposit_dye(int layer, const Box& region, double amount) {
+    if (!dye_ || layer < 0 || layer >= dye_.planes || !(amount > 0)) return 0;
     const auto cells = cells_in(region);
-    if (!cells) return false;
+    if (!cells) return 0;
     const int n = fluid_cells_in(cells->first, cells->second);
-    if (n == 0) return false;
-    queued_deposits_.push_back({layer, cells->first, cells->second, float(amount / n)});
-    return true;
+    if (n == 0) return 0;
+    // Each cell gets the float nearest amount/n from below: the total never exceeds the amount.
+    float per_cell = float(amount / n);
+    while (per_cell > 0.0f && double(per_cell) * n > amount) per_cell = std::nextafter(per_cell, 0.0f);
+    if (!(per_cell > 0.0f)) return 0;
+    queued_deposits_.push_back({layer, cells->first, cells->second, per_cell});
+    return double(per_cell) * n;
 }
 
-std::uint64_t GridFluid::take_dye(int layer, const Box& region, double up_to) {
+std::uint64_t GridFluid::take_dye(int layer, const Box& region, double up_to, std::uint32_t owner) {
     if (!dye_ || layer < 0 || layer >= dye_.planes || !(up_to > 0)) return 0;
     const auto cells = cells_in(region);
     if (!cells || fluid_cells_in(cells->first, cells->second) == 0) return 0;
-    queued_takes_.push_back({next_ticket_, layer, cells->first, cells->second, up_to, {}});
+    queued_takes_.push_back({next_ticket_, owner, layer, cells->first, cells->second, up_to, {}});
     return next_ticket_++;
 }
 
 void GridFluid::splat(const Splat& s) { queued_splats_.push_back({s.position, s.radius, s.layer, s.amount, s.velocity}); }
 
-std::vector<DyeTake> GridFluid::take_reports() { return std::exchange(reports_, {}); }
+std::vector<DyeTake> GridFluid::take_reports(std::uint32_t owner) {
+    std::vector<DyeTake> mine, rest;
+    for (DyeTake& r : reports_) (r.owner == owner ? mine : rest).push_back(r);
+    reports_ = std::move(rest);
+    return mine;
+}
 
 void GridFluid::record_step(gpu::Recorder& rec, double t, int step) { record_step(rec, due_sources(t), step); }
 

@@ -46,17 +46,18 @@ public:
 
     // --- live exchange (slosh/exchange.hpp), applied at the start of the next frame recorded:
     // takes and deposits in the "edit_dye" pass, splats with the step's "sources".
-    // Adds `amount` of layer `layer` spread evenly over the fluid cells whose centres lie in
-    // `region`; false (nothing queued) when there is no such layer or no such cell.
-    bool deposit_dye(int layer, const Box& region, double amount);
+    // Adds up to `amount` of layer `layer` spread evenly over the fluid cells whose centres lie
+    // in `region` and returns what will be added: the cells times the float each gets, never
+    // above `amount`; 0 (nothing queued) when there is no such layer or no such cell.
+    double deposit_dye(int layer, const Box& region, double amount);
     // Takes up to `up_to` of layer `layer` from the fluid cells in `region`, in proportion to
     // what each holds; the amount really taken is reported when the frame retires (take_reports()).
     // Returns the request's ticket, or 0 when there is no such layer or cell.
-    std::uint64_t take_dye(int layer, const Box& region, double up_to);
+    std::uint64_t take_dye(int layer, const Box& region, double up_to, std::uint32_t owner = 0);
     // A one-shot source (dye and/or velocity) at the next step.
     void splat(const Splat& s);
-    // Answers to take_dye() from retired frames, oldest first; taken once.
-    std::vector<DyeTake> take_reports();
+    // The owner's answers to take_dye() from harvested frames, oldest first; taken once.
+    std::vector<DyeTake> take_reports(std::uint32_t owner = 0);
     // The fluid cells whose centres lie in `region` (inclusive cell range), if any.
     std::optional<std::pair<glm::ivec2, glm::ivec2>> cells_in(const Box& region) const;
     int fluid_cells_in(glm::ivec2 lo, glm::ivec2 hi) const;
@@ -117,6 +118,7 @@ private:
     };
     struct Take {
         std::uint64_t ticket;
+        std::uint32_t owner;
         int layer;
         glm::ivec2 lo, hi;
         double up_to;

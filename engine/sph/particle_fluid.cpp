@@ -273,7 +273,7 @@ void ParticleFluid::harvest_edits(int frame) {
 void ParticleFluid::harvest_export(int frame) {
     auto it = pending_exports_.find(frame);
     if (it == pending_exports_.end()) return;
-    const PendingExport& p = it->second;
+    for (const auto& [owner, p] : it->second) {
     ParticleExport out;
     out.frame = frame;
     if (!p.region) {
@@ -312,13 +312,21 @@ void ParticleFluid::harvest_export(int frame) {
             out.set_column(Attribute(a), std::move(column));
         }
     }
-    latest_export_ = std::move(out);
+    latest_exports_[owner] = std::move(out);
+    }
     pending_exports_.erase(it);
 }
 
 // --- live exchange ---------------------------------------------------------------------
 
-void ParticleFluid::set_export(const ExportRequest& request) { export_request_ = request; }
+const ParticleExport ParticleFluid::kNoExport{};
+
+void ParticleFluid::set_export(const ExportRequest& request, std::uint32_t owner) { export_requests_[owner] = request; }
+
+const ParticleExport& ParticleFluid::latest_export(std::uint32_t owner) const {
+    auto it = latest_exports_.find(owner);
+    return it == latest_exports_.end() ? kNoExport : it->second;
+}
 
 std::vector<ParticleId> ParticleFluid::spawn(std::span<const ParticleSpawn> particles, int retired) {
     std::vector<NewParticle> news;
@@ -350,7 +358,12 @@ bool ParticleFluid::move_obstacle(std::size_t index, const Obstacle& where, glm:
     return true;
 }
 
-std::vector<Rejection> ParticleFluid::take_rejections() { return std::exchange(rejections_, {}); }
+std::vector<Rejection> ParticleFluid::take_rejections(std::uint32_t owner) {
+    std::vector<Rejection> mine, rest;
+    for (Rejection& r : rejections_) (r.edit.owner == owner ? mine : rest).push_back(std::move(r));
+    rejections_ = std::move(rest);
+    return mine;
+}
 
 // --- the passes ------------------------------------------------------------------------
 
@@ -410,10 +423,20 @@ void ParticleFluid::record_host_writes(frame::FrameContext& frame, int step) {
 }
 
 void ParticleFluid::record_frame_end(frame::FrameContext& frame) {
-    if (export_request_.attributes.empty() || count_ == 0) return;
+    if (count_ == 0) return;
+    bool opened = false;
+    for (const auto& [owner, request] : export_requests_) {
+        if (request.attributes.empty()) continue;
+        if (!opened) frame.rec.pass("export");
+        opened = true;
+        PendingExport pending;
+        record_export(frame, request, pending);
+        pending_exports_[frame.frame][owner] = pending;
+    }
+}
+
+void ParticleFluid::record_export(frame::FrameContext& frame, const ExportRequest& export_request_, PendingExport& pending) {
     gpu::Recorder& rec = frame.rec;
-    rec.pass("export");
-    PendingExport pending;
     pending.slots = count_;
     pending.mask = 1u << unsigned(Attribute::Id);
     for (Attribute a : export_request_.attributes) pending.mask |= 1u << unsigned(a);
@@ -444,7 +467,6 @@ void ParticleFluid::record_frame_end(frame::FrameContext& frame) {
         for (int a = 0; a < kAttributeCount; ++a) p.column[a] = pending.column_word[std::size_t(a)];
         rec.dispatch(*export_, threads(), 1, p);
     }
-    pending_exports_[frame.frame] = pending;
 }
 
 void ParticleFluid::record(gpu::Recorder& rec, VkDeviceAddress records, std::uint32_t import_count, int substeps,

@@ -66,9 +66,10 @@ public:
     // --- live exchange (slosh/exchange.hpp): host writes are applied at the start of the next
     // frame recorded, in the "edit" pass (moved obstacles, edits, impulses) and the "import"
     // pass (new particles), before its first substep.
-    void set_export(const ExportRequest& request);          // from the next frame; no attributes = off
-    const ExportRequest& export_request() const { return export_request_; }
-    const ParticleExport& latest_export() const { return latest_export_; }
+    // Each owner (slosh/exchange.hpp ParticleEdit::owner) has its own export request and
+    // rejections: the game (0) and the engine's own clients do not see each other's.
+    void set_export(const ExportRequest& request, std::uint32_t owner = 0);   // from the next frame; no attributes = off
+    const ParticleExport& latest_export(std::uint32_t owner = 0) const;
     // New particles for the next frame; their ids (kNoParticle for one refused: capacity full).
     // Slots freed in frames up to `retired` are reused.
     std::vector<ParticleId> spawn(std::span<const ParticleSpawn> particles, int retired);
@@ -78,8 +79,8 @@ public:
     // its velocity into account); false when there is no such obstacle or the shape differs.
     bool move_obstacle(std::size_t index, const Obstacle& where, glm::vec2 velocity);
     std::size_t obstacle_count() const { return solids_host_.size(); }
-    // Edits the GPU rejected, from retired frames, oldest first; taken once.
-    std::vector<Rejection> take_rejections();
+    // The owner's edits the GPU rejected, from harvested frames, oldest first; taken once.
+    std::vector<Rejection> take_rejections(std::uint32_t owner = 0);
 
     // --- the passes: a substep is written in these; tests run them one by one ------------
     void record_bin(gpu::Recorder& rec, int step = 0);   // bin, prefix_sum, scatter, sort_cells
@@ -151,7 +152,7 @@ private:
     std::vector<Impulse> queued_impulses_;
     std::vector<SolidBlock> solids_host_;
     bool solids_moved_ = false;
-    ExportRequest export_request_;
+    std::map<std::uint32_t, ExportRequest> export_requests_;
     // What a recorded frame will hand back when it retires.
     struct PendingExport {
         bool region = false;
@@ -161,14 +162,16 @@ private:
         std::array<std::uint32_t, kAttributeCount> column_word{};   // with a region: offsets in `words`
         frame::Span words;
     };
-    std::map<int, PendingExport> pending_exports_;
+    std::map<int, std::map<std::uint32_t, PendingExport>> pending_exports_;   // by frame, then owner
+    void record_export(frame::FrameContext& frame, const ExportRequest& request, PendingExport& pending);
     struct PendingEdits {
         std::vector<ParticleEdit> edits;
         frame::Span rejected;
     };
     std::map<int, PendingEdits> pending_edits_;
-    ParticleExport latest_export_;
+    std::map<std::uint32_t, ParticleExport> latest_exports_;
     std::vector<Rejection> rejections_;
+    static const ParticleExport kNoExport;
     std::map<int, FrameStats> stats_;                // by frame, until used
     float initial_speed_ = 0;
 

@@ -369,8 +369,10 @@ TEST_CASE("grid dye taken and deposited through the exchange is conserved exactl
     REQUIRE(ticket != 0);
     CHECK(sim->take_dye(5, centre, 1.0) == 0);                          // no such layer
     CHECK(sim->take_dye(0, {{2.0f, 2.0f}, {3.0f, 3.0f}}, 1.0) == 0);   // no cell there
-    REQUIRE(sim->deposit_dye(1, {{0.1f, 0.1f}, {0.2f, 0.3f}}, 0.75));
-    CHECK_FALSE(sim->deposit_dye(1, {{0.1f, 0.1f}, {0.2f, 0.3f}}, -1.0));
+    const double deposit = sim->deposit_dye(1, {{0.1f, 0.1f}, {0.2f, 0.3f}}, 0.75);
+    CHECK(deposit <= 0.75);
+    CHECK(deposit > 0.75 * (1 - 1e-6));   // the float per cell, rounded down
+    CHECK(sim->deposit_dye(1, {{0.1f, 0.1f}, {0.2f, 0.3f}}, -1.0) == 0.0);
     sim->advance(false);
     const double after = total(0), deposited = total(1);   // finishes the frame
     const std::vector<DyeTake> reports = sim->take_dye_reports();
@@ -380,6 +382,6 @@ TEST_CASE("grid dye taken and deposited through the exchange is conserved exactl
     // What the report says left the grid did leave it (float sums of a few hundred cells).
     CHECK(std::abs((start - after) - reports[0].taken) < 1e-5 * start);
     CHECK(reports[0].taken > 0.3 * start);   // the centre held a good part of the splat
-    CHECK(std::abs(deposited - 0.75) < 1e-6);
+    CHECK(std::abs(deposited - deposit) < 1e-6);
     check_validation(*sim);
 }

@@ -106,6 +106,9 @@ struct ParticleEdit {
     glm::vec2 position{0.0f}, velocity{0.0f};
     float mass = 0.0f;
     std::uint32_t fluid = 0;
+    // Who asked: rejections go back to the same owner (0: the game, through Simulation; the
+    // engine's own clients, such as the player, have their own).
+    std::uint32_t owner = 0;
 };
 
 // A particle to add at the start of the next frame.
@@ -125,6 +128,7 @@ struct Rejection {
 // A request to take dye from a grid region, answered when its frame retires.
 struct DyeTake {
     std::uint64_t ticket = 0;
+    std::uint32_t owner = 0;   // as ParticleEdit::owner
     int frame = 0;          // the frame that took it
     int layer = 0;
     double requested = 0;   // the most it could take

@@ -106,7 +106,8 @@ public:
     bool move_obstacle(std::size_t index, const Obstacle& where, glm::vec2 velocity);
     std::vector<Rejection> take_particle_rejections();
     // Grid dye and velocity.
-    bool deposit_dye(int layer, const Box& region, double amount);
+    // What will be added (<= amount: cells x the float each gets), 0 when refused.
+    double deposit_dye(int layer, const Box& region, double amount);
     std::uint64_t take_dye(int layer, const Box& region, double up_to);   // 0: refused
     std::vector<DyeTake> take_dye_reports();
     void splat(const Splat& splat);
