@@ -312,6 +312,9 @@ void ParticleFluid::harvest_export(int frame) {
             out.set_column(Attribute(a), std::move(column));
         }
     }
+    auto& recent = recent_exports_[owner];
+    recent[frame] = out;
+    while (recent.size() > std::size_t(2 * frame::kFramesInFlight)) recent.erase(recent.begin());
     latest_exports_[owner] = std::move(out);
     }
     pending_exports_.erase(it);
@@ -322,6 +325,13 @@ void ParticleFluid::harvest_export(int frame) {
 const ParticleExport ParticleFluid::kNoExport{};
 
 void ParticleFluid::set_export(const ExportRequest& request, std::uint32_t owner) { export_requests_[owner] = request; }
+
+const ParticleExport* ParticleFluid::export_of(std::uint32_t owner, int frame) const {
+    auto o = recent_exports_.find(owner);
+    if (o == recent_exports_.end()) return nullptr;
+    auto it = o->second.find(frame);
+    return it == o->second.end() ? nullptr : &it->second;
+}
 
 const ParticleExport& ParticleFluid::latest_export(std::uint32_t owner) const {
     auto it = latest_exports_.find(owner);

@@ -70,6 +70,9 @@ public:
     // rejections: the game (0) and the engine's own clients do not see each other's.
     void set_export(const ExportRequest& request, std::uint32_t owner = 0);   // from the next frame; no attributes = off
     const ParticleExport& latest_export(std::uint32_t owner = 0) const;
+    // The owner's export of exactly frame `frame`, while it is among the last few harvested
+    // (clients that must not depend on when the caller waited read the retired frame's).
+    const ParticleExport* export_of(std::uint32_t owner, int frame) const;
     // New particles for the next frame; their ids (kNoParticle for one refused: capacity full).
     // Slots freed in frames up to `retired` are reused.
     std::vector<ParticleId> spawn(std::span<const ParticleSpawn> particles, int retired);
@@ -170,6 +173,7 @@ private:
     };
     std::map<int, PendingEdits> pending_edits_;
     std::map<std::uint32_t, ParticleExport> latest_exports_;
+    std::map<std::uint32_t, std::map<int, ParticleExport>> recent_exports_;   // per owner, the last few frames
     std::vector<Rejection> rejections_;
     static const ParticleExport kNoExport;
     std::map<int, FrameStats> stats_;                // by frame, until used

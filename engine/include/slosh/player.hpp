@@ -273,6 +273,17 @@ std::string player_csv_row(const PlayerRecord& record);
 void write_player_csv(std::ostream& out, int particle_fluids, int dye_layers,
                       std::span<const PlayerRecord> records);
 
+// ---- In a scene ----------------------------------------------------------------------------
+
+// The scene's "player" section (docs/scenes.md): the sponge's settings, its input timeline (a
+// headless run's "controller"; `slosh run --inputs FILE` replaces it) and the spouts, whose
+// triggers fill it from an unlimited source (the fountain itself is an ordinary hose).
+struct PlayerScene {
+    PlayerConfig config;
+    InputTimeline inputs;
+    std::vector<Spout> spouts;
+};
+
 // ---- The player ----------------------------------------------------------------------------
 
 // One sponge. Each frame: step() with the inputs, dt and the latest export; hand the returned
