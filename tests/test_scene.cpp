@@ -33,17 +33,9 @@ std::string grid_scene(const std::string& grid_body) {
     return R"({"grid": {"size": [100, 50], )" + grid_body + "}}";
 }
 
-// The blocks' particle count as the parser's capacity check counts it: ceil(w/s) x ceil(h/s) per
-// block, an upper bound on what the engine places (docs/scenes.md "How particles are placed").
-double block_particles(const ParticleConfig& p) {
-    const auto points = [&](double length) {
-        const double ratio = length / p.lattice();
-        return std::max(1.0, std::abs(ratio - std::round(ratio)) <= 1e-3 ? std::round(ratio) : std::ceil(ratio));
-    };
-    double n = 0.0;
-    for (const Block& b : p.blocks) n += points(double(b.max.x) - b.min.x) * points(double(b.max.y) - b.min.y);
-    return n;
-}
+// The blocks' particle count, exactly what the engine places (docs/scenes.md "How particles are
+// placed"; tests/test_scene_lattice.cpp checks it against the emitter).
+double block_particles(const ParticleConfig& p) { return double(block_particle_count(p)); }
 
 const std::string kTwoLayers =
     R"("layers": [{"name": "water"}, {"name": "oil"}])";
@@ -648,7 +640,7 @@ TEST_CASE("particle keys left out take their defaults", "[scene][sph]") {
             "fluids": [{"name": "1"}, {"name": "2"}, {"name": "3"}, {"name": "4"},
                        {"name": "5"}, {"name": "6"}, {"name": "7"}, {"name": "8", "viscosity": 0}],
             "bursts": [{"position": [1, 0.5], "count": 1000000, "speed": 0}],
-            "hoses": [{"position": [0, 0], "speed": 0}]}})");
+            "hoses": [{"position": [0, 0], "speed": 1e-6}]}})");
         CHECK(s.particles->h == 0.125f);
         CHECK(s.particles->fluids.size() == std::size_t(kMaxFluidTypes));
         CHECK(s.particles->fluids[7].interface_color == 7.0f);
@@ -669,12 +661,13 @@ TEST_CASE("the blocks' particle count is checked against capacity", "[scene][sph
     CHECK_THAT(message, Catch::StartsWith("cap.json: particles.blocks: the blocks place 400 particles at "
                                           "spacing 0.015 m, more than capacity 399; allowed: at most capacity (399)"));
 
-    // ceil(0.25 / 0.02) x ceil(0.1 / 0.02) = 13 x 5, summed over the blocks.
+    // floor(0.25 / 0.02) x floor(0.1 / 0.02) = 12 x 5 (the lattice stays inside the block, leaving a
+    // gap of 0.01 m), summed over the blocks: the count is exact, not an upper bound.
     const std::string two = R"("spacing": 0.02, "blocks": [{"min": [0, 0], "max": [0.25, 0.1]},
                                                            {"min": [0.5, 0], "max": [0.75, 0.1]}])";
-    CHECK(parse_scene(sph_scene(R"("capacity": 130, )" + two), "x.json").ok());
-    CHECK_THAT(error_of(sph_scene(R"("capacity": 129, )" + two)),
-               Catch::Contains("particles.blocks: the blocks place 130 particles"));
+    CHECK(parse_scene(sph_scene(R"("capacity": 120, )" + two), "x.json").ok());
+    CHECK_THAT(error_of(sph_scene(R"("capacity": 119, )" + two)),
+               Catch::Contains("particles.blocks: the blocks place 120 particles"));
 }
 
 TEST_CASE("bad particle input gives an error naming file, key path, value and allowed range", "[scene][sph]") {
@@ -695,9 +688,9 @@ TEST_CASE("bad particle input gives an error naming file, key path, value and al
         // domain
         {"no domain and no grid", R"({"particles": {)" + kFluid + "}}",
          {"particles.domain: required key is missing",
-          "allowed: [w, h] in m, each a number > 0 (required when there is no grid)"}},
+          "allowed: [w, h] in m, each a number in [0.0004, 10000] (required when there is no grid)"}},
         {"a zero domain side", R"({"particles": {"domain": [0, 1], )" + kFluid + "}}",
-         {"particles.domain[0]: 0 is out of range", "allowed: a number > 0"}},
+         {"particles.domain[0]: 0 is out of range", "allowed: a number in [0.0004, 10000]"}},
         {"a domain of the wrong length", R"({"particles": {"domain": [1, 1, 1], )" + kFluid + "}}",
          {"particles.domain: expected 2 entries, got 3", "allowed: [w, h] in m"}},
         {"a domain that is not the grid's extent", R"({"grid": {"size": [100, 50]}, "particles": {"domain": [2, 1.1], )" + kFluid + "}}",
@@ -706,16 +699,21 @@ TEST_CASE("bad particle input gives an error naming file, key path, value and al
         {"a domain off the grid's extent by 1e-5", R"({"grid": {"size": [100, 50]}, "particles": {"domain": [2.00002, 1], )" + kFluid + "}}",
          {"particles.domain: [2.00002,1] is not the grid's extent", "allowed: the grid's extent [2, 1]"}},
         // h, spacing, capacity, eos
-        {"h zero", sph_scene(R"("h": 0)"), {"particles.h: 0 is out of range", "allowed: a number in (0, 0.125]"}},
+        {"h zero", sph_scene(R"("h": 0)"),
+         {"particles.h: 0 is out of range", "allowed: a number in [0.0001, 0.125] (0.0001 m to min(domain) / 4)"}},
+        {"h below kMinParticleH", sph_scene(R"("h": 0.00005)"),
+         {"particles.h: 5e-05 is out of range", "allowed: a number in [0.0001, 0.125]"}},
         {"h above min(domain)/4", sph_scene(R"("h": 0.13)"),
-         {"particles.h: 0.13 is out of range", "allowed: a number in (0, 0.125]"}},
+         {"particles.h: 0.13 is out of range", "allowed: a number in [0.0001, 0.125]"}},
         {"the default h too large for the domain", R"({"particles": {"domain": [0.1, 0.12], )" + kFluid + "}}",
          {"particles.h: the default 0.04 is too large for the domain [0.1, 0.12]",
-          "allowed: a number in (0, 0.025] (min(domain) / 4)"}},
+          "allowed: a number in [0.0001, 0.025] (0.0001 m to min(domain) / 4)"}},
         {"spacing above h", sph_scene(R"("h": 0.04, "spacing": 0.05)"),
-         {"particles.spacing: 0.05 is out of range", "allowed: a number in (0, 0.04]"}},
+         {"particles.spacing: 0.05 is out of range", "allowed: a number in [0.004, 0.04] (h/10 to h)"}},
         {"spacing zero", sph_scene(R"("spacing": 0)"),
-         {"particles.spacing: 0 is out of range", "allowed: a number in (0, 0.04]"}},
+         {"particles.spacing: 0 is out of range", "allowed: a number in [0.004, 0.04] (h/10 to h)"}},
+        {"spacing below h/10", sph_scene(R"("h": 0.04, "spacing": 0.0039)"),
+         {"particles.spacing: 0.0039 is out of range", "allowed: a number in [0.004, 0.04] (h/10 to h)"}},
         {"capacity zero", sph_scene(R"("capacity": 0)"),
          {"particles.capacity: 0 is out of range", "allowed: an integer in [1, 4194304]"}},
         {"capacity too large", sph_scene(R"("capacity": 4194305)"),
@@ -807,7 +805,9 @@ TEST_CASE("bad particle input gives an error naming file, key path, value and al
         {"a hose with no direction", sph_scene(R"("hoses": [{"position": [0.5, 0.4], "direction": [0, 0]}])"),
          {"particles.hoses[0].direction: [0,0] has no direction", "allowed: [dx, dy], a non-zero vector"}},
         {"a negative hose speed", sph_scene(R"("hoses": [{"position": [0.5, 0.4], "speed": -1}])"),
-         {"particles.hoses[0].speed: -1 is out of range", "allowed: a number >= 0"}},
+         {"particles.hoses[0].speed: -1 is out of range", "allowed: a number > 0"}},
+        {"a hose at rest", sph_scene(R"("hoses": [{"position": [0.5, 0.4], "speed": 0}])"),
+         {"particles.hoses[0].speed: 0 is out of range", "allowed: a number > 0"}},
         {"a zero hose rate", sph_scene(R"("hoses": [{"position": [0.5, 0.4], "rate": 0}])"),
          {"particles.hoses[0].rate: 0 is out of range", "allowed: a number > 0"}},
         {"a zero hose width", sph_scene(R"("hoses": [{"position": [0.5, 0.4], "width": 0}])"),

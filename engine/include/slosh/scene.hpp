@@ -16,8 +16,39 @@
 
 namespace slosh {
 
+// ---- Limits (docs/scenes.md "Limits"): every count that sizes memory or a loop is bounded
+// before anything is allocated, and a scene past a limit is refused naming the key, the value
+// and the limit.
+
 inline constexpr int kMaxDyeLayers = 8;
 inline constexpr int kMaxGridSide = 8192;   // device-independent cap; the device may allow less
+inline constexpr int kMaxFluidTypes = 8;
+inline constexpr int kMaxParticles = 4194304;          // particles.capacity
+// The particle neighbour grid, ceil(w/h) x ceil(H/h) cells of side h: the GPU prefix sum
+// over the cells (kernels/scan_*.comp) handles at most 4096 blocks of 1024 values.
+inline constexpr std::int64_t kMaxNeighbourCells = 1024 * 4096;
+// The smallest particle kernel radius h, m: below about 2e-5 m the 2D kernel constant
+// 4/(pi h^8) overflows a 32-bit float; 1e-4 leaves five decades for the products it enters.
+inline constexpr double kMinParticleH = 1e-4;
+// particles.spacing >= h / 10: at most ~pi 10^2 = 314 neighbours per particle at rest and
+// 21^2 terms in the lattice-mass sum.
+inline constexpr double kMinSpacingOverH = 0.1;
+// The largest side of a grid (size x cell_size) or particle domain, m.
+inline constexpr double kMaxExtent = 1e4;
+// Entries of each list of obstacles, sources (emitters, splats, hoses, bursts), blocks and
+// kill zones: each is looped over per cell or per particle, or records a dispatch, every step.
+inline constexpr int kMaxListEntries = 256;
+inline constexpr int kMaxBurstCount = 1000000;         // one burst's particles
+// All bursts of a scene together (they are generated on the host when they fire).
+inline constexpr std::int64_t kMaxBurstParticles = kMaxParticles;
+// Particle substeps per step: the engine's cap on the adaptive rule and the most `substeps` may ask.
+inline constexpr int kMaxSubsteps = 1000;
+inline constexpr std::int64_t kMaxStepsPerRun = 1000000;  // time.frames x time.steps_per_frame
+// The JSON text: its size and how deeply arrays and objects may nest (a scene needs 5).
+inline constexpr std::size_t kMaxSceneBytes = std::size_t(16) << 20;
+inline constexpr int kMaxJsonDepth = 64;
+inline constexpr int kMaxOverrides = 256;              // --set KEY=VALUE per run or sweep variant
+inline constexpr int kMaxSweepVariants = 10000;
 
 enum class Solver { Jacobi, RedBlackGaussSeidel };
 
@@ -70,19 +101,19 @@ struct GridConfig {
     // Free per step; the low modes Jacobi is slow on then converge across steps.
     bool pressure_warm_start = false;
     std::vector<DyeLayer> layers;
-    std::vector<Obstacle> obstacles;
+    std::vector<Obstacle> obstacles;  // the grid's own, beside SceneConfig::obstacles
     std::vector<Emitter> emitters;
     std::vector<Splat> splats;
 
     float h() const { return cell_size > 0.0f ? cell_size : 1.0f / float(height); }
+    // The domain [0, W h] x [0, H h], m.
+    glm::vec2 extent() const { return glm::vec2(float(width), float(height)) * h(); }
     // True when something can make the velocity non-zero. When false the
     // velocity step and dye advection are skipped and their memory never allocated.
     bool has_velocity() const;
 };
 
 // --- particle fluid (SPH, Müller et al. 2003 and 2005; docs/kernels.md) ----------------
-
-inline constexpr int kMaxFluidTypes = 8;
 
 enum class EquationOfState {
     Linear,    // p = k (rho - rho0), as the papers
@@ -112,8 +143,8 @@ struct Block {
 // moving at `speed` along `direction`, while start <= t < stop.
 struct Hose {
     glm::vec2 position{0.0f};
-    glm::vec2 direction{1.0f, 0.0f};    // normalised by the parser
-    float speed = 1.0f;
+    glm::vec2 direction{1.0f, 0.0f};    // non-zero; normalised by the parser
+    float speed = 1.0f;                 // > 0: rows leave speed n / rate apart
     float rate = 100.0f;
     float width = 0.05f;
     int fluid = 0;
@@ -138,8 +169,8 @@ struct KillZone {
 };
 
 struct ParticleConfig {
-    glm::vec2 domain{0.0f};          // m; 0 = the grid's extent (a scene with no grid must set it)
-                                     // (parse_scene always fills it in: the grid's extent when left out)
+    glm::vec2 domain{0.0f};          // m; 0 = the grid's extent (a scene with no grid must set it);
+                                     // parse_scene fills it in, particle_domain() reads it
     float h = 0.04f;                 // kernel support radius, m
     float spacing = 0.0f;            // lattice spacing of blocks and hoses, m; 0 = h / 2
     int capacity = 16384;            // particles; emission past it is refused and counted
@@ -151,7 +182,7 @@ struct ParticleConfig {
     int substeps = 0;                // per grid step; 0 = adaptive (CFL, viscous, force rules)
     float cfl = 0.4f;                // lambda of the adaptive rule dt = lambda h / (c + |v|max)
     std::vector<FluidType> fluids;
-    std::vector<Obstacle> obstacles;
+    std::vector<Obstacle> obstacles;  // the particles' own, beside SceneConfig::obstacles
     std::vector<Block> blocks;
     std::vector<Hose> hoses;
     std::vector<Burst> bursts;
@@ -175,22 +206,97 @@ struct RenderConfig {
 
 struct SceneConfig {
     std::string name = "scene";
+    // Where the scene came from, for messages: load_scene sets the file's path; "" falls
+    // back to `name` (scene_label()).
+    std::string source;
     std::uint64_t seed = 1;
+    // World obstacles: solid for every system (the grid's cells and the particles), in
+    // addition to grid.obstacles and particles.obstacles (kept for one system only).
+    std::vector<Obstacle> obstacles;
     std::optional<GridConfig> grid;
     std::optional<ParticleConfig> particles;
     TimeConfig time;
     RenderConfig render;
 };
 
-// Parse and validate a scene. `source` names the file in error messages.
-// Errors read "<source>: <key.path>: <what is wrong>; allowed: <range>".
-Result<SceneConfig> parse_scene(std::string_view json_text, std::string_view source);
-Result<SceneConfig> load_scene(const std::filesystem::path& path);
+// ---- Reading and checking ---------------------------------------------------------------
+//
+// Every message is one line, at most a few hundred characters, with input echoed escaped
+// (control characters as \n, \x1b, ...) and cut to 60 characters with "…":
+//   "<source>: <key.path>: <what is wrong>; allowed: <range>"
 
-// Valid but risky settings, each a sentence naming the key (printed by `run` and `validate`).
-// Today: a particle fluid whose viscosity is below 0.005 rho0 h sqrt(k), under which the
-// pressure noise of Müller's force is not damped and a pool at rest can boil (measured in
-// docs/stability.md: 0.002 is where it starts).
+// Check every rule of docs/scenes.md on a scene built in code or read from a file: ranges,
+// references (an emitter's layer < the number of layers), unique names, positions inside
+// the domain, blocks within capacity, the limits above. The JSON path goes through the same
+// rules, so a config and the file that spells it get the same message. Fields documented as
+// "0 = default" (grid.cell_size, particles.spacing, particles.domain) accept 0 here.
+// Ok holds true; a failure has ErrorKind::BadScene.
+Result<bool> validate(const SceneConfig& scene);
+
+// Parse and validate a scene. `source` names the file in error messages and becomes
+// SceneConfig::source. `overrides` are "KEY=VALUE" settings (the CLI's --set): KEY a
+// dotted path with indices (grid.size, particles.fluids[0].viscosity), VALUE JSON (a bare
+// word that is not JSON is a string), applied in order to the document before it is read,
+// so an override is checked exactly like the file; an error caused by one names it
+// ("--set particles.fluids[0].viscosity=-1: particles.fluids[0].viscosity: ...").
+// On success the particle domain is filled in and hose directions are normalised.
+Result<SceneConfig> parse_scene(std::string_view json_text, std::string_view source,
+                                const std::vector<std::string>& overrides = {});
+// Reads the file (ErrorKind::Io when it cannot), then parse_scene with its path as source.
+Result<SceneConfig> load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
+
+// The scene as a JSON document (2-space indented, keys in the order of docs/scenes.md) that
+// parse_scene reads back to the same config: every key is written, defaults included, except
+// what a file leaves out (a stop of forever, no layer, the 0 of grid.cell_size,
+// particles.spacing and particles.domain). For run.json and sidecars, and for --set on a
+// scene built in code. A config that does not validate is written as it is.
+std::string to_json(const SceneConfig& scene);
+
+// A scene built in code with overrides applied: to_json, the overrides, then parse_scene
+// with scene_label(scene) as the source; so the result has passed validate.
+Result<SceneConfig> apply_overrides(const SceneConfig& scene, const std::vector<std::string>& overrides);
+
+// A sweep: named variants of one scene, each a list of overrides, run independently (each
+// its own output folder, named after the variant). The file format is in docs/scenes.md:
+//   {"variants": [{"name": "coarse", "set": ["grid.size=[64,64]"]}, ...]}
+struct SweepVariant {
+    std::string name;                    // 1-64 of [A-Za-z0-9._-], not "." or "..", unique
+    std::vector<std::string> overrides;  // "KEY=VALUE" each, as --set takes them
+};
+// The variants, checked for form (names, override syntax); not yet applied to a scene.
+Result<std::vector<SweepVariant>> parse_sweep(std::string_view json_text, std::string_view source);
+Result<std::vector<SweepVariant>> load_sweep(const std::filesystem::path& path);
+// Each variant applied to the scene file and validated, so a sweep is refused before any
+// run starts; the message names the sweep file, the variant and the override.
+struct SweepRun {
+    SweepVariant variant;
+    SceneConfig scene;
+};
+Result<std::vector<SweepRun>> load_sweep_runs(const std::filesystem::path& scene,
+                                              const std::filesystem::path& sweep);
+
+// ---- Derived quantities ----------------------------------------------------------------
+
+// The particle domain: particles->domain when set, else the grid's extent ({0, 0} when
+// there is neither). parse_scene fills domain in; a config built in code may leave it 0.
+glm::vec2 particle_domain(const SceneConfig& scene);
+
+// Cells of the particle neighbour grid along x and y: max(1, ceil(w / h)) and
+// max(1, ceil(H / h)), computed as the engine sizes it (float division); doubles, so a
+// huge count is representable (validate refuses more than kMaxNeighbourCells in all).
+glm::dvec2 neighbour_grid(glm::vec2 domain, float h);
+
+// Particles the blocks place at t = 0 (the exact lattice count, geometry/lattice.hpp).
+std::int64_t block_particle_count(const ParticleConfig& particles);
+
+// What messages call the scene: its source, else its name (escaped and shortened).
+std::string scene_label(const SceneConfig& scene);
+
+// Valid but risky settings, each a sentence "<source>: <key.path>: ..." (printed by `run`
+// and `validate`). Today: a particle fluid whose viscosity is below 0.005 rho0 h sqrt(k),
+// under which the pressure noise of Müller's force is not damped and a pool at rest can boil
+// (measured in docs/stability.md: 0.002 is where it starts); a hose whose rate puts its rows
+// closer than the lattice spacing (the stream starts compressed), naming the rate that fits.
 std::vector<std::string> scene_warnings(const SceneConfig& scene);
 
 // The built-in scene `slosh run` uses without a file: several coloured

@@ -1,0 +1,94 @@
+// The grid fluid's schema (docs/scenes.md "grid"): size, solver settings, dye layers, the
+// grid's own obstacles, emitters and splats.
+#include "scene/schema.hpp"
+
+namespace slosh::scene {
+
+namespace {
+
+template <class V, class L>
+void layer_schema(V& v, L& layer) {
+    v.keys({"name", "color", "diffusion"});
+    v.text("name", layer.name, "a non-empty string unique among the layers", Need::Required);
+    v.color("color", layer.color);
+    v.number("diffusion", layer.diffusion, at_least(0.0));
+}
+
+RefSpec layer_refs(const GridConfig& g) { return {"layer", "grid.layers", names_of(g.layers), true}; }
+
+// Dye with nowhere to go is a mistake, not a silent no-op.
+template <class V>
+void check_dye_has_layer(const V& v, std::string_view key, float amount, int layer) {
+    if constexpr (V::kChecking) {
+        if (amount > 0.0f && layer < 0)
+            v.fail(key, v.show(key, amount) + " adds dye but no \"layer\" is given",
+                   "0 without a \"layer\", or any value >= 0 with one");
+    }
+}
+
+template <class V, class E>
+void emitter_schema(V& v, E& e, const GridConfig& g) {
+    v.keys({"position", "radius", "layer", "rate", "force", "start", "stop"});
+    // A source's centre lies in the domain [0, W h] x [0, H h].
+    v.point("position", e.position, g.extent(), Need::Required);
+    v.number("radius", e.radius, above(0.0), Need::Required);
+    v.reference("layer", e.layer, layer_refs(g));
+    v.number("rate", e.rate, at_least(0.0));
+    v.vec2("force", e.force, "[fx, fy] in m/s^2");
+    v.number("start", e.start, at_least(0.0));
+    Bounds stop = above(e.start);
+    stop.infinite_ok = true;   // forever, the default
+    v.number("stop", e.stop, stop);
+    check_dye_has_layer(v, "rate", e.rate, e.layer);
+}
+
+template <class V, class S>
+void splat_schema(V& v, S& s, const GridConfig& g) {
+    v.keys({"time", "position", "radius", "layer", "amount", "velocity"});
+    v.number("time", s.time, at_least(0.0));
+    v.point("position", s.position, g.extent(), Need::Required);
+    v.number("radius", s.radius, above(0.0), Need::Required);
+    v.reference("layer", s.layer, layer_refs(g));
+    v.number("amount", s.amount, at_least(0.0));
+    v.vec2("velocity", s.velocity, "[vx, vy] in m/s");
+    check_dye_has_layer(v, "amount", s.amount, s.layer);
+}
+
+}  // namespace
+
+template <class V, class G>
+void grid_schema(V& v, G& g) {
+    v.keys({"size", "cell_size", "viscosity", "solver", "diffusion_iterations", "pressure_iterations",
+            "pressure_warm_start", "layers", "obstacles", "emitters", "splats"});
+    v.size("size", g.width, g.height, {2, kMaxGridSide, {}}, "[W, H] in cells", Need::Required);
+    // 0 in a config means the default 1/H; a file that gives cell_size must give one > 0.
+    if (g.cell_size != 0.0f || v.has("cell_size")) v.number("cell_size", g.cell_size, above(0.0));
+    if constexpr (V::kChecking) {
+        const glm::vec2 e = g.extent();
+        if (!(double(e.x) <= kMaxExtent && double(e.y) <= kMaxExtent))
+            v.fail("cell_size",
+                   v.show("cell_size", g.h()) + " makes the grid " + format_number(e.x) + " m x " +
+                       format_number(e.y) + " m",
+                   "a grid extent (size x cell_size) of at most " + format_number(kMaxExtent) + " m a side");
+    }
+    v.number("viscosity", g.viscosity, at_least(0.0));
+    v.choice("solver", g.solver, {{"jacobi", Solver::Jacobi}, {"rbgs", Solver::RedBlackGaussSeidel}}, "solver");
+    v.integer("diffusion_iterations", g.diffusion_iterations, {1, 10000, {}});
+    v.integer("pressure_iterations", g.pressure_iterations, {1, 10000, {}});
+    v.boolean("pressure_warm_start", g.pressure_warm_start);
+    // Layers before the sources, so sources may refer to them by name.
+    v.list("layers", g.layers, kMaxDyeLayers, list_of("layer objects", kMaxDyeLayers),
+           [](auto& c, auto& layer, std::size_t) { layer_schema(c, layer); });
+    if constexpr (V::kChecking) check_names(v, "layers", g.layers, "layers");
+    obstacles_schema(v, g.obstacles);
+    v.list("emitters", g.emitters, kMaxListEntries, list_of("emitter objects"),
+           [&](auto& c, auto& e, std::size_t) { emitter_schema(c, e, g); });
+    v.list("splats", g.splats, kMaxListEntries, list_of("splat objects"),
+           [&](auto& c, auto& s, std::size_t) { splat_schema(c, s, g); });
+}
+
+template void grid_schema<Reader, GridConfig>(Reader&, GridConfig&);
+template void grid_schema<Checker, const GridConfig>(Checker&, const GridConfig&);
+
+template void grid_schema<Writer, const GridConfig>(Writer&, const GridConfig&);
+}  // namespace slosh::scene

@@ -1,0 +1,82 @@
+// The top level of the schema: name, seed, time, render, the world's obstacles, and which
+// systems the scene has (docs/scenes.md "Top level", "time", "render").
+#include <algorithm>
+#include <cmath>
+
+#include "scene/schema.hpp"
+
+namespace slosh::scene {
+
+namespace {
+
+template <class V, class T>
+void time_schema(V& v, T& t) {
+    v.keys({"dt", "steps_per_frame", "frames"});
+    v.number("dt", t.dt, Bounds{0.0, 1.0, true, false});
+    v.integer("steps_per_frame", t.steps_per_frame, {1, 1000, {}});
+    v.integer("frames", t.frames, {1, 100000, {}});
+    if constexpr (V::kChecking) {
+        const long long steps = static_cast<long long>(t.frames) * t.steps_per_frame;
+        if (steps > kMaxStepsPerRun)
+            v.fail("frames",
+                   v.show("frames", format_number(t.frames)) + " frames x " + std::to_string(t.steps_per_frame) +
+                       " steps_per_frame = " + std::to_string(steps) + " steps",
+                   "at most " + std::to_string(kMaxStepsPerRun) + " steps per run (frames x steps_per_frame)");
+    }
+}
+
+template <class V, class R>
+void render_schema(V& v, R& r) {
+    v.keys({"size", "background", "obstacle_color", "exposure"});
+    v.size("size", r.width, r.height, {1, 8192, {}}, "[width, height]");
+    v.color("background", r.background);
+    v.color("obstacle_color", r.obstacle_color);
+    v.number("exposure", r.exposure, above(0.0));
+}
+
+}  // namespace
+
+template <class V, class S>
+void scene_schema(V& v, S& s) {
+    v.keys({"name", "seed", "time", "render", "grid", "particles", "obstacles"});
+    v.text("name", s.name, "a string");
+    v.uint64("seed", s.seed);
+    v.object("time", s.time, [](auto& c, auto& t) { time_schema(c, t); });
+    v.object("render", s.render, [](auto& c, auto& r) { render_schema(c, r); });
+    obstacles_schema(v, s.obstacles);
+    // The grid before the particles: the particle domain defaults to the grid's extent.
+    v.optional_object("grid", s.grid, [](auto& c, auto& g) { grid_schema(c, g); });
+    v.optional_object("particles", s.particles, [&](auto& c, auto& p) { particles_schema(c, p, s); });
+    if constexpr (V::kChecking) {
+        if (!s.grid && !s.particles)
+            v.fail("", "the scene has neither \"grid\" nor \"particles\"",
+                   "an object with a \"grid\" object, a \"particles\" object, or both");
+        check_particle_time(v, s);
+    }
+}
+
+// With adaptive substeps, the CFL rule alone asks for dt sqrt(k_max) / (cfl h) substeps per
+// step at rest (docs/kernels.md "Time step"); faster flow, viscosity and forces only ask for
+// more. Past kMaxSubsteps the engine would cap the count and run unstable.
+void check_particle_time(const Checker& top, const SceneConfig& s) {
+    if (!s.particles || s.particles->substeps > 0) return;
+    const ParticleConfig& p = *s.particles;
+    double k_max = 0.0;
+    for (const FluidType& f : p.fluids) k_max = std::max(k_max, double(f.stiffness));
+    const double need = double(s.time.dt) * std::sqrt(k_max) / (double(p.cfl) * double(p.h));
+    if (need > kMaxSubsteps) {
+        const Checker time = top.child("time");
+        time.fail("dt",
+                  time.show("dt", s.time.dt) + " needs at least " + format_number(std::ceil(need)) +
+                      " particle substeps per step (dt sqrt(k) / (cfl h) with k " + format_number(k_max) + ", h " +
+                      format_number(p.h) + ")",
+                  "at most " + std::to_string(kMaxSubsteps) +
+                      " substeps (kMaxSubsteps): lower dt or the stiffness, or raise h or cfl");
+    }
+}
+
+template void scene_schema<Reader, SceneConfig>(Reader&, SceneConfig&);
+template void scene_schema<Checker, const SceneConfig>(Checker&, const SceneConfig&);
+
+template void scene_schema<Writer, const SceneConfig>(Writer&, const SceneConfig&);
+}  // namespace slosh::scene
