@@ -75,8 +75,11 @@ void finish(SceneConfig& s) {
     if (!s.particles) return;
     s.particles->domain = particle_domain(s);
     for (Hose& h : s.particles->hoses) {
+        // Left as it is when already of unit length (to float precision), so reading a
+        // scene written by to_json gives back the same numbers.
         const double length = std::hypot(double(h.direction.x), double(h.direction.y));
-        h.direction = glm::vec2(float(double(h.direction.x) / length), float(double(h.direction.y) / length));
+        if (std::abs(length - 1.0) > 1e-7)
+            h.direction = glm::vec2(float(double(h.direction.x) / length), float(double(h.direction.y) / length));
     }
 }
 
