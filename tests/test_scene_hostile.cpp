@@ -92,6 +92,13 @@ TEST_CASE("hostile: huge inputs give short escaped messages", "[scene][hostile]"
           "h.json: the text is 16777217 bytes; allowed: at most 16777216 bytes (kMaxSceneBytes)");
 }
 
+TEST_CASE("hostile: a file past kMaxSceneBytes is refused after reading one byte past it", "[scene][hostile]") {
+    const auto r = load_scene("/dev/zero");
+    REQUIRE_FALSE(r.ok());
+    CHECK(r.kind() == ErrorKind::BadScene);
+    CHECK(r.error() == "/dev/zero: the file is larger than 16777216 bytes; allowed: at most 16777216 bytes (kMaxSceneBytes)");
+}
+
 TEST_CASE("hostile: control characters in keys, values and file names are escaped", "[scene][hostile]") {
     CHECK(refused("{\"grid\": {\"size\": [8, 8], \"a\\nb\\u001b[31m\": 1}}") ==
           "h.json: grid.a\\nb\\x1b[31m: unknown key; allowed: size, cell_size, viscosity, solver, diffusion_iterations, "
@@ -107,6 +114,24 @@ TEST_CASE("hostile: control characters in keys, values and file names are escape
     // Long file names are cut from the front: the end says most.
     CHECK_THAT(refused("{}", std::string(1000, 'd') + "/scene.json"), Catch::StartsWith("…ddd") &&
                                                                           Catch::Contains("d/scene.json: (top level)"));
+}
+
+TEST_CASE("hostile: text that is not UTF-8 is refused wherever it comes from", "[scene][hostile]") {
+    // Found by the fuzzer: a bare-word override is not checked by the JSON parser, and to_json threw.
+    const std::string bad_word = "rid\xda\xff\xff\xff" "6[m";
+    const auto r = parse_scene(R"({"grid": {"size": [8, 8]}})", "u.json", {"name=" + bad_word});
+    REQUIRE_FALSE(r.ok());
+    CHECK(r.error() == "--set name=rid\\xda\\xff\\xff\\xff6[m: name: \"rid\\xda\\xff\\xff\\xff6[m\" is not UTF-8 text; "
+                       "allowed: a string of UTF-8 text");
+    check_clean(r.error());
+    SceneConfig s;
+    s.grid.emplace();
+    s.grid->layers = {{"ok\xc3", {1, 1, 1}, 0}};
+    const auto v = validate(s);
+    REQUIRE_FALSE(v.ok());
+    CHECK(v.error() == "scene: grid.layers[0].name: \"ok\\xc3\" is not UTF-8 text; allowed: a non-empty string unique "
+                       "among the layers of UTF-8 text");
+    CHECK_NOTHROW(to_json(s));
 }
 
 TEST_CASE("hostile: every derived bound is refused with the key, the value and the limit", "[scene][hostile]") {

@@ -39,7 +39,11 @@ public:
     void integer(std::string_view key, int v, const IntRange& r, Need = Need::Optional) const;
     void uint64(std::string_view, std::uint64_t) const {}
     void boolean(std::string_view, bool) const {}
-    void text(std::string_view, const std::string&, const std::string&, Need = Need::Optional) const {}
+    // Text from a file is UTF-8 (the JSON parser checks); from code or a bare-word override
+    // it may not be, and could not be written as JSON (to_json).
+    void text(std::string_view key, const std::string& v, const std::string& allowed, Need = Need::Optional) const {
+        if (!valid_utf8(v)) fail(key, clip(escape(v, true)) + " is not UTF-8 text", allowed + " of UTF-8 text");
+    }
     void vec2(std::string_view key, glm::vec2 v, const std::string& shape, Need = Need::Optional) const;
     void pair(std::string_view key, glm::vec2 v, const std::string& allowed, Need need = Need::Optional) const {
         vec2(key, v, allowed, need);

@@ -87,7 +87,10 @@ public:
         const std::string_view what = e.what();
         const std::size_t colon = what.find(": ");
         message = colon == std::string_view::npos ? what : what.substr(colon + 2);
-        for (const Level& level : levels_) path = level.array ? path.index(level.index) : path.key(level.key);
+        for (const Level& level : levels_) {
+            if (level.array) path.push_index(level.index);
+            else path.push_key(level.key);
+        }
         return false;
     }
 

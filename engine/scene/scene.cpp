@@ -138,7 +138,8 @@ std::string to_json(const SceneConfig& s) {
     scene::json out = scene::json::object();
     scene::Writer writer(out);
     scene::scene_schema(writer, s);
-    return out.dump(2) + "\n";
+    // A config that does not validate may hold text that is not UTF-8: written replaced, never thrown.
+    return out.dump(2, ' ', false, scene::json::error_handler_t::replace) + "\n";
 }
 
 Result<SceneConfig> apply_overrides(const SceneConfig& s, const std::vector<std::string>& overrides) {

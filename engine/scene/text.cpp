@@ -58,6 +58,20 @@ void hex_byte(std::string& out, unsigned char c) {
 
 }  // namespace
 
+bool valid_utf8(std::string_view text) {
+    for (std::size_t i = 0; i < text.size();) {
+        if (static_cast<unsigned char>(text[i]) < 0x80) {
+            ++i;
+            continue;
+        }
+        char32_t cp = 0;
+        const std::size_t n = utf8_sequence(text, i, cp);
+        if (n == 0) return false;
+        i += n;
+    }
+    return true;
+}
+
 std::string escape(std::string_view text, bool quote) {
     std::string out;
     out.reserve(text.size() + 2);

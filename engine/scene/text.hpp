@@ -27,6 +27,8 @@ std::string domain_text(glm::vec2 size);  // "[0, 1] x [0, 0.5]"
 // overrides and line separators as \u{...}. Backslashes are kept (the escapes stay readable).
 // `quote` also escapes '"' and wraps the result in quotes (a JSON string as echoed).
 std::string escape(std::string_view text, bool quote = false);
+// True when `text` is valid UTF-8 (what a JSON string holds).
+bool valid_utf8(std::string_view text);
 // `text` cut to at most `max` bytes on a UTF-8 boundary, then "…" when cut.
 std::string clip(std::string text, std::size_t max = kEchoChars);
 // `text` cut from the front (for file paths, whose end says most): "…" + the last `max` bytes.
@@ -44,6 +46,9 @@ public:
     KeyPath() = default;
     KeyPath key(std::string_view k) const;
     KeyPath index(std::size_t i) const;
+    // In place, for building a long path in linear time.
+    void push_key(std::string_view k) { segments_.push_back({std::string(k), 0, false}); }
+    void push_index(std::size_t i) { segments_.push_back({{}, i, true}); }
     bool empty() const { return segments_.empty(); }
     const std::vector<Segment>& segments() const { return segments_; }
     // True when this path is `other` or lies inside it.
