@@ -57,14 +57,10 @@ public:
     template <class E>
     void choice(std::string_view key, E v, std::initializer_list<std::pair<std::string_view, E>> names,
                 std::string_view noun, Need = Need::Optional) const {
-        std::string allowed;
-        std::size_t k = 0;
         for (const auto& [n, e] : names) {
             if (e == v) return;
-            allowed += (k == 0 ? "" : k + 1 == names.size() ? " or " : ", ") + ("\"" + std::string(n) + "\"");
-            ++k;
         }
-        fail(key, std::to_string(static_cast<long long>(v)) + " is not a known " + std::string(noun), allowed);
+        fail(key, std::to_string(static_cast<long long>(v)) + " is not a known " + std::string(noun), choice_text(names));
     }
 
     template <class T, class F>

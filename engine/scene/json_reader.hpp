@@ -83,6 +83,19 @@ struct IntRange {
 
 enum class Need { Optional, Required };
 
+// "\"jacobi\" or \"rbgs\"", "\"linear\", \"clamped\" or \"tait\"": the names a choice allows.
+template <class E>
+std::string choice_text(std::initializer_list<std::pair<std::string_view, E>> names) {
+    std::string out;
+    std::size_t k = 0;
+    for (const auto& [n, e] : names) {
+        if (k > 0) out.append(k + 1 == names.size() ? " or " : ", ");
+        out.append("\"").append(n).append("\"");
+        ++k;
+    }
+    return out;
+}
+
 // A name-or-index reference to a layer or a fluid (the generic reader of both).
 struct RefSpec {
     std::string_view noun;        // "layer", "fluid"
@@ -193,17 +206,6 @@ private:
     float to_float(const Bounds& b) const;
     long long to_integer(const IntRange& r) const;
     glm::vec2 to_vec2(const std::string& allowed) const;
-
-    template <class E>
-    static std::string choice_text(std::initializer_list<std::pair<std::string_view, E>> names) {
-        std::string out;
-        std::size_t k = 0;
-        for (const auto& [n, e] : names) {
-            out += (k == 0 ? "" : k + 1 == names.size() ? " or " : ", ") + ("\"" + std::string(n) + "\"");
-            ++k;
-        }
-        return out;
-    }
 
     const json* node_;   // the object this reader is at (never null once keys() passed)
     KeyPath path_;

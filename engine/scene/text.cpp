@@ -15,9 +15,20 @@ std::string format_number(double v) {
     return s.str();
 }
 
-std::string format_vec2(glm::vec2 v) { return "[" + format_number(v.x) + "," + format_number(v.y) + "]"; }
+namespace {
 
-std::string format_pair(glm::vec2 v) { return "[" + format_number(v.x) + ", " + format_number(v.y) + "]"; }
+// "[x<sep>y]" (appended, not "[" + ...: GCC 12 warns falsely on that at -O3, bug 105329).
+std::string bracketed(glm::vec2 v, std::string_view separator) {
+    std::string out(1, '[');
+    out.append(format_number(v.x)).append(separator).append(format_number(v.y)).append(1, ']');
+    return out;
+}
+
+}  // namespace
+
+std::string format_vec2(glm::vec2 v) { return bracketed(v, ","); }
+
+std::string format_pair(glm::vec2 v) { return bracketed(v, ", "); }
 
 std::string domain_text(glm::vec2 size) {
     return "[0, " + format_number(size.x) + "] x [0, " + format_number(size.y) + "]";
@@ -154,7 +165,7 @@ std::string KeyPath::str() const {
     std::string out;
     for (const Segment& s : segments_) {
         if (s.is_index) {
-            out += "[" + std::to_string(s.index) + "]";
+            out.append(1, '[').append(std::to_string(s.index)).append(1, ']');
         } else {
             if (!out.empty()) out += '.';
             out += clip(escape(s.key));
