@@ -68,13 +68,16 @@ TEST_CASE("hostile: a NUL byte anywhere is an error", "[scene][hostile]") {
 }
 
 TEST_CASE("hostile: huge inputs give short escaped messages", "[scene][hostile]") {
-    // 5 MB of newlines, alone and inside a string: the parser's "last read" token is cut.
-    CHECK_THAT(refused(std::string(5 << 20, '\n')),
-               Catch::StartsWith("h.json: line 5242881, column 1: syntax error while parsing value - "
+    // 1 MB of newlines: the parser's "last read" token is cut.
+    CHECK_THAT(refused(std::string(1 << 20, '\n')),
+               Catch::StartsWith("h.json: line 1048577, column 1: syntax error while parsing value - "
                                  "unexpected end of input"));
-    // A 5 MB token the parser gives up at the end of: its echo is cut.
-    const std::string token = refused(R"({"name": ")" + std::string(5 << 20, 'a') + R"(\q"})");
-    CHECK_THAT(token, Catch::StartsWith("h.json: line 1, column 5242892: syntax error while parsing value - invalid "
+    // ... and before a bad token (the parser would spell each one out in its "last read").
+    CHECK_THAT(refused(R"({"grid": {"size": [8, 8]},)" + std::string(1 << 20, '\n') + "x}"),
+               Catch::StartsWith("h.json: line 1048577, column 1: syntax error while parsing object key - invalid literal"));
+    // A 1 MB token the parser gives up at the end of: its echo is cut.
+    const std::string token = refused(R"({"name": ")" + std::string(1 << 20, 'a') + R"(\q"})");
+    CHECK_THAT(token, Catch::StartsWith("h.json: line 1, column 1048588: syntax error while parsing value - invalid "
                                         "string: forbidden character after backslash; last read: '\"aaaa"));
     CHECK_THAT(token, Catch::Contains("a…'; allowed: valid JSON (RFC 8259)"));
     // A 100 000-digit number, as a float and as an integer.

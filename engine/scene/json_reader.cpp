@@ -21,8 +21,10 @@ std::string line_column(std::string_view text, std::size_t at) {
 
 // The first byte that breaks a limit the parser cannot be trusted with: a NUL byte (the
 // parser may stop there and accept what came before) or nesting past kMaxJsonDepth (the
-// printer recurses). One pass, no recursion, strings skipped.
-std::optional<DocumentError> check_limits(std::string_view text) {
+// printer recurses). One pass, no recursion, strings skipped. Also counts the newlines, tabs
+// and carriage returns outside strings (see read_document).
+std::optional<DocumentError> check_limits(std::string_view text, std::size_t& control_space) {
+    control_space = 0;
     if (text.size() > kMaxSceneBytes)
         return DocumentError{std::nullopt, "the text is " + std::to_string(text.size()) + " bytes",
                              "at most " + std::to_string(kMaxSceneBytes) + " bytes (kMaxSceneBytes)"};
@@ -39,6 +41,8 @@ std::optional<DocumentError> check_limits(std::string_view text) {
             else if (c == '"') in_string = false;
         } else if (c == '"') {
             in_string = true;
+        } else if (c == '\n' || c == '\t' || c == '\r') {
+            ++control_space;
         } else if (c == '[' || c == '{') {
             if (++depth > kMaxJsonDepth)
                 return DocumentError{std::nullopt,
@@ -129,26 +133,57 @@ std::string shorten_parser_message(const std::string& message) {
            clip(escape(message.substr(end + 1)), 100);
 }
 
-DocumentError malformed_json_error(std::string_view text) {
-    ErrorLocator where;
-    json::sax_parse(text.begin(), text.end(), &where);
+// `parsed` is the text the parser read (`text` itself, or a copy with the same bytes at the
+// same offsets, see read_document); positions are reported in `text`.
+DocumentError malformed_json_error(std::string_view text, std::string_view parsed, const json::exception& e) {
     constexpr int kNumberOverflow = 406;  // out_of_range.406: a number beyond double's range
-    if (where.id == kNumberOverflow)
+    if (e.id == kNumberOverflow) {
+        ErrorLocator where;   // the DOM parser says neither where nor which key
+        json::sax_parse(parsed.begin(), parsed.end(), &where);
         return {where.path, clip(escape(where.token)) + " is not a finite number",
                 "a finite number (magnitude below 1.8e308)"};
-    const std::size_t at = where.bytes_read > 0 ? where.bytes_read - 1 : 0;  // the last byte read
-    return {std::nullopt, line_column(text, at) + ": " + shorten_parser_message(where.message),
-            "valid JSON (RFC 8259)"};
+    }
+    // "[json.exception.parse_error.101] parse error at line 1, column 7: <message>"
+    const std::string_view what = e.what();
+    const std::size_t colon = what.find(": ");
+    const std::string message(colon == std::string_view::npos ? what : what.substr(colon + 2));
+    const auto* parse_error = dynamic_cast<const json::parse_error*>(&e);
+    const std::size_t bytes_read = parse_error ? parse_error->byte : 0;
+    const std::size_t at = bytes_read > 0 ? bytes_read - 1 : 0;  // the last byte read
+    return {std::nullopt, line_column(text, at) + ": " + shorten_parser_message(message), "valid JSON (RFC 8259)"};
 }
 
 }  // namespace
 
 std::optional<DocumentError> read_document(std::string_view text, json& out) {
-    if (auto e = check_limits(text)) return e;
+    std::size_t control_space = 0;
+    if (auto e = check_limits(text, control_space)) return e;
+    // On an error the parser spells out every newline, tab and carriage return it read since
+    // the last token ("<U+000A>", one snprintf each: 0.3 s per MB). Past 64 KiB of them they
+    // are parsed as spaces: the same bytes at the same offsets (positions are counted in the
+    // original), the same document, a short error.
+    std::string spaced;
+    std::string_view parsed = text;
+    if (control_space > 65536) {
+        spaced.assign(text);
+        bool in_string = false, escaped = false;
+        for (char& c : spaced) {
+            if (in_string) {
+                if (escaped) escaped = false;
+                else if (c == '\\') escaped = true;
+                else if (c == '"') in_string = false;
+            } else if (c == '"') {
+                in_string = true;
+            } else if (c == '\n' || c == '\t' || c == '\r') {
+                c = ' ';
+            }
+        }
+        parsed = spaced;
+    }
     try {
-        out = json::parse(text.begin(), text.end());
-    } catch (const json::exception&) {
-        return malformed_json_error(text);
+        out = json::parse(parsed.begin(), parsed.end());
+    } catch (const json::exception& e) {
+        return malformed_json_error(text, parsed, e);
     }
     return std::nullopt;
 }
