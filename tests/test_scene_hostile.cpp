@@ -95,6 +95,19 @@ TEST_CASE("hostile: huge inputs give short escaped messages", "[scene][hostile]"
           "h.json: the text is 16777217 bytes; allowed: at most 16777216 bytes (kMaxSceneBytes)");
 }
 
+TEST_CASE("hostile: a valid scene padded with 1 MB of newlines reads the same", "[scene][hostile]") {
+    // Past 64 KiB of newlines outside strings the parser reads them as spaces: nothing changes.
+    const std::string text = R"({"name": "tab\there", "grid": {"size": [16, 8], "layers": [{"name": "a\nb"}]}})";
+    std::string padded = text;
+    padded.insert(padded.find("\"grid\""), std::string(1 << 20, '\n'));
+    const auto a = parse_scene(text, "p.json"), b = parse_scene(padded, "p.json");
+    REQUIRE(a.ok());
+    REQUIRE(b.ok());
+    CHECK(to_json(*a) == to_json(*b));
+    CHECK(b->name == "tab\there");
+    CHECK(b->grid->layers[0].name == "a\nb");
+}
+
 TEST_CASE("hostile: a file past kMaxSceneBytes is refused after reading one byte past it", "[scene][hostile]") {
     const auto r = load_scene("/dev/zero");
     REQUIRE_FALSE(r.ok());
