@@ -6,6 +6,7 @@
 #include "frame/system.hpp"
 #include "gpu/context.hpp"
 #include "grid/grid_fluid.hpp"
+#include "interact/player_system.hpp"
 #include "render/params.hpp"
 #include "sph/particle_fluid.hpp"
 #include "sph/time_step.hpp"
@@ -27,10 +28,10 @@ std::string gib(double bytes) {
 }
 
 // The refusal of a system that does not fit the device, or nothing.
-std::optional<std::string> refuse(const frame::MemoryNeed& need, const SceneConfig& scene, const DeviceInfo& device) {
+std::optional<std::string> refuse(const frame::MemoryNeed& need, const std::string& label, const DeviceInfo& device) {
     const std::size_t have = device.device_local_bytes;
     if (!have || double(need.bytes) <= need.budget * double(have)) return std::nullopt;
-    return scene.name + ": " + need.key + ": " + need.value + " needs " + gib(double(need.bytes)) +
+    return label + ": " + need.key + ": " + need.value + " needs " + gib(double(need.bytes)) +
            " of device memory; allowed: " + need.budget_text + " of " + device.name + "'s " + gib(double(have));
 }
 
@@ -53,6 +54,7 @@ struct Simulation::Impl {
     std::vector<std::unique_ptr<frame::System>> systems;   // in step order
     grid::GridFluid* grid = nullptr;                      // typed views of two of them
     sph::ParticleFluid* particles = nullptr;
+    interact::PlayerSystem* player = nullptr;
     std::unique_ptr<frame::Pipeline> pipeline;            // destroyed first: waits for the GPU
 };
 
@@ -69,42 +71,59 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const SceneConfig& scene,
     impl->ctx = std::move(ctx.value());
     gpu::Context& c = *impl->ctx;
 
-    // Every system's memory rule is checked before any system allocates anything.
+    // The scene's rules (docs/scenes.md), for a config built in code as for a file.
+    if (auto valid = validate(scene); !valid) return R(valid.failure_info());
+    const std::string label = scene_label(scene);
+
+    // What each system sees: the world's obstacles, then its own.
+    std::optional<GridConfig> grid_cfg = scene.grid;
+    std::optional<ParticleConfig> particle_cfg = scene.particles;
     glm::vec2 domain{0.0f};
-    if (scene.particles) {
-        domain = scene.particles->domain;
-        if ((domain.x <= 0 || domain.y <= 0) && scene.grid)
-            domain = glm::vec2(float(scene.grid->width), float(scene.grid->height)) * scene.grid->h();
-        if (domain.x <= 0 || domain.y <= 0)
-            return R::failure(ErrorKind::BadScene, scene.name + ": particles.domain: not set and there is no grid to "
-                                                                "take it from; allowed: [width, height] in metres, both > 0");
+    if (grid_cfg) grid_cfg->obstacles.insert(grid_cfg->obstacles.begin(), scene.obstacles.begin(), scene.obstacles.end());
+    if (particle_cfg) {
+        particle_cfg->obstacles.insert(particle_cfg->obstacles.begin(), scene.obstacles.begin(), scene.obstacles.end());
+        particle_cfg->domain = domain = particle_domain(scene);
     }
-    if (scene.particles) {
-        const std::uint64_t cells = sph::ParticleFluid::neighbour_cells_needed(*scene.particles, domain);
-        if (cells > sph::kMaxNeighbourCells) {
-            const std::string where = scene.name;
+
+    // The sponge is a kinematic box of the particle system, after every other obstacle.
+    std::size_t sponge_obstacle = 0;
+    if (scene.player && particle_cfg) {
+        particle_cfg->obstacles.push_back(interact::PlayerSystem::start_box(*scene.player));
+        sponge_obstacle = particle_cfg->obstacles.size() - 1;
+    }
+
+    // Every system's memory rule is checked before any system allocates anything.
+    if (particle_cfg) {
+        const std::uint64_t cells = sph::ParticleFluid::neighbour_cells_needed(*particle_cfg, domain);
+        if (cells > std::uint64_t(kMaxNeighbourCells))   // validate() refuses it first; kept as the engine's own guard
             return R::failure(ErrorKind::BadScene,
-                              where + ": particles.h: " + number(scene.particles->h) + " m over a " +
-                                  number(domain.x) + " x " + number(domain.y) + " m domain needs " +
-                                  std::to_string(cells) + " neighbour-grid cells; allowed: at most " +
-                                  std::to_string(sph::kMaxNeighbourCells) + " (a larger h or a smaller domain)");
-        }
+                              label + ": particles.h: " + number(particle_cfg->h) + " m over a " + number(domain.x) +
+                                  " x " + number(domain.y) + " m domain needs " + std::to_string(cells) +
+                                  " neighbour-grid cells; allowed: at most " + std::to_string(kMaxNeighbourCells) +
+                                  " (a larger h or a smaller domain)");
     }
     std::vector<frame::MemoryNeed> needs;
-    if (scene.grid) needs.push_back(grid::GridFluid::memory_need(*scene.grid));
-    if (scene.particles) needs.push_back(sph::ParticleFluid::memory_need(*scene.particles, domain));
+    if (grid_cfg) needs.push_back(grid::GridFluid::memory_need(*grid_cfg));
+    if (particle_cfg) needs.push_back(sph::ParticleFluid::memory_need(*particle_cfg, domain));
     for (const frame::MemoryNeed& need : needs)
-        if (auto refusal = refuse(need, scene, c.info())) return R::failure(ErrorKind::OutOfMemory, *refusal);
+        if (auto refusal = refuse(need, label, c.info())) return R::failure(ErrorKind::OutOfMemory, *refusal);
 
-    if (scene.grid) {
-        auto g = std::make_unique<grid::GridFluid>(c, *scene.grid, scene.time.dt, scene.render);
+    if (grid_cfg) {
+        auto g = std::make_unique<grid::GridFluid>(c, *grid_cfg, scene.time.dt, scene.render);
         impl->grid = g.get();
         impl->systems.push_back(std::move(g));
     }
-    if (scene.particles) {
-        auto p = std::make_unique<sph::ParticleFluid>(c, *scene.particles, domain, scene.render);
+    if (particle_cfg) {
+        auto p = std::make_unique<sph::ParticleFluid>(c, *particle_cfg, domain, scene.render);
         impl->particles = p.get();
         impl->systems.push_back(std::move(p));
+    }
+    if (scene.player) {
+        // First in the frame: its imports are applied by the fluids' steps of the same frame.
+        auto pl = std::make_unique<interact::PlayerSystem>(c, scene, *scene.player, impl->grid, impl->particles,
+                                                           sponge_obstacle);
+        impl->player = pl.get();
+        impl->systems.insert(impl->systems.begin(), std::move(pl));
     }
 
     frame::PipelineOptions po;
@@ -228,6 +247,17 @@ std::vector<DyeTake> Simulation::take_dye_reports() {
 void Simulation::splat(const Splat& s) {
     if (impl_->grid) impl_->grid->splat(s);
 }
+const Player* Simulation::player() const { return impl_->player ? &impl_->player->player() : nullptr; }
+void Simulation::set_player_input(const PlayerInputs& inputs) {
+    if (impl_->player) impl_->player->set_input(inputs);
+}
+std::vector<PlayerRecord> Simulation::take_player_records() {
+    return impl_->player ? impl_->player->take_records() : std::vector<PlayerRecord>{};
+}
+std::string Simulation::player_csv_header() const {
+    return impl_->player ? slosh::player_csv_header(impl_->player->particle_fluids(), impl_->player->dye_layers()) : "";
+}
+
 std::uint64_t Simulation::fence_waits() const { return impl_->pipeline->fence_waits(); }
 std::uint64_t Simulation::blocking_submits() const { return impl_->ctx->blocking_submits(); }
 

@@ -11,8 +11,9 @@ namespace slosh {
 
 Level level_from_scene(const SceneConfig& scene) {
     Level level;
-    if (scene.particles) level.domain = glm::dvec2(scene.particles->domain);
-    else if (scene.grid) level.domain = glm::dvec2(scene.grid->width, scene.grid->height) * double(scene.grid->h());
+    level.domain = glm::dvec2(particle_domain(scene));
+    if (!scene.particles && scene.grid) level.domain = glm::dvec2(scene.grid->extent());
+    level.solids = scene.obstacles;   // the world's, then each system's own
     if (scene.grid) level.solids.insert(level.solids.end(), scene.grid->obstacles.begin(), scene.grid->obstacles.end());
     if (scene.particles)
         level.solids.insert(level.solids.end(), scene.particles->obstacles.begin(), scene.particles->obstacles.end());

@@ -29,6 +29,26 @@ void Checker::number(std::string_view key, float v, const Bounds& b, Need) const
     if (!b.contains(v)) fail(key, show(key, v) + " is out of range", b.describe());
 }
 
+void Checker::number(std::string_view key, double v, const Bounds& b, Need) const {
+    if (!std::isfinite(v)) fail(key, show(key, v) + " is not a finite number", b.describe());
+    if (!b.contains(v)) fail(key, show(key, v) + " is out of range", b.describe());
+}
+
+void Checker::vec2(std::string_view key, glm::dvec2 v, const std::string&, Need) const {
+    const Checker c = child(key);
+    for (std::size_t k = 0; k < 2; ++k) c.element(k).number("", v[int(k)], kAnyNumber);
+}
+
+void Checker::references(std::string_view key, const std::vector<int>& v, const RefSpec& spec, std::size_t max) const {
+    const Checker c = child(key);
+    if (v.size() > max)
+        c.fail("", std::to_string(v.size()) + " entries are too many",
+               "an array of at most " + std::to_string(max) + " of: " + spec.allowed());
+    for (std::size_t i = 0; i < v.size(); ++i)
+        if (v[i] < 0 || std::size_t(v[i]) >= spec.names.size())
+            c.element(i).fail("", c.element(i).show("", std::to_string(v[i])) + " is out of range", spec.allowed());
+}
+
 void Checker::integer(std::string_view key, int v, const IntRange& r, Need) const {
     if (v < r.lo || v > r.hi) fail(key, show(key, std::to_string(v)) + " is out of range", r.describe());
 }

@@ -36,6 +36,11 @@ public:
     void keys(std::initializer_list<std::string_view>) const {}
 
     void number(std::string_view key, float v, const Bounds& b, Need = Need::Optional) const;
+    void number(std::string_view key, double v, const Bounds& b, Need = Need::Optional) const;
+    void optional_number(std::string_view key, const std::optional<double>& v, const Bounds& b) const {
+        if (v) number(key, *v, b);
+    }
+    void optional_boolean(std::string_view, const std::optional<bool>&) const {}
     void integer(std::string_view key, int v, const IntRange& r, Need = Need::Optional) const;
     void uint64(std::string_view, std::uint64_t) const {}
     void boolean(std::string_view, bool) const {}
@@ -45,6 +50,7 @@ public:
         if (!valid_utf8(v)) fail(key, clip(escape(v, true)) + " is not UTF-8 text", allowed + " of UTF-8 text");
     }
     void vec2(std::string_view key, glm::vec2 v, const std::string& shape, Need = Need::Optional) const;
+    void vec2(std::string_view key, glm::dvec2 v, const std::string& shape, Need = Need::Optional) const;
     void pair(std::string_view key, glm::vec2 v, const std::string& allowed, Need need = Need::Optional) const {
         vec2(key, v, allowed, need);
     }
@@ -53,6 +59,7 @@ public:
     void size(std::string_view key, int w, int h, const IntRange& r, const std::string& shape,
               Need = Need::Optional) const;
     void reference(std::string_view key, int v, const RefSpec& spec) const;
+    void references(std::string_view key, const std::vector<int>& v, const RefSpec& spec, std::size_t max) const;
 
     template <class E>
     void choice(std::string_view key, E v, std::initializer_list<std::pair<std::string_view, E>> names,
@@ -91,6 +98,10 @@ public:
     std::string show(std::string_view key, const std::string& fallback) const;
     std::string show(std::string_view key, float v) const { return show(key, format_number(v)); }
     std::string show(std::string_view key, glm::vec2 v) const { return show(key, format_vec2(v)); }
+    std::string show(std::string_view key, double v) const { return show(key, format_number(v)); }
+    std::string show(std::string_view key, glm::dvec2 v) const {
+        return show(key, "[" + format_number(v.x) + "," + format_number(v.y) + "]");
+    }
 
     // Fails at `key` ("" = this object itself).
     [[noreturn]] void fail(std::string_view key, std::string what, std::string allowed) const;

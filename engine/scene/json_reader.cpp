@@ -346,6 +346,27 @@ void Reader::number(std::string_view key, float& out, const Bounds& b, Need need
     if (const json* v = get(key, need, b.describe())) out = at(key, *v).to_float(b);
 }
 
+void Reader::number(std::string_view key, double& out, const Bounds& b, Need need) const {
+    if (const json* v = get(key, need, b.describe())) {
+        at(key, *v).expect_type(v->is_number(), "a number", b.describe());
+        out = v->get<double>();
+    }
+}
+
+void Reader::optional_number(std::string_view key, std::optional<double>& out, const Bounds& b) const {
+    if (const json* v = get(key, Need::Optional, b.describe())) {
+        at(key, *v).expect_type(v->is_number(), "a number", b.describe());
+        out = v->get<double>();
+    }
+}
+
+void Reader::optional_boolean(std::string_view key, std::optional<bool>& out) const {
+    if (const json* v = get(key, Need::Optional, "true or false")) {
+        at(key, *v).expect_type(v->is_boolean(), "true or false", "true or false");
+        out = v->get<bool>();
+    }
+}
+
 void Reader::integer(std::string_view key, int& out, const IntRange& r, Need need) const {
     if (const json* v = get(key, need, r.describe())) out = int(at(key, *v).to_integer(r));
 }
@@ -377,6 +398,20 @@ void Reader::text(std::string_view key, std::string& out, const std::string& all
 void Reader::vec2(std::string_view key, glm::vec2& out, const std::string& shape, Need need) const {
     const std::string allowed = shape + ", each a number";
     if (const json* v = get(key, need, allowed)) out = at(key, *v).to_vec2(allowed);
+}
+
+void Reader::vec2(std::string_view key, glm::dvec2& out, const std::string& shape, Need need) const {
+    const std::string allowed = shape + ", each a number";
+    const json* v = get(key, need, allowed);
+    if (!v) return;
+    const Reader r = at(key, *v);
+    r.expect_type(v->is_array(), "an array", allowed);
+    if (v->size() != 2) r.fail_here("expected 2 entries, got " + std::to_string(v->size()), allowed);
+    for (std::size_t k = 0; k < 2; ++k) {
+        const json& e = (*v)[k];
+        Reader(&e, r.path_.index(k)).expect_type(e.is_number(), "a number", allowed);
+        out[int(k)] = e.get<double>();
+    }
 }
 
 void Reader::pair(std::string_view key, glm::vec2& out, const std::string& allowed, Need need) const {
@@ -413,6 +448,27 @@ void Reader::size(std::string_view key, int& w, int& h, const IntRange& range, c
 void Reader::value_text(std::string& out, const std::string& allowed) const {
     expect_type(node_->is_string(), "a string", allowed);
     out = node_->get<std::string>();
+}
+
+void Reader::references(std::string_view key, std::vector<int>& out, const RefSpec& spec, std::size_t max) const {
+    const std::string allowed = "an array of at most " + std::to_string(max) + " of: " + spec.allowed();
+    const json* v = get(key, Need::Optional, allowed);
+    if (!v) return;
+    const Reader r = at(key, *v);
+    r.expect_type(v->is_array(), "an array", allowed);
+    if (v->size() > max) r.fail_here(std::to_string(v->size()) + " entries are too many", allowed);
+    out.assign(v->size(), 0);
+    // Each entry read as a one-key object would be: through reference(), at its index.
+    for (std::size_t i = 0; i < v->size(); ++i) {
+        const json holder = json::object({{"ref", (*v)[i]}});
+        Reader item(&holder, r.path_);
+        try {
+            item.reference("ref", out[i], spec);
+        } catch (SceneError& e) {
+            e.path = r.path_.index(i);
+            throw;
+        }
+    }
 }
 
 void Reader::reference(std::string_view key, int& out, const RefSpec& spec) const {

@@ -125,12 +125,17 @@ public:
     void keys(std::initializer_list<std::string_view> allowed) const;
 
     void number(std::string_view key, float& out, const Bounds& b, Need need = Need::Optional) const;
+    // A double (the player's settings): any JSON number; finiteness and range are the Checker's.
+    void number(std::string_view key, double& out, const Bounds& b, Need need = Need::Optional) const;
+    void optional_number(std::string_view key, std::optional<double>& out, const Bounds& b) const;
+    void optional_boolean(std::string_view key, std::optional<bool>& out) const;
     void integer(std::string_view key, int& out, const IntRange& r, Need need = Need::Optional) const;
     void uint64(std::string_view key, std::uint64_t& out) const;
     void boolean(std::string_view key, bool& out) const;
     void text(std::string_view key, std::string& out, const std::string& allowed, Need need = Need::Optional) const;
     // Two numbers; `shape` words the allowed part ("[x, y] in m").
     void vec2(std::string_view key, glm::vec2& out, const std::string& shape, Need need = Need::Optional) const;
+    void vec2(std::string_view key, glm::dvec2& out, const std::string& shape, Need need = Need::Optional) const;
     // Two numbers, `allowed` as given.
     void pair(std::string_view key, glm::vec2& out, const std::string& allowed, Need need = Need::Optional) const;
     void point(std::string_view key, glm::vec2& out, glm::vec2 domain, Need need = Need::Optional) const;
@@ -139,6 +144,8 @@ public:
     void size(std::string_view key, int& w, int& h, const IntRange& r, const std::string& shape,
               Need need = Need::Optional) const;
     void reference(std::string_view key, int& out, const RefSpec& spec) const;
+    // An array of at most `max` references (names or indices), as `reference` reads one.
+    void references(std::string_view key, std::vector<int>& out, const RefSpec& spec, std::size_t max) const;
 
     template <class E>
     void choice(std::string_view key, E& out, std::initializer_list<std::pair<std::string_view, E>> names,

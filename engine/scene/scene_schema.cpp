@@ -38,7 +38,7 @@ void render_schema(V& v, R& r) {
 
 template <class V, class S>
 void scene_schema(V& v, S& s) {
-    v.keys({"name", "seed", "time", "render", "grid", "particles", "obstacles"});
+    v.keys({"name", "seed", "time", "render", "grid", "particles", "obstacles", "player"});
     v.text("name", s.name, "a string");
     v.uint64("seed", s.seed);
     v.object("time", s.time, [](auto& c, auto& t) { time_schema(c, t); });
@@ -47,6 +47,8 @@ void scene_schema(V& v, S& s) {
     // The grid before the particles: the particle domain defaults to the grid's extent.
     v.optional_object("grid", s.grid, [](auto& c, auto& g) { grid_schema(c, g); });
     v.optional_object("particles", s.particles, [&](auto& c, auto& p) { particles_schema(c, p, s); });
+    // The player last: its rules look at the fluids and the level.
+    v.optional_object("player", s.player, [&](auto& c, auto& p) { player_schema(c, p, s); });
     if constexpr (V::kChecking) {
         if (!s.grid && !s.particles)
             v.fail("", "the scene has neither \"grid\" nor \"particles\"",

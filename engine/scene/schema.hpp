@@ -25,6 +25,8 @@ template <class V, class G>
 void grid_schema(V& v, G& grid);
 template <class V, class P>
 void particles_schema(V& v, P& particles, const SceneConfig& scene);
+template <class V, class P>
+void player_schema(V& v, P& player, const SceneConfig& scene);
 // Rules across the top level and the particles (the adaptive substeps a dt needs).
 void check_particle_time(const Checker& top, const SceneConfig& scene);
 

@@ -33,12 +33,25 @@ public:
         if (b.infinite_ok && std::isinf(v) && v > 0) return;   // forever: the default
         set(key, float_value(v));
     }
+    void number(std::string_view key, double v, const Bounds&, Need = Need::Optional) const { set(key, v); }
+    void optional_number(std::string_view key, const std::optional<double>& v, const Bounds&) const {
+        if (v) set(key, *v);
+    }
+    void optional_boolean(std::string_view key, const std::optional<bool>& v) const {
+        if (v) set(key, *v);
+    }
     void integer(std::string_view key, int v, const IntRange&, Need = Need::Optional) const { set(key, v); }
     void uint64(std::string_view key, std::uint64_t v) const { set(key, v); }
     void boolean(std::string_view key, bool v) const { set(key, v); }
     void text(std::string_view key, const std::string& v, const std::string&, Need = Need::Optional) const { set(key, v); }
     void vec2(std::string_view key, glm::vec2 v, const std::string&, Need = Need::Optional) const {
         set(key, json::array({float_value(v.x), float_value(v.y)}));
+    }
+    void vec2(std::string_view key, glm::dvec2 v, const std::string&, Need = Need::Optional) const {
+        set(key, json::array({v.x, v.y}));
+    }
+    void references(std::string_view key, const std::vector<int>& v, const RefSpec&, std::size_t) const {
+        if (!v.empty()) set(key, v);
     }
     void pair(std::string_view key, glm::vec2 v, const std::string& allowed, Need need = Need::Optional) const {
         vec2(key, v, allowed, need);

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <numbers>
 
+#include <glm/geometric.hpp>
+
+#include "geometry/lattice.hpp"
 #include "sph/kernels.hpp"
 
 namespace slosh::sph {
@@ -17,14 +20,13 @@ std::vector<NewParticle> block_particles(const ParticleConfig& cfg) {
     const double s = cfg.lattice();
     for (const Block& b : cfg.blocks) {
         const double m = lattice_mass(cfg.fluids[std::size_t(b.fluid)].rest_density, s, cfg.h);
-        // Lattice points per side; a ratio within 1e-3 of a whole number counts as that
-        // number, so float noise in the scene's numbers never drops a row.
-        const int nx = std::max(1, int(std::floor((double(b.max.x) - double(b.min.x)) / s + 1e-3)));
-        const int ny = std::max(1, int(std::floor((double(b.max.y) - double(b.min.y)) / s + 1e-3)));
-        for (int j = 0; j < ny; ++j)
-            for (int i = 0; i < nx; ++i)
-                out.push_back({{double(b.min.x) + (i + 0.5) * s, double(b.min.y) + (j + 0.5) * s},
-                               glm::dvec2(b.velocity), m, b.fluid});
+        // The lattice rule the scene's capacity check counts with (geometry/lattice.hpp).
+        const glm::dvec2 min{double(b.min.x), double(b.min.y)};
+        const std::int64_t nx = geometry::lattice_points(double(b.max.x) - double(b.min.x), s);
+        const std::int64_t ny = geometry::lattice_points(double(b.max.y) - double(b.min.y), s);
+        for (std::int64_t j = 0; j < ny; ++j)
+            for (std::int64_t i = 0; i < nx; ++i)
+                out.push_back({geometry::lattice_point(min, i, j, s), glm::dvec2(b.velocity), m, b.fluid});
     }
     return out;
 }
@@ -46,9 +48,10 @@ std::vector<NewParticle> Emitters::emit(double t, double dt) {
         // follow each other at `gap` along the jet, so that rate particles leave per second.
         // Rows keep that exact spacing across steps (each step moves the newest row on by
         // speed dt and fills the gap behind it), so no two particles ever start too close.
-        const int across = std::max(1, int(std::lround(double(hose.width) / s)));
+        const int across = int(geometry::nozzle_slots(double(hose.width), s));
         const double gap = double(hose.speed) * across / double(hose.rate);
-        const glm::dvec2 dir(hose.direction), side(-dir.y, dir.x);
+        // A config built in code may hold any non-zero direction: normalised here too.
+        const glm::dvec2 dir = glm::normalize(glm::dvec2(hose.direction)), side(-dir.y, dir.x);
         double& front = hose_front_[k];
         front += double(hose.speed) * dt;
         while (front >= gap) {

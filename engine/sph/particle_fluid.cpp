@@ -20,6 +20,9 @@ namespace {
 
 constexpr std::uint32_t kLocal = 128;            // particles per workgroup
 constexpr std::uint32_t kScanBlock = 1024;       // values per scan_blocks workgroup
+constexpr std::uint32_t kScanBlocks = 4096;      // block totals scan_sums scans in one workgroup
+static_assert(std::int64_t(kScanBlock) * kScanBlocks == kMaxNeighbourCells,
+              "the scene's neighbour-cell limit is the prefix sum's capacity");
 // Bytes per particle slot: pos, vel, acc (vec2), mass, fluid, density, pressure, cell,
 // sorted, id, slot_of (4 bytes each). The one rule behind the buffers below and memory_need().
 constexpr std::size_t kBytesPerParticle = 3 * 8 + 8 * 4;
@@ -43,15 +46,15 @@ constexpr std::uint32_t kIndexBits = 24;
 ParticleId make_id(std::uint32_t index, std::uint8_t generation) { return std::uint32_t(generation) << kIndexBits | index; }
 
 glm::ivec2 neighbour_cells(const ParticleConfig& cfg, glm::vec2 domain) {
-    return {std::max(1, int(std::ceil(domain.x / cfg.h))), std::max(1, int(std::ceil(domain.y / cfg.h)))};
+    const glm::dvec2 n = neighbour_grid(domain, cfg.h);   // the scene's sizing rule
+    return {int(n.x), int(n.y)};
 }
 
 }  // namespace
 
 std::uint64_t ParticleFluid::neighbour_cells_needed(const ParticleConfig& cfg, glm::vec2 domain) {
-    const double nx = std::max(1.0, std::ceil(double(domain.x) / double(cfg.h)));
-    const double ny = std::max(1.0, std::ceil(double(domain.y) / double(cfg.h)));
-    const double cells = nx * ny;
+    const glm::dvec2 n = neighbour_grid(domain, cfg.h);
+    const double cells = n.x * n.y;
     return cells >= 1.8e19 ? ~std::uint64_t(0) : std::uint64_t(cells);
 }
 

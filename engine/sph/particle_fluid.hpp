@@ -33,8 +33,8 @@ struct ParticleData {
 };
 
 // The neighbour grid's prefix sum runs in two levels of 1024-value blocks (scan_blocks, then
-// scan_sums over the block totals in one workgroup): at most 1024 × 4096 cells.
-inline constexpr std::uint64_t kMaxNeighbourCells = 1024ull * 4096ull;
+// scan_sums over the block totals in one workgroup): at most 1024 × 4096 cells, the scene's
+// kMaxNeighbourCells (checked in particle_fluid.cpp).
 
 class ParticleFluid final : public frame::System {
 public:

@@ -4,9 +4,9 @@
 
 namespace slosh::sph {
 
-// The most substeps one step runs. A step whose adaptive rule asks for more runs this many
-// (each longer than the rule allows) and is counted and reported, never silently.
-inline constexpr int kMaxSubsteps = 1000;
+// The most substeps one step runs is slosh::kMaxSubsteps (scene.hpp): a step whose adaptive
+// rule asks for more runs that many (each longer than the rule allows) and is counted and
+// reported, never silently.
 
 // The substep size the adaptive rule allows for the fastest particle `max_speed` and the
 // largest acceleration `max_accel`: min(λ h/(c_max + |v|_max), 0.125 h² ρ_self / max μ,

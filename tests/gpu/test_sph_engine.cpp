@@ -158,7 +158,8 @@ TEST_CASE("a neighbour grid beyond the prefix sum's capacity is refused, one jus
         REQUIRE_FALSE(sim);
         INFO(sim.error());
         CHECK(sim.kind() == ErrorKind::BadScene);
-        CHECK(sim.error().find("fine: particles.h: 0.0005 m over a 1.6 x 0.8 m domain needs 5120000 neighbour-grid cells") !=
+        // validate() refuses it before the engine's own guard sees it.
+        CHECK(sim.error().find("fine: particles.h: 0.0005 makes a neighbour grid of 3200 x 1600 = 5120000 cells") !=
               std::string::npos);
         CHECK(sim.error().find("allowed: at most 4194304") != std::string::npos);
     }

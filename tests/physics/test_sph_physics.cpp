@@ -419,14 +419,15 @@ TEST_CASE("a dam break at 4x the adaptive substep is reported as a blow-up", "[s
 }
 
 // The reporting contract on a second, very different scene: a viscous drop (mu = 1000 kg/s,
-// viscosity limits the step) in a cup of side h = 0.04 m, 8 x 4 particles at spacing h / 8,
+// viscosity limits the step) of 8 x 4 particles at spacing h / 8 (a drop of 1 x 0.5 h) in the
+// corner of a 4h x 4h box,
 // run at one substep per frame (~4000x its rule). It is caught as a CFL violation in
 // 'integrate' at step 1. Checked: blowup() names a pass of the step and the step, advance()
 // returns false and keeps doing so, no image is delivered from the blow-up frame on, nothing
 // crashes.
 TEST_CASE("a blow-up in the particle fluid stops the simulation and names the pass and step", "[sph][stability]") {
     ParticleConfig pc;
-    pc.domain = {0.04f, 0.04f};
+    pc.domain = {0.16f, 0.16f};   // the smallest box the scene rules allow at this h: 4 h
     pc.h = 0.04f;
     pc.spacing = 0.005f;
     pc.capacity = 64;
@@ -464,18 +465,20 @@ TEST_CASE("a blow-up in the particle fluid stops the simulation and names the pa
 
 // The viscous rule uses the smallest density a particle can have, its own mass's m W(0)
 // (docs/kernels.md "Time step"): a drop smaller than h sums only ~0.2-0.5 rho0, and with
-// rho0 in the rule (as before) the cup above reached 25-130 m/s from rest at the "allowed" step.
-TEST_CASE("the viscous drop in a cup stays bounded at the adaptive substep", "[sph][stability]") {
+// rho0 in the rule (as before) the drop in a cup of side h reached 25-130 m/s from rest at the "allowed" step.
+TEST_CASE("a viscous drop smaller than h stays bounded at the adaptive substep", "[sph][stability]") {
     ParticleConfig pc;
-    pc.domain = {0.04f, 0.04f};
+    pc.domain = {0.16f, 0.16f};   // the smallest box the scene rules allow at this h: 4 h
     pc.h = 0.04f;
     pc.spacing = 0.005f;
     pc.capacity = 64;
     pc.fluids = {fluid("honey", 1000, 200, 1000.0f)};
     pc.blocks = {{{0.0f, 0.0f}, {0.04f, 0.02f}, 0, {0, 0}}};
     const double dt = sph::adaptive_dt(pc, 0.0, kG);
-    pc.substeps = int(std::ceil((1.0 / 60.0) / dt));
-    auto sim = start(scene_of(pc));
+    // Ten substeps of the rule's size per frame (a frame of 1/60 s would need ~4200, over
+    // the scene limit of kMaxSubsteps).
+    pc.substeps = 10;
+    auto sim = start(scene_of(pc, float(10.0 * dt * (1.0 - 1e-6))));
     double peak = 0;
     for (int f = 0; f < 2000 / pc.substeps + 1 && sim->advance(false); ++f) peak = std::max(peak, max_speed(particles(*sim)));
     INFO(pc.substeps << " substeps per frame, peak speed " << peak << " m/s");

@@ -12,6 +12,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
+#include "slosh/player_config.hpp"
 #include "slosh/result.hpp"
 
 namespace slosh {
@@ -215,6 +216,8 @@ struct SceneConfig {
     std::vector<Obstacle> obstacles;
     std::optional<GridConfig> grid;
     std::optional<ParticleConfig> particles;
+    // The sponge the scene's level is played with (slosh/player_config.hpp, docs/player.md).
+    std::optional<PlayerScene> player;
     TimeConfig time;
     RenderConfig render;
 };

@@ -12,6 +12,7 @@
 #include "slosh/device.hpp"
 #include "slosh/exchange.hpp"
 #include "slosh/image.hpp"
+#include "slosh/player.hpp"
 #include "slosh/result.hpp"
 #include "slosh/scene.hpp"
 #include "slosh/snapshot.hpp"
@@ -111,6 +112,14 @@ public:
     std::uint64_t take_dye(int layer, const Box& region, double up_to);   // 0: refused
     std::vector<DyeTake> take_dye_reports();
     void splat(const Splat& splat);
+    // --- the player (a scene with a "player": docs/player.md) ------------------------------
+    const Player* player() const;   // null without one; its state after the last recorded frame
+    // The next frame's inputs, instead of the scene's input timeline (a game's controller).
+    void set_player_input(const PlayerInputs& inputs);
+    // One record per frame stepped, in order (the player.csv rows); taken once.
+    std::vector<PlayerRecord> take_player_records();
+    std::string player_csv_header() const;   // "" without a player
+
     // Waits on the GPU so far: fence waits of the frame pipeline (one per retired frame) and
     // blocking submissions (uploads, downloads, snapshots). Tests use it to prove that the
     // exchange adds none on the hot path.
