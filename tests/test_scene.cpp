@@ -334,93 +334,40 @@ TEST_CASE("every scene in scenes/ parses", "[scene]") {
     CHECK(load("many_layers.json").grid->layers.size() == std::size_t(kMaxDyeLayers));
 }
 
-TEST_CASE("default_scene() matches scenes/default.json", "[scene]") {
+TEST_CASE("default_scene() is scenes/default.json", "[scene]") {
+    // The built-in scene is the file, embedded at build time: the same document both ways.
     const SceneConfig code = default_scene();
     const SceneConfig file = load("default.json");
-    CHECK(code.name == file.name);
-    CHECK(code.seed == file.seed);
-    CHECK(code.time.dt == Approx(file.time.dt));
-    CHECK(code.time.steps_per_frame == file.time.steps_per_frame);
-    CHECK(code.time.frames == file.time.frames);
-    CHECK(code.render.width == file.render.width);
-    CHECK(code.render.height == file.render.height);
-    CHECK(code.render.background == file.render.background);
-    CHECK(code.render.obstacle_color == file.render.obstacle_color);
-    CHECK(code.render.exposure == file.render.exposure);
-
-    REQUIRE(code.grid);
-    REQUIRE(file.grid);
-    const GridConfig &a = *code.grid, &b = *file.grid;
-    CHECK(a.width == b.width);
-    CHECK(a.height == b.height);
-    CHECK(a.h() == b.h());
-    CHECK(a.viscosity == b.viscosity);
-    CHECK(a.solver == b.solver);
-    CHECK(a.diffusion_iterations == b.diffusion_iterations);
-    CHECK(a.pressure_iterations == b.pressure_iterations);
-    CHECK(a.pressure_warm_start == b.pressure_warm_start);
-
-    REQUIRE(a.layers.size() == b.layers.size());
-    for (std::size_t k = 0; k < a.layers.size(); ++k) {
-        INFO("layer " << k);
-        CHECK(a.layers[k].name == b.layers[k].name);
-        CHECK(a.layers[k].color == b.layers[k].color);
-        CHECK(a.layers[k].diffusion == b.layers[k].diffusion);
-    }
-    REQUIRE(a.obstacles.size() == b.obstacles.size());
-    for (std::size_t k = 0; k < a.obstacles.size(); ++k) {
-        INFO("obstacle " << k);
-        CHECK(a.obstacles[k].shape == b.obstacles[k].shape);
-        CHECK(a.obstacles[k].min == b.obstacles[k].min);
-        CHECK(a.obstacles[k].max == b.obstacles[k].max);
-        CHECK(a.obstacles[k].center == b.obstacles[k].center);
-        CHECK(a.obstacles[k].radius == b.obstacles[k].radius);
-    }
-    REQUIRE(a.emitters.size() == b.emitters.size());
-    for (std::size_t k = 0; k < a.emitters.size(); ++k) {
-        INFO("emitter " << k);
-        CHECK(a.emitters[k].position == b.emitters[k].position);
-        CHECK(a.emitters[k].radius == b.emitters[k].radius);
-        CHECK(a.emitters[k].layer == b.emitters[k].layer);
-        CHECK(a.emitters[k].rate == b.emitters[k].rate);
-        CHECK(a.emitters[k].force == b.emitters[k].force);
-        CHECK(a.emitters[k].start == b.emitters[k].start);
-        CHECK(a.emitters[k].stop == b.emitters[k].stop);
-    }
-    REQUIRE(a.splats.size() == b.splats.size());
-    for (std::size_t k = 0; k < a.splats.size(); ++k) {
-        INFO("splat " << k);
-        CHECK(a.splats[k].time == b.splats[k].time);
-        CHECK(a.splats[k].position == b.splats[k].position);
-        CHECK(a.splats[k].radius == b.splats[k].radius);
-        CHECK(a.splats[k].layer == b.splats[k].layer);
-        CHECK(a.splats[k].amount == b.splats[k].amount);
-        CHECK(a.splats[k].velocity == b.splats[k].velocity);
-    }
+    CHECK(to_json(code) == to_json(file));
+    CHECK(code.name == "default");
 }
 
-TEST_CASE("the default scene is what the brief asks for", "[scene]") {
+TEST_CASE("the default scene is the level issue 7 asks for", "[scene][player]") {
+    // A pool, a spout, a jump and a basin of another fluid, with steam behind: the sponge
+    // fills, walks on past the spout, jumps heavier and releases into the basin.
     const SceneConfig s = default_scene();
     REQUIRE(s.grid);
-    const GridConfig& g = *s.grid;
-    CHECK(g.width == 256);
-    CHECK(g.height == 256);
-    CHECK(g.layers.size() == 4);
-    CHECK(g.obstacles.size() >= 2);
-    CHECK(g.obstacles.size() <= 4);
-    CHECK(g.emitters.size() >= 2);
-    CHECK_FALSE(g.splats.empty());
-    for (const DyeLayer& l : g.layers) {
-        CHECK(l.diffusion >= 1e-6f);
-        CHECK(l.diffusion <= 1e-5f);
+    REQUIRE(s.particles);
+    REQUIRE(s.player);
+    CHECK(s.grid->layers.size() >= 1);                  // steam in the background
+    CHECK_FALSE(s.grid->emitters.empty());
+    CHECK(s.particles->fluids.size() >= 2);             // water, and the basin's other fluid
+    CHECK(s.particles->fluids[0].rest_density != s.particles->fluids[1].rest_density);   // they layer
+    CHECK(s.particles->hoses.size() >= 1);              // the spout's fountain
+    CHECK(s.particles->kill_zones.size() >= 1);         // its drain: the level does not flood
+    CHECK(s.player->spouts.size() >= 1);
+    CHECK(s.time.frames * s.time.dt >= 6.0f);           // long enough to play it through
+    // The timeline absorbs, jumps, then releases, in that order.
+    double first_absorb = -1, last_jump = -1, first_release = -1;
+    for (const InputKey& k : s.player->inputs.keys) {
+        if (k.absorb.value_or(false) && first_absorb < 0) first_absorb = k.t;
+        if (k.jump) last_jump = k.t;
+        if (k.release.value_or(false) && first_release < 0) first_release = k.t;
     }
-    // Sources sit inside the 1 m x 1 m domain.
-    for (const Emitter& e : g.emitters) {
-        CHECK(e.position.x >= 0.0f);
-        CHECK(e.position.x <= 1.0f);
-        CHECK(e.position.y >= 0.0f);
-        CHECK(e.position.y <= 1.0f);
-    }
+    CHECK(first_absorb >= 0);
+    CHECK(last_jump > first_absorb);
+    CHECK(first_release > last_jump);
+    CHECK(first_release < s.time.frames * s.time.dt);
 }
 
 TEST_CASE("has_velocity() is true exactly when a force or splat velocity exists", "[scene]") {

@@ -193,11 +193,12 @@ TEST_CASE("load_scene and apply_overrides take overrides", "[scene][overrides]")
     CHECK(dam->time.frames == 10);
     CHECK(dam->source == (kScenes / "dam_break.json").string());
 
-    const auto small = apply_overrides(default_scene(), {"grid.size=[64,64]", "render.size=[128,128]"});
+    const auto small = apply_overrides(default_scene(), {"particles.h=0.05", "render.size=[128,64]"});
     INFO(small.error());
     REQUIRE(small.ok());
-    CHECK(small->grid->width == 64);
+    CHECK(small->particles->h == 0.05f);
     CHECK(small->render.width == 128);
+    CHECK(small->player->inputs.keys.size() == default_scene().player->inputs.keys.size());
     CHECK(small->grid->layers.size() == default_scene().grid->layers.size());
     const auto bad = apply_overrides(default_scene(), {"grid.emitters[0].layer=9"});
     REQUIRE_FALSE(bad.ok());

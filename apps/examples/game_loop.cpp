@@ -6,8 +6,8 @@
 
 int main() {
     slosh::SceneConfig scene = slosh::default_scene();
-    scene.grid->width = scene.grid->height = 96;   // a small grid keeps the example quick
-    auto sim = slosh::Simulation::create(scene, {.render_width = 128, .render_height = 128});
+    scene.time.frames = 32;
+    auto sim = slosh::Simulation::create(scene, {.render_width = 128, .render_height = 64});
     if (!sim) {
         std::fprintf(stderr, "%s\n", sim.error().c_str());
         return 1;

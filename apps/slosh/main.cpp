@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <regex>
 #include <string>
 
@@ -38,6 +39,7 @@ struct RunOptions {
     std::string size;
     std::string device;
     std::string dump;
+    std::string inputs;
     bool profile = false;
     bool overwrite = false;
 };
@@ -57,10 +59,35 @@ int check_validation(const Simulation& sim) {
     return fail(std::to_string(sim.validation_messages()) + " Vulkan validation message(s); see above");
 }
 
+// <out>/player.csv: one row per frame written (docs/player.md), through a temporary file so a
+// reader never sees half of it.
+Result<bool> write_player_csv_file(const fs::path& dir, const Simulation& sim, std::span<const PlayerRecord> records) {
+    const fs::path path = dir / "player.csv", tmp = dir / ".player.csv.tmp";
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        out << sim.player_csv_header();
+        for (const PlayerRecord& r : records) out << player_csv_row(r);
+        out.close();
+        if (!out) return Result<bool>::failure(ErrorKind::Io, path.string() + ": cannot be written");
+    }
+    std::error_code ec;
+    fs::rename(tmp, path, ec);
+    if (ec) return Result<bool>::failure(ErrorKind::Io, path.string() + ": cannot be written (" + ec.message() + ")");
+    return true;
+}
+
 int run(const RunOptions& o) {
     // Everything that can be wrong with the input is checked before anything is written.
     Result<SceneConfig> scene = o.scene.empty() ? Result<SceneConfig>(default_scene()) : load_scene(o.scene);
     if (!scene) return fail(scene.error());
+    if (!o.inputs.empty()) {
+        if (!scene->player)
+            return fail("--inputs " + o.inputs + ": the scene '" + scene->name +
+                        "' has no player to drive; allowed: a scene with a \"player\" section (docs/scenes.md)");
+        Result<InputTimeline> timeline = load_input_timeline(o.inputs);
+        if (!timeline) return fail(timeline.error());
+        scene->player->inputs = std::move(*timeline);
+    }
     for (const std::string& w : scene_warnings(*scene)) std::fprintf(stderr, "slosh: warning: %s\n", w.c_str());
     SimulationOptions so;
     so.device = o.device;
@@ -89,10 +116,12 @@ int run(const RunOptions& o) {
     std::fprintf(stderr, "slosh: %s on %s (%s), %d frames -> %s/\n", scene->name.c_str(), s.device().name.c_str(),
                  s.device().type.c_str(), frames, o.out.c_str());
     FrameWriter writer(o.out, o.overwrite);
+    std::vector<PlayerRecord> player_records;
     const auto start = Clock::now();
     int done = 0;
     for (int f = 0; f < frames; ++f) {
         if (!s.advance(true)) break;
+        for (PlayerRecord& r : s.take_player_records()) player_records.push_back(std::move(r));
         if (!o.dump.empty()) {
             char stem[32];
             std::snprintf(stem, sizeof(stem), "frame_%05d", f);
@@ -120,8 +149,14 @@ int run(const RunOptions& o) {
         progress(++done, frames, std::chrono::duration<double>(Clock::now() - start).count());
     }
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    for (PlayerRecord& r : s.take_player_records()) player_records.push_back(std::move(r));
     auto written = writer.close();
     if (!written) return fail(written.error());
+    // The player's rows of the frames written, and none of a blown-up frame.
+    if (scene->player && *written > 0) {
+        player_records.resize(std::min(player_records.size(), std::size_t(*written)));
+        if (auto r = write_player_csv_file(o.out, s, player_records); !r) return fail(r.error());
+    }
     if (s.blowup()) return fail(s.blowup()->message());
 
     const int steps = done * scene->time.steps_per_frame;
@@ -193,6 +228,8 @@ int main(int argc, char** argv) {
     run_cmd->add_option("--size", ro.size, "output size WxH (default: the scene's render.size)");
     run_cmd->add_option("--device", ro.device, "device index or part of its name (see `slosh devices`)");
     run_cmd->add_option("--dump", ro.dump, "also write each frame's raw fields as .npy into this folder");
+    run_cmd->add_option("--inputs", ro.inputs,
+                        "replay this input timeline ({\"inputs\": [...]}) instead of the scene's player.inputs");
     run_cmd->add_flag("--profile", ro.profile, "GPU time per pass (median) and the passes recorded");
     run_cmd->add_flag("--overwrite", ro.overwrite, "replace frames already in --out / --dump");
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <utility>
 
 #include "geometry/solid_mask.hpp"
@@ -132,8 +133,11 @@ void GridFluid::record_host_writes(frame::FrameContext& frame, int step) {
     std::vector<Take>& pending = pending_takes_[frame.frame];
     for (Take& t : queued_takes_) {
         t.report = frame.readback(16);
+        // The kernel works in concentration summed over cells; the API in integrals.
+        const double cell_area = double(cfg_.h()) * double(cfg_.h());
+        const float up_to = float(std::min(t.up_to / cell_area, double(std::numeric_limits<float>::max())));
         TakeDyePush p{header(rec), dye_.current().address(), t.report.address, {t.lo.x, t.lo.y}, {t.hi.x, t.hi.y},
-                      float(t.up_to), t.layer};
+                      up_to, t.layer};
         rec.dispatch(*take_dye_, 256, 1, p);
         pending.push_back(t);
     }
@@ -146,7 +150,8 @@ void GridFluid::harvest(const frame::Retired& retired) {
     for (const Take& t : it->second) {
         float taken = 0;
         std::memcpy(&taken, t.report.host, 4);
-        reports_.push_back({t.ticket, t.owner, retired.frame, t.layer, t.up_to, double(taken)});
+        const double cell_area = double(cfg_.h()) * double(cfg_.h());
+        reports_.push_back({t.ticket, t.owner, retired.frame, t.layer, t.up_to, double(taken) * cell_area});
     }
     pending_takes_.erase(it);
 }
@@ -174,12 +179,14 @@ double GridFluid::deposit_dye(int layer, const Box& region, double amount) {
     if (!cells) return 0;
     const int n = fluid_cells_in(cells->first, cells->second);
     if (n == 0) return 0;
-    // Each cell gets the float nearest amount/n from below: the total never exceeds the amount.
-    float per_cell = float(amount / n);
-    while (per_cell > 0.0f && double(per_cell) * n > amount) per_cell = std::nextafter(per_cell, 0.0f);
+    // Amounts are integrals (concentration x m^2): each of the n cells of area h^2 gets the
+    // float concentration nearest amount / (n h^2) from below, so the total never exceeds it.
+    const double area = double(cfg_.h()) * double(cfg_.h()) * n;
+    float per_cell = float(std::min(amount / area, double(std::numeric_limits<float>::max())));
+    while (per_cell > 0.0f && double(per_cell) * area > amount) per_cell = std::nextafter(per_cell, 0.0f);
     if (!(per_cell > 0.0f)) return 0;
     queued_deposits_.push_back({layer, cells->first, cells->second, per_cell});
-    return double(per_cell) * n;
+    return double(per_cell) * area;
 }
 
 std::uint64_t GridFluid::take_dye(int layer, const Box& region, double up_to, std::uint32_t owner) {

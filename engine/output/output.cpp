@@ -24,7 +24,8 @@ fs::path frame_path(const fs::path& dir, int frame) {
 namespace {
 bool is_output_file(const fs::path& p) {
     const std::string name = p.filename().string();
-    return (name.rfind("frame_", 0) == 0 && (p.extension() == ".png" || p.extension() == ".npy"));
+    return (name.rfind("frame_", 0) == 0 && (p.extension() == ".png" || p.extension() == ".npy")) ||
+           name == "player.csv";
 }
 }  // namespace
 

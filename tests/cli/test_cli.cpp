@@ -542,7 +542,10 @@ TEST_CASE("cli: every example scene runs with validation on", "[cli]") {
         CHECK(o.rc == 0);
         CHECK(o.err.find("2 frames written") != std::string::npos);
         if (o.rc == 0) {
-            CHECK(file_names(out) == std::set<std::string>{frame_name(0), frame_name(1)});
+            // A scene with a player also writes its per-frame record.
+            std::set<std::string> expected{frame_name(0), frame_name(1)};
+            if (read_text(s).find("\"player\"") != std::string::npos) expected.insert("player.csv");
+            CHECK(file_names(out) == expected);
             for (int f = 0; f < 2; ++f) check_png(out / frame_name(f), 64, 64);
         }
     }

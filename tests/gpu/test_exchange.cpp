@@ -357,11 +357,11 @@ TEST_CASE("grid dye taken and deposited through the exchange is conserved exactl
         const GridSnapshot snap = sim->snapshot();
         double t = 0;
         for (float v : snap.dye[std::size_t(layer)]) t += v;
-        return t;
+        return t * double(g.h()) * double(g.h());   // integrals: concentration x m^2
     };
     sim->advance(false);
     const double start = total(0);
-    REQUIRE(start > 1.0);
+    REQUIRE(start > 1.0 / (24.0 * 24.0));
     // Take a lot from the centre (more than it holds: the report says what it held), and
     // deposit into the other layer elsewhere.
     const Box centre{{0.4f, 0.4f}, {0.6f, 0.6f}};
@@ -369,9 +369,9 @@ TEST_CASE("grid dye taken and deposited through the exchange is conserved exactl
     REQUIRE(ticket != 0);
     CHECK(sim->take_dye(5, centre, 1.0) == 0);                          // no such layer
     CHECK(sim->take_dye(0, {{2.0f, 2.0f}, {3.0f, 3.0f}}, 1.0) == 0);   // no cell there
-    const double deposit = sim->deposit_dye(1, {{0.1f, 0.1f}, {0.2f, 0.3f}}, 0.75);
-    CHECK(deposit <= 0.75);
-    CHECK(deposit > 0.75 * (1 - 1e-6));   // the float per cell, rounded down
+    const double deposit = sim->deposit_dye(1, {{0.1f, 0.1f}, {0.2f, 0.3f}}, 0.0075);
+    CHECK(deposit <= 0.0075);
+    CHECK(deposit > 0.0075 * (1 - 1e-6));   // the float per cell, rounded down
     CHECK(sim->deposit_dye(1, {{0.1f, 0.1f}, {0.2f, 0.3f}}, -1.0) == 0.0);
     sim->advance(false);
     const double after = total(0), deposited = total(1);   // finishes the frame
@@ -382,6 +382,6 @@ TEST_CASE("grid dye taken and deposited through the exchange is conserved exactl
     // What the report says left the grid did leave it (float sums of a few hundred cells).
     CHECK(std::abs((start - after) - reports[0].taken) < 1e-5 * start);
     CHECK(reports[0].taken > 0.3 * start);   // the centre held a good part of the splat
-    CHECK(std::abs(deposited - deposit) < 1e-6);
+    CHECK(std::abs(deposited - deposit) < 1e-6 * deposit);
     check_validation(*sim);
 }

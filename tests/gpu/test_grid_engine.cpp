@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include <filesystem>
+
 #include "gpu/context.hpp"
 #include "slosh/simulation.hpp"
 #include "support/grid.hpp"
@@ -98,7 +100,9 @@ TEST_CASE("memory is allocated only for what the scene names", "[passes][grid]")
 }
 
 TEST_CASE("the same scene gives identical frames", "[determinism][grid]") {
-    SceneConfig scene = default_scene();
+    auto dyes = load_scene(std::filesystem::path(SLOSH_SOURCE_DIR) / "scenes" / "dyes.json");
+    REQUIRE(dyes);
+    SceneConfig scene = *dyes;
     scene.grid->width = scene.grid->height = 48;
     auto frames = [&] {
         auto sim = Simulation::create(scene, {.validation = true, .render_width = 48, .render_height = 48});

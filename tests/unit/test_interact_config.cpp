@@ -133,7 +133,7 @@ TEST_CASE("interact/player config against a level: fits, starts free, names real
 }
 
 TEST_CASE("interact/scene bridges: the domain, every obstacle, lattice masses as the emitters compute them", "[interact]") {
-    // mixed.json has a grid and particles; the default scene a grid only.
+    // mixed.json has a grid and particles; the default scene (the level) world obstacles too.
     const auto mixed = load_scene(std::filesystem::path(SLOSH_SOURCE_DIR) / "scenes" / "mixed.json");
     INFO(mixed.error());
     REQUIRE(mixed.ok());
@@ -142,7 +142,7 @@ TEST_CASE("interact/scene bridges: the domain, every obstacle, lattice masses as
     const SceneConfig scene = GENERATE_COPY(default_scene(), mixed.value());
     const Level level = level_from_scene(scene);
     const FluidSetup fluids = fluid_setup_from_scene(scene);
-    std::size_t obstacles = 0;
+    std::size_t obstacles = scene.obstacles.size();
     if (scene.grid) {
         obstacles += scene.grid->obstacles.size();
         CHECK(fluids.dye_layers == int(scene.grid->layers.size()));

@@ -106,8 +106,9 @@ public:
     void push_particles(glm::vec2 center, float radius, glm::vec2 dv);
     bool move_obstacle(std::size_t index, const Obstacle& where, glm::vec2 velocity);
     std::vector<Rejection> take_particle_rejections();
-    // Grid dye and velocity.
-    // What will be added (<= amount: cells x the float each gets), 0 when refused.
+    // Grid dye and velocity. Dye amounts are integrals over the region: concentration x m^2
+    // (a cell of concentration c holds c h^2), the units the player's dye is counted in.
+    // What will be added (<= amount: cells x h^2 x the float each gets), 0 when refused.
     double deposit_dye(int layer, const Box& region, double amount);
     std::uint64_t take_dye(int layer, const Box& region, double up_to);   // 0: refused
     std::vector<DyeTake> take_dye_reports();
