@@ -37,13 +37,17 @@ std::vector<FluidKey> Ledger::keys() const {
 
 double Ledger::weight(FluidKey key) const { return key.system == FluidSystem::Particles ? 1.0 : dye_unit_mass_; }
 
-double& Ledger::confirmed(FluidKey key) {
-    if (!valid(key)) throw std::invalid_argument("the sponge knows no " + name(key));
-    return key.system == FluidSystem::Particles ? confirmed_particles_[std::size_t(key.index)]
-                                                : confirmed_dye_[std::size_t(key.index)];
+// One lookup for both constnesses (deducing the const from the ledger, no const_cast).
+template <class Self>
+auto& Ledger::confirmed_in(Self& self, FluidKey key) {
+    if (!self.valid(key)) throw std::invalid_argument("the sponge knows no " + name(key));
+    return key.system == FluidSystem::Particles ? self.confirmed_particles_[std::size_t(key.index)]
+                                                : self.confirmed_dye_[std::size_t(key.index)];
 }
 
-double Ledger::confirmed(FluidKey key) const { return const_cast<Ledger*>(this)->confirmed(key); }
+double& Ledger::confirmed(FluidKey key) { return confirmed_in(*this, key); }
+
+double Ledger::confirmed(FluidKey key) const { return confirmed_in(*this, key); }
 
 double Ledger::sum_for(const std::map<std::pair<std::uint64_t, std::uint64_t>, Pending>& entries, FluidKey key) {
     double sum = 0.0;

@@ -59,6 +59,8 @@ private:
     };
     double& confirmed(FluidKey key);
     double confirmed(FluidKey key) const;
+    template <class Self>
+    static auto& confirmed_in(Self& self, FluidKey key);
     static double sum_for(const std::map<std::pair<std::uint64_t, std::uint64_t>, Pending>& entries, FluidKey key);
 
     std::vector<double> confirmed_particles_, confirmed_dye_;
