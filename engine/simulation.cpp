@@ -41,7 +41,30 @@ std::string Blowup::message() const {
     if (kind == Kind::Cfl)
         return "numerical blow-up: pass '" + pass + "' moved " + std::to_string(values) +
                " particle(s) more than the kernel radius h in one substep" + where +
-               ": the time step is unstable for these speeds; lower particles.cfl or raise particles.substeps";
+               ": the time step is unstable for these speeds; lower particles.cfl or particles.courant, or raise "
+               "particles.substeps";
+    auto number = [](double v) {
+        char b[32];
+        std::snprintf(b, sizeof(b), "%.4g", v);
+        return std::string(b);
+    };
+    if (kind == Kind::Neighbours)
+        return "numerical blow-up: pass '" + pass + "' found more than " + std::to_string(sph::kMaxNeighbours) +
+               " neighbours for " + std::to_string(values) + " particle(s)" + where +
+               ": the fluid is compressed far beyond its rest density; lower particles.courant or raise "
+               "particles.iterations or particles.substeps";
+    if (kind == Kind::Energy)
+        return "numerical blow-up: pass '" + pass + "' measured a mechanical energy of " + number(value) +
+               " J/m, above its bound " + number(bound) +
+               " J/m (particles.energy_margin x what the scene started with and its sources added)" + where +
+               ": the fluid gained energy nothing supplied; lower particles.courant or a hose's rate, or raise "
+               "particles.iterations or particles.substeps";
+    if (kind == Kind::Speed)
+        return "numerical blow-up: pass '" + pass + "' measured a peak speed of " + number(value) +
+               " m/s, above its bound " + number(bound) +
+               " m/s (particles.speed_margin x sqrt(v_source^2 + 2 g H_domain))" + where +
+               ": particles were flung faster than the sources and gravity can make them; lower particles.courant "
+               "or a hose's rate, or raise particles.iterations or particles.substeps";
     return "numerical blow-up: pass '" + pass + "' wrote " + std::to_string(values) + " non-finite value(s)" + where +
            "; reduce time.dt or the forces, or raise the solver iterations";
 }

@@ -10,7 +10,13 @@ layout(buffer_reference, std430, buffer_reference_align = 4) buffer Status {
     uint count;           // how many values were non-finite
     uint unstable_tag;    // smallest pass tag that flagged an unstable step whose values are finite
     uint unstable_count;  // how many particles it flagged
-    uint pad0, pad1, pad2, pad3;
+    uint overflow_tag;    // smallest pass tag that found more neighbours than a list holds
+    uint overflow_count;  // how many particles it found them for
+    uint monitor_tag;     // smallest pass tag whose energy/speed monitor fired
+    uint monitor_what;    // 1: mechanical energy above its budget, 2: peak speed above its bound
+    uint monitor_value;   // float bits: the energy (J per m) or speed (m/s) measured
+    uint monitor_bound;   // float bits: the bound it exceeded
+    uint pad0, pad1;
 };
 
 // The first members of every grid kernel's push constants (mirrored by

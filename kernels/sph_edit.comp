@@ -33,12 +33,18 @@ void main() {
         pc.sys.mass.v[i] = 0.0;
         pc.sys.id.v[i] = NO_PARTICLE;
         uint slot = atomicAdd(pc.stats.killed, 1u);
-        if (slot < pc.extra) pc.stats.killed_index[slot] = i;
+        if (slot < pc.extra) {
+            pc.stats.killed_index[2u * slot] = i;
+            pc.stats.killed_index[2u * slot + 1u] = e.id;
+        }
         return;
     }
     if ((e.set & SET_POSITION) != 0u) pc.sys.pos.v[i] = e.x;
     if ((e.set & SET_VELOCITY) != 0u) pc.sys.vel.v[i] = e.v;
     if ((e.set & SET_MASS) != 0u) pc.sys.mass.v[i] = e.m;
     if ((e.set & SET_FLUID) != 0u) pc.sys.fluid.v[i] = e.fluid;
+    // The rest volume follows the mass and the fluid (the sponge thins particles in place).
+    if ((e.set & (SET_MASS | SET_FLUID)) != 0u)
+        pc.sys.volume.v[i] = pc.sys.mass.v[i] / pc.sys.fluids.f[pc.sys.fluid.v[i]].rest_density;
     check_finite(e.x.x + e.x.y + e.v.x + e.v.y + e.m);
 }

@@ -20,19 +20,25 @@ vec2 respond(vec2 v, vec2 n, vec2 wall) {
     return wall + (1.0 - pc.sys.friction) * ut - pc.sys.restitution * un * n;
 }
 
+// Potential per unit mass (the monitor's, kernels/sph_solver.glsl).
+float potential(vec2 x) { return -dot(pc.sys.gravity, x) + pc.sys.phi0; }
+
 void main() {
     uint i = gl_GlobalInvocationID.x;
     if (i >= pc.count || pc.sys.mass.v[i] <= 0.0) return;
     vec2 a = pc.sys.acc.v[i];
     vec2 v = pc.sys.vel.v[i] + pc.dt * a;
     vec2 x = pc.sys.pos.v[i] + pc.dt * v;
+    float work = 0.0;
     for (uint k = 0u; k < pc.sys.n_solids; ++k) {
         vec2 n;
         Solid s = pc.sys.solids.s[k];
         float dist = solid_distance(s, x, n);
         if (dist < pc.sys.skin) {
             x += (pc.sys.skin - dist) * n;   // onto the skin
+            vec2 before = v;
             v = respond(v, n, s.velocity);
+            work += pc.sys.mass.v[i] * dot(v - before, s.velocity);   // a moving solid's work (monitor)
         }
     }
     // Domain walls last, so no particle ever leaves the box.
@@ -44,6 +50,7 @@ void main() {
     x = clamp(x, lo, hi);
     pc.sys.pos.v[i] = x;
     pc.sys.vel.v[i] = v;
+    if (work != 0.0) pc.sys.work.v[i] += work;
     check_finite(x.x + x.y + v.x + v.y);
     // A particle that crossed more than its kernel radius in one substep has outrun every
     // neighbour it should have felt: the time step is beyond the CFL condition (the adaptive
@@ -56,13 +63,25 @@ void main() {
     }
     atomicMax(pc.stats.max_speed, floatBitsToUint(length(v)));
     atomicMax(pc.stats.max_accel, floatBitsToUint(length(a)));
+    float g = length(pc.sys.gravity);
+    if (g > 0.0) {
+        float height = potential(x) / g;
+        atomicMax(pc.stats.max_height, floatBitsToUint(max(height, 0.0)));
+        atomicMax(pc.stats.max_depth, floatBitsToUint(max(pc.sys.h_domain - height, 0.0)));
+    }
     for (uint k = 0u; k < pc.sys.n_kill; ++k) {
         vec4 b = pc.sys.kill.b[k];
         if (all(greaterThanEqual(x, b.xy)) && all(lessThanEqual(x, b.zw))) {
+            float m = pc.sys.mass.v[i];
+            pc.sys.sink.v[i] += m * (0.5 * dot(v, v) + potential(x));   // what the sink removed (monitor)
             pc.sys.mass.v[i] = 0.0;
+            uint id = pc.sys.id.v[i];
             pc.sys.id.v[i] = NO_PARTICLE;
             uint slot = atomicAdd(pc.stats.killed, 1u);
-            if (slot < pc.extra) pc.stats.killed_index[slot] = i;
+            if (slot < pc.extra) {
+                pc.stats.killed_index[2u * slot] = i;
+                pc.stats.killed_index[2u * slot + 1u] = id;
+            }
             break;
         }
     }

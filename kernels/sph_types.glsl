@@ -27,15 +27,43 @@ layout(buffer_reference, std430, buffer_reference_align = 16) buffer SphSystem {
     float lap_poly6, grad_spiky, lap_visc, skin;   // -48/(pi h^8), -30/(pi h^5), 40/(pi h^5), 0.1 h
     ivec2 cells; uint n_solids; uint n_kill;
     float interface_tension, restitution, friction, normal_threshold;
+    // --- dfsph, pbf, wcsph (docs/kernels.md "Particle fluid: the incompressible solvers") ---
+    Floats volume;    // rest volume V0 = m / rho0 of the particle's fluid
+    Floats theta;     // rest-volume density sum_j V0_j W_ij + sum_b V_b W_ib (= rho / rho0)
+    Floats kappa;     // dfsph: density-solve kappa (warm start); pbf: sum of lambda; wcsph: p / theta^2
+    Floats kappa_v;   // dfsph: divergence-solve kappa (warm start)
+    Floats factor;    // dfsph: the diagonal D_i; pbf: lambda_i
+    Floats dkappa;    // dfsph: this iteration's change of kappa
+    Vec2s aux;        // scratch vec2 (XSPH output, pbf's ping-pong positions)
+    Vec2s pred;       // pbf: the positions at the start of the substep
+    Vec2s dv_wall;    // velocity change from boundary particles this substep (friction)
+    Floats sink;      // energy of particles removed by kill zones this step (monitor)
+    Floats work;      // work done on the particle by moving obstacles this step (monitor)
+    Uints nbr;        // per particle, max_nbr entries: fluid neighbours, then boundary particles
+    Uints nbr_count;  // fluid count | total count << 16
+    Vec2s nbr_grad;   // dfsph: grad W_ij per list entry (positions are fixed during its solves)
+    Vec2s bpos; Floats bvol; Vec2s bvel;                 // boundary particles
+    Uints bcell_start; Uints bcell_count; Uints bsorted; // and their neighbour grid
+    Uints bcell; Uints bcursor;
+    Uints rank; Uints live_slot;                         // reorder by cell
+    Uints monitor;    // the energy monitor's persistent words (sph_check_energy.comp)
+    Floats partials;  // its per-workgroup partial sums
+    float W_c, G_c, spacing, V0_lat;          // kernel sigma (2D), sigma / h, lattice spacing and volume
+    float wall_factor, c0, alpha, xsph;       // boundary pressure factor, wcsph sound speed and AV, XSPH c
+    float eps_pbf, omega, phi0, eta2;         // pbf relaxation, dfsph Jacobi weight, potential offset, 0.01 h^2
+    uint kernel_type; uint max_nbr; uint n_boundary; uint capacity;
+    float mu_f, theta_free, h_domain, d_floor;  // Coulomb coefficient, dfsph free-surface theta, domain height along g, smallest D
 };
 
 // One frame's statistics (engine/sph/push.hpp SphStatsHeader), in the frame's status region.
 layout(buffer_reference, std430, buffer_reference_align = 4) buffer SphStats {
     uint max_speed;   // float bits of max |v| (non-negative floats order as uints)
     uint max_accel;   // float bits of max |a|
-    uint killed;      // slots freed by kill zones and removals (their indices follow)
-    uint pad0;
-    uint killed_index[];
+    uint killed;      // slots freed by kill zones and removals (slot and id pairs follow)
+    uint max_height;  // float bits of the highest particle's height along -g above the lowest corner
+    uint max_depth;   // float bits of the largest (domain height - particle height): the lowest one
+    uint pad0, pad1, pad2;
+    uint killed_index[];   // 2 per kill: the slot, the particle's id
 };
 
 const uint NO_PARTICLE = 0xffffffffu;

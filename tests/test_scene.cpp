@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "slosh/scene.hpp"
+#include "sph/emission.hpp"
 
 using namespace slosh;
 
@@ -690,8 +691,12 @@ TEST_CASE("bad particle input gives an error naming file, key path, value and al
          {"particles: expected an object, got array [1]", "allowed: an object with keys domain, h"}},
         {"an unknown particle key", sph_scene(R"("viscosity": 1)"),
          {"particles.viscosity: unknown key; allowed: domain, h, spacing, capacity, eos, gravity, "
-          "interface_tension, restitution, friction, substeps, cfl, fluids, obstacles, blocks, hoses, "
-          "bursts, kill_zones"}},
+          "interface_tension, restitution, friction, substeps, cfl, energy_margin, speed_margin, fluids, "
+          "obstacles, blocks, hoses, bursts, kill_zones"}},
+        {"an energy margin below 1", sph_scene(R"("energy_margin": 0.5)"),
+         {"particles.energy_margin: 0.5 is below 1", "allowed: 0 (off) or a number in [1, 100]"}},
+        {"a negative speed margin", sph_scene(R"("speed_margin": -1)"),
+         {"particles.speed_margin: -1 is out of range", "allowed: a number in [0, 1000]"}},
         // domain
         {"no domain and no grid", R"({"particles": {)" + kFluid + "}}",
          {"particles.domain: required key is missing",
@@ -974,4 +979,68 @@ TEST_CASE("grid.pressure_warm_start is a boolean, off by default", "[scene]") {
     REQUIRE_FALSE(bad);
     CHECK_THAT(bad.error(), Catch::Contains("w.json: grid.pressure_warm_start: expected true or false, got"));
     CHECK_THAT(bad.error(), Catch::Contains("allowed: true or false"));
+}
+
+TEST_CASE("the energy monitor's margins are scene keys, off by default in Müller's mode", "[scene][sph]") {
+    const SceneConfig d = parse_ok(sph_scene());
+    CHECK(d.particles->energy_margin_in_effect() == 0.0f);   // muller: off unless asked
+    CHECK(d.particles->speed_margin_in_effect() == 0.0f);
+    const SceneConfig s = parse_ok(sph_scene(R"("energy_margin": 1.1, "speed_margin": 4)"));
+    CHECK(s.particles->energy_margin_in_effect() == 1.1f);
+    CHECK(s.particles->speed_margin_in_effect() == 4.0f);
+    ParticleConfig w = *d.particles;
+    w.solver = ParticleSolver::Wcsph;
+    CHECK(w.energy_margin_in_effect() == 1.05f);   // the other solvers: on
+    CHECK(w.speed_margin_in_effect() == 3.0f);
+}
+
+// A hose whose rows would sit closer than the lattice spacing: speed 2 m/s, 4 particles across
+// (0.08 m at spacing 0.02) hold 2 x 4 / 0.02 = 400 particles/s.
+TEST_CASE("a hose over its lattice rate is named with the rate that fits, and clamped outside Müller's mode",
+          "[scene][sph]") {
+    ParticleConfig p;
+    p.domain = {1.0f, 1.0f};
+    p.h = 0.04f;
+    p.fluids = {FluidType{}};
+    p.fluids[0].name = "water";
+    p.fluids[0].viscosity = 10.0f;   // above the Müller floor: only the hose warns
+    Hose hose;
+    hose.position = {0.1f, 0.7f};
+    hose.speed = 2.0f;
+    hose.width = 0.08f;
+    hose.rate = 448.0f;
+    p.hoses = {hose, hose};
+    p.hoses[1].rate = 400.0f;   // exactly the lattice rate: fits
+    SceneConfig scene;
+    scene.name = "h";
+    SECTION("muller: warned, emitted as asked (the reference mode)") {
+        const std::vector<HoseClamp> c = hose_clamps(p);
+        REQUIRE(c.size() == 1);
+        CHECK(c[0].hose == 0);
+        CHECK(c[0].requested == 448.0f);
+        CHECK(c[0].allowed == Approx(400.0f).epsilon(1e-6));
+        CHECK_FALSE(c[0].clamped);
+        CHECK(sph::hose_rate(p, p.hoses[0]) == Approx(448.0));
+        scene.particles = p;
+        const std::vector<std::string> w = scene_warnings(scene);
+        REQUIRE(w.size() == 1);
+        CHECK(w[0].find("particles.hoses[0].rate: 448 particles/s is more than its lattice holds") != std::string::npos);
+        CHECK(w[0].find("the rate that fits is 400") != std::string::npos);
+        CHECK(w[0].find("muller emits as asked") != std::string::npos);
+    }
+    SECTION("wcsph: clamped to 0.8x the lattice rate") {
+        p.solver = ParticleSolver::Wcsph;
+        const std::vector<HoseClamp> c = hose_clamps(p);
+        REQUIRE(c.size() == 2);   // 400 is above wcsph's 320 too
+        CHECK(c[0].allowed == Approx(320.0f).epsilon(1e-6));
+        CHECK(c[0].clamped);
+        CHECK(sph::hose_rate(p, p.hoses[0]) == Approx(320.0));
+        CHECK(sph::hose_rate(p, p.hoses[1]) == Approx(320.0));
+        scene.particles = p;
+        const std::vector<std::string> w = scene_warnings(scene);
+        REQUIRE(w.size() == 2);
+        CHECK(w[1].find("particles.hoses[1].rate: 400") != std::string::npos);
+        CHECK(w[1].find("the rate that fits is 320") != std::string::npos);
+        CHECK(w[1].find("the engine emits at that rate") != std::string::npos);
+    }
 }

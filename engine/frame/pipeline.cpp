@@ -80,12 +80,29 @@ void Pipeline::harvest(Slot& s) {
     const auto* words = static_cast<const std::byte*>(s.status.mapped());
     gpu::StatusHeader header;
     std::memcpy(&header, words, sizeof(header));
-    // A non-finite value outranks an unstable step: it is the harder failure.
-    if (!blowup_ && (header.non_finite() || header.unstable())) {
-        const bool finite = !header.non_finite();
-        const gpu::PassMark& p = s.passes.at(finite ? header.unstable_tag : header.first_tag);
-        blowup_ = Blowup{finite ? Blowup::Kind::Cfl : Blowup::Kind::NonFinite, s.frame, int(s.first_step + p.step),
-                         std::string(p.name), finite ? header.unstable_count : header.count};
+    // A non-finite value outranks the rest: it is the harder failure. Of the finite ones (an
+    // unstable step, an overflowing neighbour list, the energy and speed monitor), the first
+    // pass that flagged one.
+    if (!blowup_ && header.non_finite()) {
+        const gpu::PassMark& p = s.passes.at(header.first_tag);
+        blowup_ = Blowup{Blowup::Kind::NonFinite, s.frame, int(s.first_step + p.step), std::string(p.name), header.count};
+    } else if (!blowup_ && (header.unstable() || header.overflow() || header.monitored())) {
+        const std::uint32_t first = std::min({header.unstable_tag, header.overflow_tag, header.monitor_tag});
+        const gpu::PassMark& p = s.passes.at(first);
+        Blowup b{Blowup::Kind::Cfl, s.frame, int(s.first_step + p.step), std::string(p.name), header.unstable_count};
+        if (first == header.overflow_tag && first != header.unstable_tag) {
+            b.kind = Blowup::Kind::Neighbours;
+            b.values = header.overflow_count;
+        } else if (first == header.monitor_tag && first != header.unstable_tag) {
+            float value, bound;
+            std::memcpy(&value, &header.monitor_value, 4);
+            std::memcpy(&bound, &header.monitor_bound, 4);
+            b.kind = header.monitor_what == 2 ? Blowup::Kind::Speed : Blowup::Kind::Energy;
+            b.values = 1;
+            b.value = value;
+            b.bound = bound;
+        }
+        blowup_ = b;
     }
     if (blowup_) return;   // no frame after a blow-up is delivered
     s.readbacks.invalidate();

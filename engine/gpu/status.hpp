@@ -15,14 +15,24 @@ struct StatusHeader {
     std::uint32_t count = 0;               // how many values were non-finite
     std::uint32_t unstable_tag = kNoTag;   // smallest pass tag that flagged an unstable step
     std::uint32_t unstable_count = 0;      // how many particles it flagged
-    std::uint32_t pad[4] = {};
+    std::uint32_t overflow_tag = kNoTag;   // smallest pass tag that overflowed a neighbour list
+    std::uint32_t overflow_count = 0;      // how many particles' lists overflowed
+    std::uint32_t monitor_tag = kNoTag;    // smallest pass tag whose energy/speed monitor fired
+    std::uint32_t monitor_what = 0;        // 1: energy above its budget, 2: speed above its bound
+    std::uint32_t monitor_value = 0;       // float bits of what was measured
+    std::uint32_t monitor_bound = 0;       // float bits of the bound
+    std::uint32_t pad[2] = {};
 
     bool non_finite() const { return first_tag != kNoTag; }
     bool unstable() const { return unstable_tag != kNoTag; }
+    bool overflow() const { return overflow_tag != kNoTag; }
+    bool monitored() const { return monitor_tag != kNoTag; }
 };
-static_assert(sizeof(StatusHeader) == 32);
+static_assert(sizeof(StatusHeader) == 48);
 static_assert(offsetof(StatusHeader, first_tag) == 0 && offsetof(StatusHeader, count) == 4 &&
-              offsetof(StatusHeader, unstable_tag) == 8 && offsetof(StatusHeader, unstable_count) == 12);
+              offsetof(StatusHeader, unstable_tag) == 8 && offsetof(StatusHeader, unstable_count) == 12 &&
+              offsetof(StatusHeader, overflow_tag) == 16 && offsetof(StatusHeader, monitor_tag) == 24 &&
+              offsetof(StatusHeader, monitor_bound) == 36);
 
 // Regions after the header start on this alignment (std430 vec4 alignment).
 inline constexpr std::size_t kStatusAlign = 16;

@@ -24,8 +24,8 @@ FluidSetup fluid_setup_from_scene(const SceneConfig& scene) {
     if (scene.particles) {
         const ParticleConfig& p = *scene.particles;
         setup.spacing = double(p.lattice());
-        for (const FluidType& f : p.fluids)
-            setup.lattice_mass.push_back(sph::lattice_mass(double(f.rest_density), double(p.lattice()), double(p.h)));
+        // The mass the engine gives a lattice particle of each fluid (it depends on the solver's kernel).
+        for (std::size_t f = 0; f < p.fluids.size(); ++f) setup.lattice_mass.push_back(sph::lattice_mass(p, int(f)));
     }
     if (scene.grid) {
         setup.dye_layers = int(scene.grid->layers.size());

@@ -560,8 +560,8 @@ double lattice_points(double length, double spacing) {
 
 ParticleConfig read_particles(const Reader& r, const std::optional<GridConfig>& grid) {
     r.expect_object({"domain", "h", "spacing", "capacity", "eos", "gravity", "interface_tension",
-                     "restitution", "friction", "substeps", "cfl", "fluids", "obstacles", "blocks",
-                     "hoses", "bursts", "kill_zones"});
+                     "restitution", "friction", "substeps", "cfl", "energy_margin", "speed_margin", "fluids",
+                     "obstacles", "blocks", "hoses", "bursts", "kill_zones"});
     ParticleConfig p;
     p.domain = read_domain(r, grid);
     const double h_max = double(std::min(p.domain.x, p.domain.y)) / 4.0;
@@ -582,6 +582,14 @@ ParticleConfig read_particles(const Reader& r, const std::optional<GridConfig>& 
     if (auto v = r.find("friction")) p.friction = v->number(kUnit);
     if (auto v = r.find("substeps")) p.substeps = v->integer(0, 1000);
     if (auto v = r.find("cfl")) p.cfl = v->number(Bounds{0.0, 2.0, true, false});
+    // The energy and speed monitor (docs/stability.md); 0 turns a rule off.
+    if (auto v = r.find("energy_margin")) {
+        p.energy_margin = v->number(Bounds{0.0, 100.0, false, false});
+        if (p.energy_margin > 0.0f && p.energy_margin < 1.0f)
+            v->fail(show(v->node()) + " is below 1: a run could not even keep the energy it started with",
+                    "0 (off) or a number in [1, 100]");
+    }
+    if (auto v = r.find("speed_margin")) p.speed_margin = v->number(Bounds{0.0, 1000.0, false, false});
 
     const std::string fluids_allowed =
         "an array of 1 to " + std::to_string(kMaxFluidTypes) + " fluid objects";
@@ -834,6 +842,19 @@ std::vector<std::string> scene_warnings(const SceneConfig& scene) {
                       "particles.fluids[%zu].viscosity: %g is below %.3g = 0.005 rest_density h sqrt(stiffness); "
                       "the pressure noise is not damped and the fluid may boil at rest (docs/stability.md)",
                       k, double(f.viscosity), minimum);
+        out.push_back(scene.name + ": " + text);
+    }
+    // Hoses faster than their lattice holds: rows closer than the spacing crowd the nozzle and
+    // explode into spray (docs/stability.md "Emitters").
+    for (const HoseClamp& c : hose_clamps(p)) {
+        char text[400];
+        std::snprintf(text, sizeof(text),
+                      "particles.hoses[%zu].rate: %g particles/s is more than its lattice holds; the rate that fits is "
+                      "%.4g (speed x particles across / spacing%s); %s",
+                      c.hose, double(c.requested), double(c.allowed),
+                      p.solver == ParticleSolver::Wcsph ? " x 0.8 for wcsph" : "",
+                      c.clamped ? "the engine emits at that rate"
+                                : "muller emits as asked, which may blow up into spray");
         out.push_back(scene.name + ": " + text);
     }
     return out;

@@ -16,7 +16,7 @@ std::vector<NewParticle> block_particles(const ParticleConfig& cfg) {
     std::vector<NewParticle> out;
     const double s = cfg.lattice();
     for (const Block& b : cfg.blocks) {
-        const double m = lattice_mass(cfg.fluids[std::size_t(b.fluid)].rest_density, s, cfg.h);
+        const double m = lattice_mass(cfg, b.fluid);
         // Lattice points per side; a ratio within 1e-3 of a whole number counts as that
         // number, so float noise in the scene's numbers never drops a row.
         const int nx = std::max(1, int(std::floor((double(b.max.x) - double(b.min.x)) / s + 1e-3)));
@@ -29,11 +29,46 @@ std::vector<NewParticle> block_particles(const ParticleConfig& cfg) {
     return out;
 }
 
+namespace {
+
+// Particles across a hose's nozzle: its width filled at the lattice spacing.
+int across_of(const Hose& hose, double s) { return std::max(1, int(std::lround(double(hose.width) / s))); }
+
+// The most particles per second a hose's lattice holds: rows `across` wide one lattice
+// spacing apart along the jet, leaving at `speed` (x 0.8 for wcsph: docs/stability.md).
+double lattice_rate(const ParticleConfig& cfg, const Hose& hose) {
+    if (!(double(hose.speed) > 0.0) || !std::isfinite(double(hose.speed))) return 0.0;
+    const double s = cfg.lattice();
+    const double share = cfg.solver == ParticleSolver::Wcsph ? 0.8 : 1.0;
+    return share * double(hose.speed) * across_of(hose, s) / s;
+}
+
+}  // namespace
+
+double hose_rate(const ParticleConfig& cfg, const Hose& hose) {
+    const double rate = double(hose.rate);
+    if (!(rate > 0.0) || !std::isfinite(rate)) return 0.0;
+    // Müller's reference mode emits as asked (scene_warnings still names the hose).
+    if (cfg.solver == ParticleSolver::Muller) return rate;
+    return std::min(rate, hose_lattice_rate(cfg, hose));
+}
+
+double hose_lattice_rate(const ParticleConfig& cfg, const Hose& hose) {
+    const double rate = double(hose.rate);
+    const double fits = lattice_rate(cfg, hose);
+    // Within 1e-4 of the lattice rate counts as it (float noise in the scene's numbers).
+    return rate > fits * (1.0 + 1e-4) ? fits : rate;
+}
+
 Emitters::Emitters(const ParticleConfig& cfg)
     : cfg_(cfg), burst_done_(cfg.bursts.size(), false) {
     // The first row leaves the nozzle at the first step.
-    for (const Hose& h : cfg.hoses) hose_front_.push_back(double(h.speed) * double(h.width) / double(h.rate));
-    for (const FluidType& f : cfg.fluids) fluid_mass_.push_back(lattice_mass(f.rest_density, cfg.lattice(), cfg.h));
+    for (const Hose& h : cfg.hoses) {
+        const double rate = hose_rate(cfg, h);
+        rate_.push_back(rate);
+        hose_front_.push_back(rate > 0.0 ? double(h.speed) * double(h.width) / rate : 0.0);
+    }
+    for (std::size_t f = 0; f < cfg.fluids.size(); ++f) fluid_mass_.push_back(lattice_mass(cfg, int(f)));
 }
 
 std::vector<NewParticle> Emitters::emit(double t, double dt) {
@@ -41,13 +76,14 @@ std::vector<NewParticle> Emitters::emit(double t, double dt) {
     const double s = cfg_.lattice();
     for (std::size_t k = 0; k < cfg_.hoses.size(); ++k) {
         const Hose& hose = cfg_.hoses[k];
-        if (t < double(hose.start) || t >= double(hose.stop)) continue;
+        if (t < double(hose.start) || t >= double(hose.stop) || !(rate_[k] > 0.0)) continue;
         // Rows of `across` particles fill the nozzle's width at the lattice spacing; rows
         // follow each other at `gap` along the jet, so that rate particles leave per second.
         // Rows keep that exact spacing across steps (each step moves the newest row on by
         // speed dt and fills the gap behind it), so no two particles ever start too close.
-        const int across = std::max(1, int(std::lround(double(hose.width) / s)));
-        const double gap = double(hose.speed) * across / double(hose.rate);
+        // The rate is clamped to what the lattice holds (hose_rate), so gap >= s.
+        const int across = across_of(hose, s);
+        const double gap = double(hose.speed) * across / rate_[k];
         const glm::dvec2 dir(hose.direction), side(-dir.y, dir.x);
         double& front = hose_front_[k];
         front += double(hose.speed) * dt;
@@ -79,3 +115,28 @@ std::vector<NewParticle> Emitters::emit(double t, double dt) {
 }
 
 }  // namespace slosh::sph
+
+namespace slosh {
+
+std::vector<HoseClamp> hose_clamps(const ParticleConfig& cfg) {
+    std::vector<HoseClamp> out;
+    for (std::size_t k = 0; k < cfg.hoses.size(); ++k) {
+        const double rate = double(cfg.hoses[k].rate);
+        if (!(rate > 0.0) || !std::isfinite(rate)) continue;
+        const double allowed = sph::hose_lattice_rate(cfg, cfg.hoses[k]);
+        if (allowed < rate) out.push_back({k, cfg.hoses[k].rate, float(allowed), cfg.solver != ParticleSolver::Muller});
+    }
+    return out;
+}
+
+const char* particle_solver_name(ParticleSolver s) {
+    switch (s) {
+        case ParticleSolver::Dfsph: return "dfsph";
+        case ParticleSolver::Pbf: return "pbf";
+        case ParticleSolver::Wcsph: return "wcsph";
+        case ParticleSolver::Muller: return "muller";
+    }
+    return "?";
+}
+
+}  // namespace slosh

@@ -19,6 +19,12 @@ struct NewParticle {
 // The particles of every block (row by row, blocks in scene order).
 std::vector<NewParticle> block_particles(const ParticleConfig& cfg);
 
+// The rate a hose emits at: its own, clamped to the most its lattice holds (slosh::hose_clamps
+// lists the clamped ones); 0 for a hose that cannot emit (no speed or no rate).
+double hose_rate(const ParticleConfig& cfg, const Hose& hose);
+// The most a hose's lattice holds, or its own rate when that is less (any solver).
+double hose_lattice_rate(const ParticleConfig& cfg, const Hose& hose);
+
 // Emission during the step [t, t + dt): hoses and bursts due. Holds each hose's fractional
 // particle count between steps.
 class Emitters {
@@ -29,6 +35,7 @@ public:
 private:
     const ParticleConfig& cfg_;
     std::vector<double> hose_front_;   // distance of each hose's newest row from its nozzle
+    std::vector<double> rate_;         // each hose's rate after the clamp
     std::vector<bool> burst_done_;
     std::vector<double> fluid_mass_;
 };

@@ -20,11 +20,27 @@ namespace {
 
 constexpr std::uint32_t kLocal = 128;            // particles per workgroup
 constexpr std::uint32_t kScanBlock = 1024;       // values per scan_blocks workgroup
-// Bytes per particle slot: pos, vel, acc (vec2), mass, fluid, density, pressure, cell,
-// sorted, id, slot_of (4 bytes each). The one rule behind the buffers below and memory_need().
-constexpr std::size_t kBytesPerParticle = 3 * 8 + 8 * 4;
-// Bytes per neighbour-grid cell: cell_start, cell_count, cursor.
+// Bytes per particle slot, every solver: pos, vel, acc (vec2), mass, fluid, density,
+// pressure, cell, sorted, id, slot_of (4 bytes each); volume, theta, kappa, kappa_v, sink,
+// work (4 each), pred, dv_wall (vec2). The incompressible solvers add factor, dkappa, rank,
+// live_slot, the list count (4 each), aux (vec2), the list (kMaxNeighbours x 4) and the
+// reorder scratch (5 vec2 + 9 words); dfsph the cached gradients (kMaxNeighbours x 8). The
+// one rule behind the buffers below and memory_need().
+constexpr std::size_t kBytesPerParticle = 3 * 8 + 8 * 4 + 6 * 4 + 2 * 8;
+constexpr std::size_t kBytesIncompressible = 5 * 4 + 8 + kMaxNeighbours * 4 + 5 * 8 + 9 * 4;
+constexpr std::size_t kBytesDfsph = kMaxNeighbours * 8;
+// Bytes per neighbour-grid cell: cell_start, cell_count, cursor; the boundary's three more.
 constexpr std::size_t kBytesPerCell = 3 * 4;
+constexpr std::size_t kBytesPerBoundaryCell = 3 * 4;
+// Bytes per boundary particle: bpos, bvel (vec2), bvol, bcell, bsorted.
+constexpr std::size_t kBytesPerBoundary = 2 * 8 + 3 * 4;
+
+std::size_t particle_bytes(const ParticleConfig& cfg) {
+    std::size_t b = kBytesPerParticle;
+    if (cfg.solver != ParticleSolver::Muller) b += kBytesIncompressible;
+    if (cfg.solver == ParticleSolver::Dfsph) b += kBytesDfsph;
+    return b;
+}
 
 struct RenderPush {
     SphPush s;
@@ -58,38 +74,111 @@ std::uint64_t ParticleFluid::neighbour_cells_needed(const ParticleConfig& cfg, g
 frame::MemoryNeed ParticleFluid::memory_need(const ParticleConfig& cfg, glm::vec2 domain) {
     const glm::ivec2 c = neighbour_cells(cfg, domain);
     const std::size_t cells = std::size_t(c.x) * std::size_t(c.y);
-    return {"particles.capacity", std::to_string(cfg.capacity),
-            std::size_t(cfg.capacity) * kBytesPerParticle + cells * kBytesPerCell, 0.5, "at most half"};
+    std::size_t bytes = std::size_t(cfg.capacity) * particle_bytes(cfg) + cells * kBytesPerCell;
+    if (cfg.solver != ParticleSolver::Muller) {
+        // The boundary particles: ~2 layers along the walls' perimeter and each obstacle's.
+        const double s = cfg.lattice(), L = boundary_layers(cfg);
+        double n = 2.0 * L * (double(domain.x) + double(domain.y)) / s + 4.0 * L * L;
+        for (const Obstacle& o : cfg.obstacles)
+            n += o.shape == Obstacle::Shape::Box ? (double(o.max.x) - o.min.x + s) * (double(o.max.y) - o.min.y + s) / (s * s)
+                                                 : 2.0 * 3.1416 * (double(o.radius) + s) * L / s + 3.0 * L;
+        bytes += std::size_t(std::min(n, 1e15)) * kBytesPerBoundary + cells * kBytesPerBoundaryCell;
+    }
+    return {"particles.capacity", std::to_string(cfg.capacity), bytes, 0.5, "at most half"};
+}
+
+double ParticleFluid::potential(glm::dvec2 x) const {
+    return -(double(cfg_.gravity.x) * x.x + double(cfg_.gravity.y) * x.y) + phi0_;
 }
 
 ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::vec2 domain, const RenderConfig& render)
     : ctx_(ctx), cfg_(cfg), domain_(domain), emitters_(cfg_) {
     cells_ = neighbour_cells(cfg, domain);
     n_cells_ = std::uint32_t(cells_.x) * std::uint32_t(cells_.y);
+    clamped_ = hose_clamps(cfg_);
     const auto cap = std::size_t(cfg.capacity);
+    const bool solver = incompressible();
     auto device = [&](std::size_t bytes) { return gpu::Buffer(ctx, std::max<std::size_t>(bytes, 16)); };
-    pos_ = device(cap * 8);
-    vel_ = device(cap * 8);
-    acc_ = device(cap * 8);
-    mass_ = device(cap * 4);
-    fluid_ = device(cap * 4);
-    density_ = device(cap * 4);
-    pressure_ = device(cap * 4);
-    cell_ = device(cap * 4);
-    sorted_ = device(cap * 4);
-    id_ = device(cap * 4);
-    slot_of_ = device(cap * 4);
+    auto per_particle = [&](std::size_t bytes, bool needed = true) { return device(needed ? cap * bytes : 0); };
+    pos_ = per_particle(8);
+    vel_ = per_particle(8);
+    acc_ = per_particle(8);
+    mass_ = per_particle(4);
+    fluid_ = per_particle(4);
+    density_ = per_particle(4);
+    pressure_ = per_particle(4);
+    cell_ = per_particle(4);
+    sorted_ = per_particle(4);
+    id_ = per_particle(4);
+    slot_of_ = per_particle(4);
+    volume_ = per_particle(4);
+    theta_ = per_particle(4);
+    kappa_ = per_particle(4);
+    kappa_v_ = per_particle(4);
+    sink_ = per_particle(4);
+    work_ = per_particle(4);
+    pred_ = per_particle(8);
+    dv_wall_ = per_particle(8);
+    factor_ = per_particle(4, solver);
+    dkappa_ = per_particle(4, solver);
+    rank_ = per_particle(4, solver);
+    live_slot_ = per_particle(4, solver);
+    nbr_count_ = per_particle(4, solver);
+    aux_ = per_particle(8, solver);
+    nbr_ = per_particle(kMaxNeighbours * 4, solver);
+    nbr_grad_ = per_particle(kMaxNeighbours * 8, cfg.solver == ParticleSolver::Dfsph);
+    reorder_ = per_particle(5 * 8 + 9 * 4, solver);
     generation_.assign(cap, 0);
     cell_start_ = device(n_cells_ * 4);
     cell_count_ = device(n_cells_ * 4);
     cursor_ = device(n_cells_ * 4);
-    block_sums_ = device((n_cells_ + kScanBlock - 1) / kScanBlock * 4);
+    const std::size_t scanned = std::max<std::size_t>(n_cells_, solver ? cap : 0);
+    block_sums_ = device((scanned + kScanBlock - 1) / kScanBlock * 4);
+
+    // Boundary particles (the incompressible solvers) and their own neighbour grid.
+    if (solver) boundary_ = boundary_particles(cfg_, domain);
+    const std::size_t nb = boundary_.size();
+    bpos_ = device(nb * 8);
+    bvel_ = device(nb * 8);
+    bvol_ = device(nb * 4);
+    bcell_ = device(nb * 4);
+    bsorted_ = device(nb * 4);
+    bcell_start_ = device(solver ? n_cells_ * 4 : 0);
+    bcell_count_ = device(solver ? n_cells_ * 4 : 0);
+    bcursor_ = device(solver ? n_cells_ * 4 : 0);
+    monitor_ = device(16);
+    partials_ = device((cap + 1023) / 1024 * 16);
+
     ctx.run_now([&](VkCommandBuffer cmd) {
         for (const gpu::Buffer* b : {&pos_, &vel_, &acc_, &mass_, &fluid_, &density_, &pressure_, &cell_, &sorted_,
-                                     &cell_start_, &cell_count_, &cursor_, &block_sums_})
+                                     &cell_start_, &cell_count_, &cursor_, &block_sums_, &volume_, &theta_, &kappa_,
+                                     &kappa_v_, &sink_, &work_, &pred_, &dv_wall_, &factor_, &dkappa_, &rank_,
+                                     &live_slot_, &nbr_count_, &aux_, &nbr_, &nbr_grad_, &reorder_, &bcell_start_,
+                                     &bcell_count_, &bcursor_, &monitor_, &partials_})
             vkCmdFillBuffer(cmd, b->handle(), 0, VK_WHOLE_SIZE, 0);
         for (const gpu::Buffer* b : {&id_, &slot_of_}) vkCmdFillBuffer(cmd, b->handle(), 0, VK_WHOLE_SIZE, kNoParticle);
     });
+    if (nb) {
+        bpos_.upload(boundary_.x);
+        bvel_.upload(boundary_.v);
+        bvol_.upload(boundary_.V);
+    }
+    ReorderTargets targets{};
+    if (solver) {
+        const VkDeviceAddress r = reorder_.address();
+        std::size_t o = 0;
+        for (VkDeviceAddress* t : {&targets.pos, &targets.vel, &targets.acc, &targets.pred, &targets.dv_wall}) {
+            *t = r + o;
+            o += cap * 8;
+        }
+        for (VkDeviceAddress* t : {&targets.mass, &targets.fluid, &targets.density, &targets.pressure, &targets.id,
+                                   &targets.volume, &targets.theta, &targets.kappa, &targets.kappa_v}) {
+            *t = r + o;
+            o += cap * 4;
+        }
+    }
+    reorder_targets_ = device(sizeof(targets));
+    reorder_targets_.upload(&targets, sizeof(targets));
 
     std::vector<FluidBlock> fluids;
     for (const FluidType& f : cfg.fluids)
@@ -107,7 +196,23 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
     kill_ = device(kill.size() * 4);
     kill_.upload(kill);
 
+    // The potential's zero at the domain's lowest corner along gravity, and the domain's extent
+    // along it (the monitor's speed bound, the statistics of the fluid's depth).
+    const glm::dvec2 g(cfg.gravity);
+    const double gl = std::sqrt(g.x * g.x + g.y * g.y);
+    double lo = 1e300, hi = -1e300;
+    for (glm::dvec2 c : {glm::dvec2(0, 0), glm::dvec2(domain.x, 0), glm::dvec2(0, domain.y), glm::dvec2(domain.x, domain.y)}) {
+        lo = std::min(lo, -(g.x * c.x + g.y * c.y));
+        hi = std::max(hi, -(g.x * c.x + g.y * c.y));
+    }
+    phi0_ = -lo;
+    h_domain_ = gl > 0 ? float((hi - lo) / gl) : 0.0f;
+
     const KernelConstants k(cfg.h);
+    const SmoothingKernel sk(cfg.kernel, cfg.h);
+    const double V0_lat = lattice_volume(cfg.kernel, cfg.lattice(), cfg.h);
+    // D of a full lattice (the scale of dfsph's floor on D and of pbf's relaxation).
+    const double d_lat = pbf_lattice_denominator(cfg) * V0_lat;
     SystemBlock sys{pos_.address(), vel_.address(), acc_.address(), mass_.address(), fluid_.address(),
                     density_.address(), pressure_.address(), cell_.address(), sorted_.address(),
                     cell_start_.address(), cell_count_.address(), block_sums_.address(), cursor_.address(),
@@ -116,7 +221,42 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
                     cfg.h, cfg.h * cfg.h, float(k.poly6), float(k.grad_poly6),
                     float(k.lap_poly6), float(k.grad_spiky), float(k.lap_visc), 0.1f * cfg.h,
                     {cells_.x, cells_.y}, std::uint32_t(solids.size()), std::uint32_t(cfg.kill_zones.size()),
-                    cfg.interface_tension, cfg.restitution, cfg.friction, 0.1f / cfg.h};
+                    cfg.interface_tension, cfg.restitution, cfg.friction, 0.1f / cfg.h,
+                    volume_.address(), theta_.address(), kappa_.address(), kappa_v_.address(), factor_.address(),
+                    dkappa_.address(), aux_.address(), pred_.address(), dv_wall_.address(), sink_.address(),
+                    work_.address(), nbr_.address(), nbr_count_.address(), nbr_grad_.address(), bpos_.address(),
+                    bvol_.address(), bvel_.address(), bcell_start_.address(), bcell_count_.address(),
+                    bsorted_.address(), bcell_.address(), bcursor_.address(), rank_.address(), live_slot_.address(),
+                    monitor_.address(), partials_.address(),
+                    float(sk.sigma), float(sk.sigma / cfg.h), cfg.lattice(), float(V0_lat),
+                    1.0f, 0.0f, cfg.artificial_viscosity, cfg.xsph,
+                    float(1e-3 * pbf_lattice_denominator(cfg)), 0.5f, float(phi0_), 0.01f * cfg.h * cfg.h,
+                    cfg.kernel == ParticleKernel::Wendland ? 1u : 0u, kMaxNeighbours, std::uint32_t(nb),
+                    std::uint32_t(cfg.capacity),
+                    cfg.friction, 0.95f, h_domain_, float(1e-6 * d_lat)};
+
+    // The initial blocks, the sources' speeds and the fluid's initial depth (step rules, the
+    // monitor's bound, wcsph's sound speed).
+    const std::vector<NewParticle> blocks = block_particles(cfg_);
+    double top = 0, bottom = 1e300;
+    auto height = [&](glm::dvec2 x) { return gl > 0 ? potential(x) / gl : 0.0; };
+    for (const NewParticle& p : blocks) {
+        initial_speed_ = std::max(initial_speed_, float(glm::length(p.v)));
+        top = std::max(top, height(p.x) + 0.5 * cfg.lattice());
+        bottom = std::min(bottom, height(p.x) - 0.5 * cfg.lattice());
+    }
+    for (const Hose& h : cfg_.hoses) {
+        initial_speed_ = std::max(initial_speed_, h.speed);
+        top = std::max(top, height(glm::dvec2(h.position)));
+    }
+    for (const Burst& b : cfg_.bursts) {
+        initial_speed_ = std::max(initial_speed_, b.speed + glm::length(b.velocity));
+        top = std::max(top, height(glm::dvec2(b.position)) + b.radius);
+    }
+    initial_depth_ = float(blocks.empty() ? top : top - bottom);
+    v_src_ = initial_speed_;
+    if (cfg.solver == ParticleSolver::Wcsph) c0_ = float(wcsph_sound_speed(cfg_, initial_speed_, top));
+    sys.c0 = c0_;
     system_ = device(sizeof(sys));
     system_.upload(&sys, sizeof(sys));
 
@@ -136,34 +276,65 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
     scan_add_ = std::make_unique<gpu::Kernel>(ctx, "scan_add", sizeof(ScanPush), 256);
     scatter_ = kernel("sph_scatter", sizeof(SphPush));
     sort_cells_ = kernel("sph_sort_cells", sizeof(SphPush));
-    density_k_ = kernel("sph_density", sizeof(SphPush), {std::uint32_t(cfg.eos)});
-    forces_ = kernel("sph_forces", sizeof(SphPush),
-                     {surface ? 1u : 0u, cfg.interface_tension > 0 ? 1u : 0u, viscous ? 1u : 0u});
-    integrate_ = kernel("sph_integrate", sizeof(SphPush));
     render_ = std::make_unique<gpu::Kernel>(ctx, "render_particles", sizeof(RenderPush), 16, 16);
     edit_ = kernel("sph_edit", sizeof(EditPush));
     impulse_ = kernel("sph_push", sizeof(ImpulsePush));
     export_ = kernel("sph_export", sizeof(ExportPush));
+    sum_energy_ = std::make_unique<gpu::Kernel>(ctx, "sph_sum_energy", sizeof(SphPush), 256);
+    check_energy_ = std::make_unique<gpu::Kernel>(ctx, "sph_check_energy", sizeof(MonitorPush), 256);
+    if (!solver) {
+        density_k_ = kernel("sph_density", sizeof(SphPush), {std::uint32_t(cfg.eos)});
+        forces_ = kernel("sph_forces", sizeof(SphPush),
+                         {surface ? 1u : 0u, cfg.interface_tension > 0 ? 1u : 0u, viscous ? 1u : 0u});
+        integrate_ = kernel("sph_integrate", sizeof(SphPush));
+    } else {
+        find_neighbours_ = kernel("sph_find_neighbours", sizeof(SphPush));
+        reorder_k_ = kernel("sph_reorder", sizeof(ReorderPush));
+        advect_ = kernel("sph_advect", sizeof(SphPush));
+        filter_ = kernel("sph_filter_velocity", sizeof(SphPush));
+        if (cfg.solver == ParticleSolver::Dfsph) {
+            dfsph_forces_ = kernel("sph_dfsph_forces", sizeof(SphPush), {viscous ? 1u : 0u});
+            dfsph_solve_ = kernel("sph_dfsph_solve", sizeof(FlagsPush));
+            apply_pressure_ = kernel("sph_apply_pressure", sizeof(SphPush));
+            density_factor_ = kernel("sph_density_factor", sizeof(SphPush));
+        } else if (cfg.solver == ParticleSolver::Pbf) {
+            pbf_predict_ = kernel("sph_pbf_predict", sizeof(SphPush), {viscous ? 1u : 0u});
+            pbf_solve_ = kernel("sph_pbf_solve", sizeof(PositionsPush));
+            pbf_correct_ = kernel("sph_pbf_correct", sizeof(PositionsPush));
+            pbf_update_ = kernel("sph_pbf_update", sizeof(PositionsPush));
+        } else {
+            wcsph_density_ = kernel("sph_wcsph_density", sizeof(SphPush));
+            wcsph_forces_ = kernel("sph_wcsph_forces", sizeof(SphPush), {viscous ? 1u : 0u});
+        }
+    }
     scratch_stats_ = device(status_bytes());
     stats_target_ = scratch_stats_.address();
 
-    // The initial blocks, written now.
-    const std::vector<NewParticle> blocks = block_particles(cfg_);
-    for (const NewParticle& p : blocks) initial_speed_ = std::max(initial_speed_, float(glm::length(p.v)));
-    for (const Hose& h : cfg_.hoses) initial_speed_ = std::max(initial_speed_, h.speed);
-    for (const Burst& b : cfg_.bursts) initial_speed_ = std::max(initial_speed_, b.speed + glm::length(b.velocity));
+    // The boundary particles' neighbour grid, and the initial blocks, written now.
+    if (solver && nb) {
+        gpu::Buffer status(ctx_, sizeof(gpu::StatusHeader), gpu::Memory::Readback);
+        ctx_.run_now([&](VkCommandBuffer cmd) {
+            gpu::Recorder rec(cmd, status.address());
+            rec.pass("bin_boundary");
+            record_bin_boundary(rec);
+        });
+    }
     import_now(allocate(blocks, 0));
 }
 
 ParticleFluid::~ParticleFluid() = default;
 
-std::size_t ParticleFluid::status_bytes() const { return sizeof(SphStatsHeader) + std::size_t(cfg_.capacity) * 4; }
+std::size_t ParticleFluid::status_bytes() const { return sizeof(SphStatsHeader) + std::size_t(cfg_.capacity) * 8; }
 
 std::size_t ParticleFluid::device_bytes() const {
     std::size_t total = 0;
     for (const gpu::Buffer* b : {&pos_, &vel_, &acc_, &mass_, &fluid_, &density_, &pressure_, &cell_, &sorted_,
                                  &id_, &slot_of_, &cell_start_, &cell_count_, &cursor_, &block_sums_, &fluids_,
-                                 &solids_, &kill_, &system_, &render_params_, &scratch_stats_})
+                                 &solids_, &kill_, &system_, &render_params_, &scratch_stats_, &volume_, &theta_,
+                                 &kappa_, &kappa_v_, &factor_, &dkappa_, &aux_, &pred_, &dv_wall_, &sink_, &work_,
+                                 &nbr_, &nbr_count_, &nbr_grad_, &bpos_, &bvol_, &bvel_, &bcell_start_, &bcell_count_,
+                                 &bsorted_, &bcell_, &bcursor_, &rank_, &live_slot_, &monitor_, &partials_, &reorder_,
+                                 &reorder_targets_})
         total += b->size();
     return total;
 }
@@ -178,14 +349,19 @@ std::vector<ParticleRecord> ParticleFluid::allocate(const std::vector<NewParticl
     // Slots freed by kill zones in retired frames are known by now, whatever the caller's
     // pattern of waits (frame/frame.hpp kFramesInFlight).
     for (auto it = stats_.begin(); it != stats_.end() && it->first <= retired;) {
-        for (std::uint32_t i : it->second.killed) {
-            free_slots_.push_back(i);
-            ++generation_[i];   // the old id names nothing from now on
+        for (std::uint32_t i : it->second.killed) free_slots_.push_back(i);
+        for (std::uint32_t id : it->second.killed_id) {
+            const std::uint32_t index = id & 0xffffffu;
+            if (index >= generation_.size()) continue;
+            free_ids_.push_back(index);
+            ++generation_[index];   // the old id names nothing from now on
         }
         it->second.killed.clear();
+        it->second.killed_id.clear();
         ++it;
     }
     std::sort(free_slots_.begin(), free_slots_.end(), std::greater<>());
+    std::sort(free_ids_.begin(), free_ids_.end(), std::greater<>());
     std::vector<ParticleRecord> out;
     for (const NewParticle& p : particles) {
         std::uint32_t slot;
@@ -198,9 +374,17 @@ std::vector<ParticleRecord> ParticleFluid::allocate(const std::vector<NewParticl
             ++refused_;
             continue;
         }
+        // The id's index: the lowest free one (never more indices than live particles).
+        std::uint32_t index;
+        if (!free_ids_.empty()) {
+            index = free_ids_.back();
+            free_ids_.pop_back();
+        } else {
+            index = ids_used_++;
+        }
         ++alive_;
         out.push_back({{float(p.x.x), float(p.x.y)}, {float(p.v.x), float(p.v.y)}, float(p.m), std::uint32_t(p.fluid), slot,
-                       make_id(slot, generation_[slot])});
+                       make_id(index, generation_[index])});
     }
     return out;
 }
@@ -225,13 +409,14 @@ void ParticleFluid::record_import(gpu::Recorder& rec, VkDeviceAddress records, s
 
 int ParticleFluid::substeps_for(int retired, double dt) const {
     if (cfg_.substeps > 0) return cfg_.substeps;
-    float v = initial_speed_, a = glm::length(cfg_.gravity);
+    float v = initial_speed_, a = glm::length(cfg_.gravity), depth = initial_depth_;
     // The newest frame that every run has finished by now, whatever its pattern of waits.
     if (auto it = stats_.find(retired); it != stats_.end()) {
         v = std::max(v, it->second.max_speed);
         a = std::max(a, it->second.max_accel);
+        if (it->second.depth >= 0) depth = it->second.depth;
     }
-    const double sub = adaptive_dt(cfg_, v, a);
+    const double sub = incompressible() ? solver_dt(cfg_, v, a, depth, c0_) : adaptive_dt(cfg_, v, a);
     const double asked = std::ceil(dt / sub - 1e-9);
     return asked >= double(kMaxSubsteps) ? kMaxSubsteps + 1 : std::max(1, int(asked));   // kMaxSubsteps + 1: "more"
 }
@@ -242,10 +427,20 @@ void ParticleFluid::harvest(const frame::Retired& retired) {
     FrameStats s;
     std::memcpy(&s.max_speed, &header.max_speed, 4);
     std::memcpy(&s.max_accel, &header.max_accel, 4);
+    float top = 0, depth_lo = 0;
+    std::memcpy(&top, &header.max_height, 4);
+    std::memcpy(&depth_lo, &header.max_depth, 4);
+    // Heights are measured when particles move; a frame where none moved measured nothing.
+    if (header.max_height != 0 || header.max_depth != 0) s.depth = std::max(0.0f, top - (h_domain_ - depth_lo)) + cfg_.lattice();
     const std::uint32_t killed = std::min(header.killed, std::uint32_t(cfg_.capacity));
-    s.killed.resize(killed);
-    if (killed) std::memcpy(s.killed.data(), retired.region + sizeof(header), killed * 4);
+    std::vector<std::uint32_t> pairs(std::size_t(killed) * 2);
+    if (killed) std::memcpy(pairs.data(), retired.region + sizeof(header), std::size_t(killed) * 8);
+    for (std::uint32_t k = 0; k < killed; ++k) {
+        s.killed.push_back(pairs[2 * k]);
+        s.killed_id.push_back(pairs[2 * k + 1]);
+    }
     std::sort(s.killed.begin(), s.killed.end());
+    std::sort(s.killed_id.begin(), s.killed_id.end());
     alive_ -= std::uint32_t(s.killed.size());   // now; the slots are reused once the frame counts as retired
     stats_[retired.frame] = std::move(s);
     harvest_edits(retired.frame);
@@ -355,6 +550,10 @@ bool ParticleFluid::move_obstacle(std::size_t index, const Obstacle& where, glm:
     if (solids_host_[index].kind != kind) return false;
     solids_host_[index] = solid_block(where, velocity);
     solids_moved_ = true;
+    if (incompressible()) {
+        place_obstacle(cfg_, index, where, velocity, boundary_);   // its boundary particles follow it
+        boundary_moved_ = true;
+    }
     return true;
 }
 
@@ -379,6 +578,7 @@ void ParticleFluid::record_step(frame::FrameContext& frame, const frame::Step& s
         const frame::Span span = frame.upload(records.size() * sizeof(ParticleRecord));
         std::memcpy(span.host, records.data(), span.bytes);
         address = span.address;
+        for (const ParticleRecord& r : records) v_src_ = std::max(v_src_, double(std::hypot(r.v[0], r.v[1])));
     }
     last_substeps_ = substeps_for(frame.retired(), step.dt);
     if (last_substeps_ > kMaxSubsteps) {
@@ -386,23 +586,53 @@ void ParticleFluid::record_step(frame::FrameContext& frame, const frame::Step& s
         last_substeps_ = kMaxSubsteps;
     }
     stats_target_ = frame.region;
-    record(frame.rec, address, std::uint32_t(records.size()), last_substeps_, step.dt, step.index);
+    record(frame.rec, address, std::uint32_t(records.size()), last_substeps_, step.dt, step.index, record_energy(records));
     stats_target_ = scratch_stats_.address();
+}
+
+double ParticleFluid::record_energy(const std::vector<ParticleRecord>& records) const {
+    double e = 0;
+    for (const ParticleRecord& r : records)
+        e += double(r.m) * (0.5 * (double(r.v[0]) * r.v[0] + double(r.v[1]) * r.v[1]) + potential({r.x[0], r.x[1]}));
+    return e;
 }
 
 void ParticleFluid::record_host_writes(frame::FrameContext& frame, int step) {
     if (!solids_moved_ && queued_edits_.empty() && queued_impulses_.empty()) return;
     gpu::Recorder& rec = frame.rec;
-    rec.pass("edit", step);
     stats_target_ = frame.region;   // removals join the frame's kill list
+    // The monitor: what edits, removals and impulses do to the energy is measured around them.
+    const bool measured = monitor_started_ && (!queued_edits_.empty() || !queued_impulses_.empty());
+    if (measured) {
+        rec.pass("measure_energy", step);
+        record_monitor(rec, 1, step);
+    }
+    rec.pass("edit", step);
     if (solids_moved_) {
         rec.update(solids_, solids_host_.data(), std::uint32_t(solids_host_.size() * sizeof(SolidBlock)));
+        for (const SolidBlock& b : solids_host_) v_src_ = std::max(v_src_, 2.0 * std::hypot(b.velocity[0], b.velocity[1]));
+        if (boundary_moved_ && boundary_.size()) {
+            // The moved obstacles' boundary particles, and their neighbour grid again.
+            const std::size_t n = boundary_.size();
+            const frame::Span xs = frame.upload(n * 8), vs = frame.upload(n * 8), Vs = frame.upload(n * 4);
+            std::memcpy(xs.host, boundary_.x.data(), n * 8);
+            std::memcpy(vs.host, boundary_.v.data(), n * 8);
+            std::memcpy(Vs.host, boundary_.V.data(), n * 4);
+            rec.copy(*xs.buffer, bpos_, n * 8, xs.offset, 0);
+            rec.copy(*vs.buffer, bvel_, n * 8, vs.offset, 0);
+            rec.copy(*Vs.buffer, bvol_, n * 4, Vs.offset, 0);
+            record_bin_boundary(rec);
+            lists_valid_ = false;
+        }
         solids_moved_ = false;
+        boundary_moved_ = false;
     }
     if (!queued_edits_.empty()) {
         std::vector<EditRecord> records;
-        for (const ParticleEdit& e : queued_edits_)
+        for (const ParticleEdit& e : queued_edits_) {
             records.push_back({{e.position.x, e.position.y}, {e.velocity.x, e.velocity.y}, e.mass, e.fluid, e.id, e.set});
+            if (e.set & kSetVelocity) v_src_ = std::max(v_src_, double(glm::length(e.velocity)));
+        }
         const frame::Span edits = frame.upload(records.size() * sizeof(EditRecord));
         std::memcpy(edits.host, records.data(), edits.bytes);
         PendingEdits& pending = pending_edits_[frame.frame];
@@ -413,12 +643,18 @@ void ParticleFluid::record_host_writes(frame::FrameContext& frame, int step) {
         rec.dispatch(*edit_, p.s.count, 1, p);
         pending.edits = std::move(queued_edits_);
         queued_edits_.clear();
+        lists_valid_ = false;
     }
     for (const Impulse& q : queued_impulses_) {
         ImpulsePush p{push(rec), {q.center.x, q.center.y}, {q.dv.x, q.dv.y}, q.radius};
         rec.dispatch(*impulse_, threads(), 1, p);
+        v_src_ = std::max(v_src_, double(glm::length(q.dv)));
     }
     queued_impulses_.clear();
+    if (measured) {
+        rec.pass("measure_energy", step);
+        record_monitor(rec, 2, step);
+    }
     stats_target_ = scratch_stats_.address();
 }
 
@@ -470,19 +706,43 @@ void ParticleFluid::record_export(frame::FrameContext& frame, const ExportReques
 }
 
 void ParticleFluid::record(gpu::Recorder& rec, VkDeviceAddress records, std::uint32_t import_count, int substeps,
-                           double dt, int step) {
+                           double dt, int step, double e_in) {
     if (import_count > 0) {
         rec.pass("import", step);
         record_import(rec, records, import_count);
+        lists_valid_ = false;
     }
-    for (int k = 0; k < substeps; ++k) record_substep(rec, float(dt / substeps), step);
+    if (!monitor_started_) {
+        // The budget starts at the energy after the first import: what the scene starts with.
+        rec.pass("measure_energy", step);
+        record_monitor(rec, 0, step);
+        monitor_started_ = true;
+        e_in = 0;
+    }
+    for (int k = 0; k < substeps; ++k) {
+        if (incompressible()) record_solver_substep(rec, float(dt / substeps), step, !lists_valid_);
+        else record_substep(rec, float(dt / substeps), step);
+    }
+    rec.pass("check_energy", step);
+    record_monitor(rec, 3, step, e_in);
 }
 
 std::vector<std::string_view> ParticleFluid::step_passes() {
+    // A dry recording of a first step: with an import, the monitor's start, one substep that
+    // rebuilds its lists and reorders; the schedule's state is left as it was.
+    const bool lists = lists_valid_, started = monitor_started_;
+    const std::uint64_t done = substeps_done_;
+    lists_valid_ = false;
+    monitor_started_ = false;
+    substeps_done_ = 0;
     gpu::Recorder dry = gpu::Recorder::dry();
-    record(dry, 0, 1, 1, 1.0, 0);   // with an import and one substep
+    record(dry, 0, 1, 1, 1.0, 0, 0.0);
+    lists_valid_ = lists;
+    monitor_started_ = started;
+    substeps_done_ = done;
     std::vector<std::string_view> names;
-    for (const gpu::PassMark& p : dry.passes()) names.push_back(p.name);
+    for (const gpu::PassMark& p : dry.passes())
+        if (std::find(names.begin(), names.end(), p.name) == names.end()) names.push_back(p.name);
     return names;
 }
 
@@ -494,6 +754,7 @@ void ParticleFluid::record_substep(gpu::Recorder& rec, float dt, int step) {
     record_forces(rec);
     rec.pass("integrate", step);
     record_integrate(rec, dt);
+    ++substeps_done_;
 }
 
 void ParticleFluid::record_bin(gpu::Recorder& rec, int step) {

@@ -19,8 +19,20 @@ struct SystemBlock {
     std::int32_t cells[2];
     std::uint32_t n_solids, n_kill;
     float interface_tension, restitution, friction, normal_threshold;
+    // dfsph, pbf, wcsph
+    VkDeviceAddress volume, theta, kappa, kappa_v, factor, dkappa;
+    VkDeviceAddress aux, pred, dv_wall, sink, work;
+    VkDeviceAddress nbr, nbr_count, nbr_grad;
+    VkDeviceAddress bpos, bvol, bvel, bcell_start, bcell_count, bsorted, bcell, bcursor;
+    VkDeviceAddress rank, live_slot, monitor, partials;
+    float W_c, G_c, spacing, V0_lat;
+    float wall_factor, c0, alpha, xsph;
+    float eps_pbf, omega, phi0, eta2;
+    std::uint32_t kernel_type, max_nbr, n_boundary, capacity;
+    float mu_f, theta_free, h_domain, d_floor;
 };
-static_assert(offsetof(SystemBlock, domain) == 144 && sizeof(SystemBlock) == 224);
+static_assert(offsetof(SystemBlock, domain) == 144 && offsetof(SystemBlock, volume) == 224 &&
+              offsetof(SystemBlock, W_c) == 224 + 26 * 8 && sizeof(SystemBlock) == 224 + 26 * 8 + 80);
 
 struct FluidBlock {   // std430 Fluid
     float rest_density, stiffness, viscosity, surface_tension;
@@ -41,10 +53,12 @@ static_assert(offsetof(SolidBlock, velocity) == 24 && sizeof(SolidBlock) == 32);
 struct SphStatsHeader {
     std::uint32_t max_speed;   // float bits of max |v| (non-negative floats order as uints)
     std::uint32_t max_accel;   // float bits of max |a|
-    std::uint32_t killed;      // particles removed by kill zones (their indices follow)
-    std::uint32_t pad;
+    std::uint32_t killed;      // particles removed by kill zones and removals (slot, id pairs follow)
+    std::uint32_t max_height;  // float bits: the highest particle above the domain's lowest corner (along -g)
+    std::uint32_t max_depth;   // float bits: the largest (domain height - particle height)
+    std::uint32_t pad[3];
 };
-static_assert(sizeof(SphStatsHeader) == 16);
+static_assert(sizeof(SphStatsHeader) == 32);
 
 // SPH_HEADER
 struct SphPush {
@@ -54,6 +68,39 @@ struct SphPush {
     std::uint32_t extra;   // integrate: capacity of the kill list
 };
 static_assert(offsetof(SphPush, stats) == 16 && sizeof(SphPush) == 40);
+
+// Solver passes with one more word (dfsph_solve: bit 0 = the first iteration).
+struct FlagsPush {
+    SphPush s;
+    std::uint32_t flags, pad;
+};
+static_assert(sizeof(FlagsPush) == 48);
+
+// pbf passes: the positions read (P) and written (Q).
+struct PositionsPush {
+    SphPush s;
+    VkDeviceAddress P, Q;
+};
+static_assert(sizeof(PositionsPush) == 56);
+
+// sph_reorder: the scratch arrays (Targets in kernels/sph_reorder.comp).
+struct ReorderTargets {
+    VkDeviceAddress pos, vel, acc, pred, dv_wall, mass, fluid, density, pressure, id, volume, theta, kappa, kappa_v;
+};
+struct ReorderPush {
+    SphPush s;
+    VkDeviceAddress targets;
+};
+static_assert(sizeof(ReorderPush) == 48);
+
+// sph_check_energy.
+struct MonitorPush {
+    SphPush s;
+    std::uint32_t flags, groups;
+    float e_in, energy_margin, speed_bound;
+    float slack;   // J per kg: the rounding floor of a tiny budget
+};
+static_assert(sizeof(MonitorPush) == 64);
 
 struct ImportPush {
     SphPush s;

@@ -26,3 +26,30 @@ double adaptive_dt(const ParticleConfig& cfg, double max_speed, double max_accel
 }
 
 }  // namespace slosh::sph
+
+namespace slosh::sph {
+
+double solver_dt(const ParticleConfig& cfg, double max_speed, double max_accel, double depth, double c0) {
+    const double h = cfg.h, s = cfg.lattice(), g = std::sqrt(double(cfg.gravity.x) * cfg.gravity.x + double(cfg.gravity.y) * cfg.gravity.y);
+    double dt;
+    if (cfg.solver == ParticleSolver::Wcsph) {
+        dt = 0.2 * h / (c0 + max_speed);
+        if (max_accel > 0) dt = std::min(dt, 0.25 * std::sqrt(h / max_accel));
+    } else {
+        const double speed = std::max(max_speed, std::sqrt(g * std::max(depth, 0.0)));
+        dt = speed > 0 ? double(cfg.courant_number()) * s / speed : 1e30;
+    }
+    const double self = lattice_volume(cfg.kernel, s, h) * SmoothingKernel(cfg.kernel, h).W(0.0);
+    for (const FluidType& f : cfg.fluids)
+        if (f.viscosity > 0) dt = std::min(dt, 0.125 * h * h * double(f.rest_density) * self / double(f.viscosity));
+    return dt;
+}
+
+double wcsph_sound_speed(const ParticleConfig& cfg, double v_src, double fill_height) {
+    if (cfg.sound_speed > 0) return cfg.sound_speed;
+    const double g = std::sqrt(double(cfg.gravity.x) * cfg.gravity.x + double(cfg.gravity.y) * cfg.gravity.y);
+    const double v = std::sqrt(v_src * v_src + 2.0 * g * std::max(fill_height, 0.0));
+    return std::max(10.0 * v, 1e-3);
+}
+
+}  // namespace slosh::sph

@@ -14,3 +14,19 @@ inline constexpr int kMaxSubsteps = 1000;
 double adaptive_dt(const ParticleConfig& cfg, double max_speed, double max_accel);
 
 }  // namespace slosh::sph
+
+namespace slosh::sph {
+
+// The step rules of the incompressible solvers (docs/stability.md), for the fastest particle
+// `max_speed`, the largest acceleration `max_accel` (wcsph) and the fluid's depth `depth`
+// along gravity, with the physical viscosity's rule 0.125 h² ρ_self / max μ where a fluid has
+// viscosity (ρ_self = ρ0 V0 W(0), the smallest density a particle can have):
+//   dfsph, pbf: C s / max(|v|max, sqrt(|g| D))                 (C = cfg.courant_number())
+//   wcsph:      min(0.2 h / (c0 + |v|max), 0.25 sqrt(h / |a|max))
+double solver_dt(const ParticleConfig& cfg, double max_speed, double max_accel, double depth, double c0);
+
+// wcsph's speed of sound: cfg.sound_speed, or 10 x the expected peak speed
+// sqrt(v_src² + 2 |g| fill_height) (Monaghan 1994: at most ~1 % density variation).
+double wcsph_sound_speed(const ParticleConfig& cfg, double v_src, double fill_height);
+
+}  // namespace slosh::sph

@@ -62,7 +62,7 @@ void check_validation(Simulation& sim) {
 // reads it); the first frames advance until there is one.
 const ParticleExport& frame(Simulation& sim) {
     do {
-        REQUIRE(sim.advance(false));
+        if (!sim.advance(false)) FAIL("the simulation stopped: " << (sim.blowup() ? sim.blowup()->message() : "?"));
         sim.prepare();
     } while (!sim.particle_export());
     return *sim.particle_export();

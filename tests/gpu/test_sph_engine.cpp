@@ -88,7 +88,10 @@ TEST_CASE("a particle scene lists its step passes and records import only when e
     using V = std::vector<std::string>;
     SceneConfig scene = scene_of(small_tank());
     auto sim = start(scene);
-    CHECK(sim->step_passes() == V{"import", "bin", "prefix_sum", "scatter", "sort_cells", "density", "forces", "integrate"});
+    // measure_energy: the energy monitor's start (first step only); check_energy: its check at
+    // the end of every step (docs/stability.md).
+    CHECK(sim->step_passes() == V{"import", "measure_energy", "bin", "prefix_sum", "scatter", "sort_cells", "density",
+                                  "forces", "integrate", "check_energy"});
     check_validation(*sim);
 
     SECTION("blocks only: placed before the first frame, no import pass in any frame") {

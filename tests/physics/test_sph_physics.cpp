@@ -635,3 +635,76 @@ TEST_CASE("emission past capacity is refused and counted and never overruns", "[
     CHECK(st.refused == emitted - std::uint64_t(pc.capacity));   // every emission accounted for
     check_validation(*sim);
 }
+
+// --- 7. the energy and speed monitor, and the emitters' lattice rate -----------------------
+
+namespace {
+
+// A hose of 4 particles across (width 0.08 m at spacing 0.02) at 2 m/s into a 1 x 1 m tank:
+// its lattice rate is speed x across / spacing = 400 particles/s.
+ParticleConfig hose_tank(float rate_share) {
+    ParticleConfig pc;
+    pc.domain = {1.0f, 1.0f};
+    pc.h = 0.04f;
+    pc.capacity = 1024;
+    pc.fluids = {fluid("water", 1000, 1000, 8.0f)};   // above the floor 0.005 rho0 h sqrt(k) = 6.3
+    Hose hose;
+    hose.position = {0.1f, 0.7f};
+    hose.direction = {1.0f, 0.0f};
+    hose.speed = 2.0f;
+    hose.width = 0.08f;
+    hose.rate = 400.0f * rate_share;
+    pc.hoses = {hose};
+    pc.energy_margin = 1.05f;   // the monitor is off by default in Müller's mode; on here
+    pc.speed_margin = 3.0f;
+    return pc;
+}
+
+}  // namespace
+
+// The "spray" blow-up: a hose faster than its lattice holds stacks rows closer than the
+// spacing; Müller's pressure turns the overlap into kinetic energy nothing supplied. The
+// monitor (docs/stability.md) compares E_kin + E_pot with what the scene started with plus
+// what the hose brought (1/2 m v^2 + m g y of each new particle) and reports the first step
+// above 1.05x that budget, or above 3x the speed bound, as a blow-up naming the pass and the
+// step. Measured (Müller's mode, viscosity above its floor): at 1.12x (the issue's case) the
+// peak speed reaches 7.6 m/s from a 2 m/s hose within 3 frames and the energy 1.3x its budget
+// at step 2; at 1x the peak stays at 2-4.7 m/s (the fall from 0.7 m gives 4.2) and nothing is
+// reported in 90 frames.
+TEST_CASE("the energy monitor reports a hose blown into spray and passes one within its lattice rate",
+          "[sph][stability]") {
+    SECTION("1.12x the lattice rate: reported") {
+        const ParticleConfig pc = hose_tank(1.12f);
+        const std::vector<std::string> warnings = scene_warnings(scene_of(pc));
+        REQUIRE(warnings.size() == 1);
+        CHECK(warnings[0].find("particles.hoses[0].rate: 448") != std::string::npos);
+        CHECK(warnings[0].find("400") != std::string::npos);   // the rate that fits
+        auto sim = start(scene_of(pc));
+        int frames = 0;
+        for (; frames < 90; ++frames)
+            if (!sim->advance(false)) break;
+        sim->finish();
+        REQUIRE(sim->blowup());
+        const Blowup& b = *sim->blowup();
+        INFO(b.message());
+        CHECK((b.kind == Blowup::Kind::Energy || b.kind == Blowup::Kind::Speed || b.kind == Blowup::Kind::Cfl));
+        CHECK(b.message().find("step " + std::to_string(b.step)) != std::string::npos);
+        if (b.kind != Blowup::Kind::Cfl) {
+            CHECK(b.pass == "check_energy");
+            CHECK(b.value > b.bound);
+        }
+        CHECK(frames < 90);
+        check_validation(*sim);
+    }
+    SECTION("1x the lattice rate: not reported") {
+        const ParticleConfig pc = hose_tank(1.0f);
+        CHECK(scene_warnings(scene_of(pc)).empty());
+        auto sim = start(scene_of(pc));
+        for (int f = 0; f < 90; ++f) REQUIRE(sim->advance(false));
+        sim->finish();
+        INFO((sim->blowup() ? sim->blowup()->message() : std::string("no blow-up")));
+        CHECK_FALSE(sim->blowup());
+        CHECK(sim->particle_stats()->alive > 500);   // 400/s x 1.5 s = 600 emitted
+        check_validation(*sim);
+    }
+}

@@ -80,9 +80,23 @@ struct GridConfig {
     bool has_velocity() const;
 };
 
-// --- particle fluid (SPH, Müller et al. 2003 and 2005; docs/kernels.md) ----------------
+// --- particle fluid (SPH; docs/kernels.md "Particle fluid") -----------------------------
 
 inline constexpr int kMaxFluidTypes = 8;
+
+// How the particle fluid keeps its density (docs/kernels.md, docs/stability.md):
+enum class ParticleSolver {
+    Dfsph,    // divergence-free SPH (Bender & Koschier 2015), fixed iterations: the default
+    Pbf,      // position-based fluids (Macklin & Müller 2013): survives the largest steps
+    Wcsph,    // weakly compressible (Tait, Monaghan's artificial viscosity): the quality reference
+    Muller,   // Müller et al. 2003/2005 as the papers write it: the reference mode
+};
+
+// The smoothing kernel of the new solvers (Müller's mode always uses poly6/spiky/viscosity).
+enum class ParticleKernel {
+    Cubic,      // Monaghan's cubic spline (default: consistent with 8 neighbours at h = 2 spacings)
+    Wendland,   // Wendland C2 (pays off only with h >= 3 spacings)
+};
 
 enum class EquationOfState {
     Linear,    // p = k (rho - rho0), as the papers
@@ -95,10 +109,14 @@ struct FluidType {
     std::string name;
     glm::vec3 color{0.2f, 0.5f, 1.0f};  // sRGB
     float rest_density = 1000.0f;       // rho0, kg/m^2 (2D: mass per unit area)
-    float stiffness = 200.0f;           // gas constant k, m^2/s^2 (sound speed sqrt(k))
-    float viscosity = 1.0f;             // mu, kg/s (2D dynamic viscosity)
-    float surface_tension = 0.0f;       // sigma, kg m/s^2 (colour-field surface tension)
-    float interface_color = 0.0f;       // c^I of Müller 2005; default: the fluid's index
+    float stiffness = 200.0f;           // gas constant k, m^2/s^2 (sound speed sqrt(k)); muller only
+    // mu, kg/s (2D dynamic viscosity), >= 0. Müller's mode needs at least 0.005 rho0 h sqrt(k)
+    // as its stabiliser (scene_warnings says so). The other solvers treat it as physical
+    // viscosity (Morris 1997) and are calm without it: a scene file that names another solver
+    // defaults it to 0 (inviscid); in C++ the default is Müller's 1.
+    float viscosity = 1.0f;
+    float surface_tension = 0.0f;       // sigma, kg m/s^2 (colour-field surface tension); muller only
+    float interface_color = 0.0f;       // c^I of Müller 2005; default: the fluid's index; muller only
 };
 
 // A rectangle filled at t = 0 on a square lattice of `spacing`.
@@ -143,13 +161,42 @@ struct ParticleConfig {
     float h = 0.04f;                 // kernel support radius, m
     float spacing = 0.0f;            // lattice spacing of blocks and hoses, m; 0 = h / 2
     int capacity = 16384;            // particles; emission past it is refused and counted
-    EquationOfState eos = EquationOfState::Clamped;
+    ParticleSolver solver = ParticleSolver::Muller;   // the reference mode is the default
+    ParticleKernel kernel = ParticleKernel::Cubic;   // dfsph, pbf, wcsph
+    EquationOfState eos = EquationOfState::Clamped;  // muller only (wcsph is Tait by definition)
     glm::vec2 gravity{0.0f, -9.81f}; // m/s^2
-    float interface_tension = 0.0f;  // sigma_I of Müller 2005; 0 records no interface pass work
-    float restitution = 0.1f;        // of the normal velocity at walls and obstacles, [0, 1]
-    float friction = 0.1f;           // fraction of tangential velocity lost at a contact, [0, 1]
-    int substeps = 0;                // per grid step; 0 = adaptive (CFL, viscous, force rules)
-    float cfl = 0.4f;                // lambda of the adaptive rule dt = lambda h / (c + |v|max)
+    float interface_tension = 0.0f;  // sigma_I of Müller 2005; 0 records no interface pass work; muller only
+    float restitution = 0.1f;        // of the normal velocity at walls and obstacles, [0, 1]; muller only
+    // Walls and obstacles, [0, 1]. dfsph, pbf, wcsph: the Coulomb coefficient mu_f, applied once
+    // per contact impulse (|dv_t| <= mu_f |dv_n|, so it does not depend on the substep count);
+    // 0 = free slip. muller: the fraction of tangential velocity lost per contact per substep
+    // (the papers' scenes used 0.1). Default 0.1 (muller); a scene file that names another
+    // solver defaults it to 0 (free slip).
+    float friction = 0.1f;
+    int substeps = 0;                // per grid step; 0 = adaptive (the solver's step rule below)
+    float cfl = 0.4f;                // muller: lambda of the adaptive rule dt = lambda h / (c + |v|max)
+    // dfsph, pbf: the Courant number C of dt = C s / max(|v|max, sqrt(g D)) (s the lattice
+    // spacing, D the fluid's depth); 0 = the solver's default (dfsph 0.6, pbf 1.0).
+    // Allowed 0.05..2 (measured stable: dfsph <= 0.8, pbf <= 1.5).
+    float courant = 0.0f;
+    // dfsph: iterations of the density solve and of the divergence solve each; pbf: constraint
+    // iterations. Fixed counts (no read-back), 1..64. Density error ~ c C^2 / K (docs/stability.md).
+    int iterations = 4;
+    float xsph = 0.01f;              // dfsph, pbf: XSPH velocity filter c, [0, 0.5]
+    float sound_speed = 0.0f;        // wcsph: c0, m/s; 0 = 10 x the expected peak speed
+    float artificial_viscosity = 0.05f;   // wcsph: Monaghan's alpha, [0, 1]
+    // Reorder the particles by neighbour cell every this many substeps (memory locality; ids
+    // and the index -> slot map follow); 0 = never. dfsph, pbf, wcsph.
+    int reorder_every = 0;
+    // The watchdog (docs/stability.md "The energy and speed monitor"): a blow-up is reported
+    // when E_kin + E_pot > energy_margin x (E_0 + what sources added - what sinks removed), or
+    // when the peak speed > speed_margin x sqrt(v_src^2 + 2 g H_domain). 0 turns a rule off.
+    // < 0: the solver's default: 1.05 and 3 for dfsph, pbf, wcsph; off for muller, whose
+    // surface and interface tension and unconserved pressure form convert energy the budget
+    // does not count, and whose reference runs must stay as they were (a scene may turn the
+    // rules on for it).
+    float energy_margin = -1.0f;
+    float speed_margin = -1.0f;
     std::vector<FluidType> fluids;
     std::vector<Obstacle> obstacles;
     std::vector<Block> blocks;
@@ -158,7 +205,32 @@ struct ParticleConfig {
     std::vector<KillZone> kill_zones;
 
     float lattice() const { return spacing > 0.0f ? spacing : 0.5f * h; }
+    // The Courant number in effect (the solver's default when `courant` is 0).
+    float energy_margin_in_effect() const {
+        return energy_margin >= 0.0f ? energy_margin : (solver == ParticleSolver::Muller ? 0.0f : 1.05f);
+    }
+    float speed_margin_in_effect() const {
+        return speed_margin >= 0.0f ? speed_margin : (solver == ParticleSolver::Muller ? 0.0f : 3.0f);
+    }
+    float courant_number() const {
+        return courant > 0.0f ? courant : (solver == ParticleSolver::Pbf ? 1.0f : 0.6f);
+    }
 };
+
+const char* particle_solver_name(ParticleSolver s);   // "dfsph", "pbf", "wcsph", "muller"
+
+// A hose whose rate its lattice cannot hold (rows closer than the lattice spacing, which
+// explodes the jet) is clamped to the rate that fits: speed x (particles across) / spacing
+// (x 0.8 for wcsph, whose Tait pressure blows up at the full lattice rate). The engine emits at
+// `allowed` (dfsph, pbf, wcsph; muller, the reference mode, emits as asked: `clamped` false);
+// scene_warnings names each one either way.
+struct HoseClamp {
+    std::size_t hose = 0;     // index into ParticleConfig::hoses
+    float requested = 0.0f;   // particles/s the scene asked for
+    float allowed = 0.0f;     // particles/s that fit the lattice
+    bool clamped = false;     // whether the engine emits at `allowed` (every solver but muller)
+};
+std::vector<HoseClamp> hose_clamps(const ParticleConfig& cfg);
 
 struct TimeConfig {
     float dt = 1.0f / 60.0f;    // s per step

@@ -49,14 +49,18 @@ struct ParticleStats {
 
 // A numerical blow-up: the first pass that wrote a non-finite value, or (particles) the
 // first pass that moved a particle more than h in one substep — an unstable time step
-// whose values are still finite.
+// whose values are still finite —, that found more neighbours than a list holds, or whose
+// energy and speed monitor fired: the mechanical energy above what the scene started with
+// and its sources added (the "spray" blow-up), or the peak speed above its bound
+// (docs/stability.md).
 struct Blowup {
-    enum class Kind { NonFinite, Cfl };
+    enum class Kind { NonFinite, Cfl, Neighbours, Energy, Speed };
     Kind kind = Kind::NonFinite;
     int frame = 0;
     int step = 0;                // global step index
     std::string pass;
-    std::uint32_t values = 0;    // how many values (or particle moves) that frame flagged
+    std::uint32_t values = 0;    // how many values (or particles) that frame flagged
+    double value = 0, bound = 0; // Energy (J per m of depth) and Speed (m/s): measured, and the bound
     std::string message() const;
 };
 

@@ -1,0 +1,68 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
+// DFSPH, after the neighbour lists at the new positions ("compute_density_factor"): per list
+// entry the cached gradient gradW_ij (the solves keep positions fixed); the rest-volume density
+//   theta_i = V0_i W(0) + sum_j V0_j W_ij + sum_b V_b W_ib
+// and the diagonal (theta*_i changes by -dt^2 kappa_i D_i when kappa_i alone acts)
+//   D_i = (g^f + gamma g^b).(g^f + g^b) / rho0_i + V0_i sum_j V0_j |gradW_ij|^2 / rho0_j,
+//   g^f = sum_j V0_j gradW_ij, g^b = sum_b V_b gradW_ib;
+// the exported density rho0 theta and pressure kappa theta^2 (the density solve's kappa); and
+// the warm start of the divergence solve: v += dt a_p(kappa_v / 2) (not with extra = 1: the
+// lists rebuilt at the start of a frame, after the host's writes, change no velocity).
+#include "common.glsl"
+#include "sph_types.glsl"
+layout(local_size_x_id = 0) in;
+layout(push_constant) uniform Push { SPH_HEADER } pc;
+#include "sph.glsl"
+#include "sph_solver.glsl"
+
+void main() {
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= pc.count || pc.sys.mass.v[i] <= 0.0) return;
+    vec2 xi = pc.sys.pos.v[i];
+    float rho0_i = rest_density(i), V0_i = pc.sys.volume.v[i];
+    float theta = V0_i * W_k(0.0), sum = 0.0;
+    vec2 gf = vec2(0.0), gb = vec2(0.0), ap = vec2(0.0);
+    float kv = 0.5 * pc.sys.kappa_v.v[i];
+    FLUID_BEGIN(i, j, k)
+        vec2 d = xi - pc.sys.pos.v[j];
+        float r = length(d);
+        vec2 g = r > 0.0 ? (dW_k(r) / r) * d : vec2(0.0);
+        pc.sys.nbr_grad.v[k] = g;
+        float V0_j = pc.sys.volume.v[j];
+        theta += V0_j * W_k(r);
+        gf += V0_j * g;
+        sum += V0_j * dot(g, g) / rest_density(j);
+        ap += V0_j * (kv + 0.5 * pc.sys.kappa_v.v[j]) * g;
+    FLUID_END
+    vec2 aw = vec2(0.0);
+    float work = 0.0, m_i = pc.sys.mass.v[i];
+    BOUNDARY_BEGIN(i, b, k)
+        vec2 d = xi - pc.sys.bpos.v[b];
+        float r = length(d);
+        vec2 g = r > 0.0 ? (dW_k(r) / r) * d : vec2(0.0);
+        pc.sys.nbr_grad.v[k] = g;
+        float Vb = pc.sys.bvol.v[b];
+        theta += Vb * W_k(r);
+        gb += Vb * g;
+        vec2 ab = -(pc.sys.wall_factor * kv * Vb / rho0_i) * g;
+        aw += ab;
+        work += m_i * pc.dt * dot(ab, pc.sys.bvel.v[b]);
+    BOUNDARY_END
+    float D = dot(gf + pc.sys.wall_factor * gb, gf + gb) / rho0_i + V0_i * sum;
+    D = max(D, pc.sys.d_floor);
+    pc.sys.theta.v[i] = theta;
+    pc.sys.factor.v[i] = D;
+    pc.sys.density.v[i] = rho0_i * theta;
+    pc.sys.pressure.v[i] = pc.sys.kappa.v[i] * theta * theta;
+    if (pc.extra == 1u) {
+        check_finite(theta + D);
+        return;
+    }
+    vec2 v = pc.sys.vel.v[i] + pc.dt * (aw - ap / rho0_i);
+    pc.sys.vel.v[i] = v;
+    pc.sys.dv_wall.v[i] += pc.dt * aw;
+    pc.sys.work.v[i] += work;
+    check_finite(theta + D + v.x + v.y);
+}

@@ -1,0 +1,48 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
+// DFSPH, one Jacobi iteration of a solve (Bender & Koschier 2015 on the rest-volume density;
+// docs/kernels.md): with the velocities v, theta and the diagonal D of this substep,
+//   extra = 0 ("predict_density"): e_i = theta_i + dt Dtheta_i/Dt - 1 -> 0, the density solve;
+//        kappa_i <- max(kappa_i + omega e_i / (dt^2 D_i), 0)
+//   extra = 1 ("compute_divergence"): d_i = Dtheta_i/Dt -> 0 where compressing (below
+//        theta_free the fluid is left free to expand: d = min(d, 0));
+//        kappa_v_i <- max(kappa_v_i + omega d_i / (dt D_i), 0)
+// with Dtheta_i/Dt = sum_j V0_j (v_i - v_j).gradW_ij + sum_b V_b (v_i - v_b).gradW_ib. The
+// change of kappa goes to dkappa (sph_apply_pressure.comp). `first` (the push's flags bit 0):
+// the previous substep's kappa, of which half was applied as the warm start, is halved first.
+#include "common.glsl"
+#include "sph_types.glsl"
+layout(local_size_x_id = 0) in;
+layout(push_constant) uniform Push { SPH_HEADER uint flags; } pc;
+#include "sph.glsl"
+#include "sph_solver.glsl"
+
+void main() {
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= pc.count || pc.sys.mass.v[i] <= 0.0) return;
+    vec2 vi = pc.sys.vel.v[i];
+    float d = 0.0;
+    FLUID_BEGIN(i, j, k)
+        d += pc.sys.volume.v[j] * dot(vi - pc.sys.vel.v[j], pc.sys.nbr_grad.v[k]);
+    FLUID_END
+    BOUNDARY_BEGIN(i, b, k)
+        d += pc.sys.bvol.v[b] * dot(vi - pc.sys.bvel.v[b], pc.sys.nbr_grad.v[k]);
+    BOUNDARY_END
+    float D = pc.sys.factor.v[i];
+    bool divergence = pc.extra == 1u;
+    float kprev = divergence ? pc.sys.kappa_v.v[i] : pc.sys.kappa.v[i];
+    if ((pc.flags & 1u) != 0u) kprev *= 0.5;
+    float total;
+    if (divergence) {
+        if (pc.sys.theta.v[i] < pc.sys.theta_free) d = min(d, 0.0);
+        total = max(kprev + pc.sys.omega * d / (pc.dt * D), 0.0);
+        pc.sys.kappa_v.v[i] = total;
+    } else {
+        float e = pc.sys.theta.v[i] + pc.dt * d - 1.0;
+        total = max(kprev + pc.sys.omega * e / (pc.dt * pc.dt * D), 0.0);
+        pc.sys.kappa.v[i] = total;
+    }
+    pc.sys.dkappa.v[i] = total - kprev;
+    check_finite(total);
+}

@@ -1,0 +1,38 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
+// The end of a dfsph or pbf substep ("filter_velocity"): XSPH (Monaghan 1989; Macklin &
+// Müller 2013 eq. 17) on the substep's velocities,
+//   v_i' = v_i + c sum_j V0_j / theta_j (v_j - v_i) W_ij,
+// then (extra = 1, dfsph) Coulomb friction against the boundary's pressure impulse dv_wall of
+// the substep (pbf applies it in update_velocity). Writes v' to aux (the host copies it to
+// vel: the sum reads the neighbours' v) and the exported acceleration (v' - v_start) / dt.
+#include "common.glsl"
+#include "sph_types.glsl"
+layout(local_size_x_id = 0) in;
+layout(push_constant) uniform Push { SPH_HEADER } pc;
+#include "sph.glsl"
+#include "sph_solver.glsl"
+
+void main() {
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= pc.count || pc.sys.mass.v[i] <= 0.0) return;
+    vec2 xi = pc.sys.pos.v[i], vi = pc.sys.vel.v[i];
+    vec2 v = vi;
+    if (pc.sys.xsph > 0.0) {
+        vec2 sum = vec2(0.0);
+        FLUID_BEGIN(i, j, k)
+            sum += (pc.sys.volume.v[j] / pc.sys.theta.v[j] * W_k(length(xi - pc.sys.pos.v[j]))) * (pc.sys.vel.v[j] - vi);
+        FLUID_END
+        v += pc.sys.xsph * sum;
+    }
+    if (pc.extra == 1u) {
+        vec2 vb = boundary_velocity(i, xi);
+        vec2 vf = coulomb(v, pc.sys.dv_wall.v[i], vb);
+        pc.sys.work.v[i] += pc.sys.mass.v[i] * dot(vf - v, vb);
+        v = vf;
+    }
+    pc.sys.aux.v[i] = v;
+    pc.sys.acc.v[i] = (v - pc.sys.acc.v[i]) / pc.dt;
+    check_finite(v.x + v.y);
+}

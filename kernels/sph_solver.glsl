@@ -1,0 +1,158 @@
+// Shared by the incompressible solvers (dfsph, pbf, wcsph; docs/kernels.md "Particle fluid:
+// the incompressible solvers"): the cubic spline and Wendland C2 kernels in 2D, the neighbour
+// list loops, the solid clamp, Coulomb friction, kill zones, statistics and the energy terms
+// of the monitor. Include after sph.glsl.
+
+// --- kernels (2D: the integral of W over the disc of radius h is 1) -------------------------
+// Cubic spline (Monaghan 1992): W = sigma (6 (q^3 - q^2) + 1) for q <= 1/2, sigma 2 (1 - q)^3
+// for q <= 1, sigma = 40 / (7 pi h^2). Wendland C2: W = 7/(pi h^2) (1 - q)^4 (1 + 4q).
+float W_k(float r) {
+    float q = r / pc.sys.h;
+    if (q >= 1.0) return 0.0;
+    if (pc.sys.kernel_type == 1u) {
+        float a = 1.0 - q, a2 = a * a;
+        return pc.sys.W_c * a2 * a2 * (1.0 + 4.0 * q);
+    }
+    if (q <= 0.5) return pc.sys.W_c * (6.0 * q * q * (q - 1.0) + 1.0);
+    float a = 1.0 - q;
+    return pc.sys.W_c * 2.0 * a * a * a;
+}
+
+// dW/dr (<= 0).
+float dW_k(float r) {
+    float q = r / pc.sys.h;
+    if (q >= 1.0) return 0.0;
+    if (pc.sys.kernel_type == 1u) {
+        float a = 1.0 - q;
+        return -pc.sys.G_c * 20.0 * q * a * a * a;
+    }
+    if (q <= 0.5) return pc.sys.G_c * 6.0 * q * (3.0 * q - 2.0);
+    float a = 1.0 - q;
+    return -pc.sys.G_c * 6.0 * a * a;
+}
+
+// grad_i W(x_i - x_j) for d = x_i - x_j: dW/dr d / r (0 at r = 0).
+vec2 grad_k(vec2 d) {
+    float r = length(d);
+    return r > 0.0 ? (dW_k(r) / r) * d : vec2(0.0);
+}
+
+float rest_density(uint i) { return pc.sys.fluids.f[pc.sys.fluid.v[i]].rest_density; }
+
+// --- neighbour lists (sph_find_neighbours.comp): fluid entries first, then boundary ----------
+//     FLUID_BEGIN(i, j, k) ... j: the neighbour's slot, k: its list entry ... FLUID_END
+//     BOUNDARY_BEGIN(i, b, k) ... b: the boundary particle ... BOUNDARY_END
+#define FLUID_BEGIN(i, j, k)                                                           \
+    {                                                                                  \
+        uint nf_ = pc.sys.nbr_count.v[i] & 0xffffu;                                    \
+        uint base_ = (i) * pc.sys.max_nbr;                                             \
+        for (uint k = base_; k < base_ + nf_; ++k) {                                   \
+            uint j = pc.sys.nbr.v[k];
+#define FLUID_END }}
+#define BOUNDARY_BEGIN(i, b, k)                                                        \
+    {                                                                                  \
+        uint c_ = pc.sys.nbr_count.v[i];                                               \
+        uint base_ = (i) * pc.sys.max_nbr;                                             \
+        for (uint k = base_ + (c_ & 0xffffu); k < base_ + (c_ >> 16); ++k) {           \
+            uint b = pc.sys.nbr.v[k];
+#define BOUNDARY_END }}
+
+// --- energy (the monitor, sph_check_energy.comp) ---------------------------------------------
+// Potential per unit mass, phi(x) = -g.x + phi0 >= 0 everywhere in the domain (phi0 puts its
+// zero at the domain's lowest corner).
+float potential(vec2 x) { return -dot(pc.sys.gravity, x) + pc.sys.phi0; }
+float energy_of(float m, vec2 x, vec2 v) { return m * (0.5 * dot(v, v) + potential(x)); }
+
+// --- solids ----------------------------------------------------------------------------------
+// The last resort behind the boundary particles: a particle found within the skin of a solid
+// or outside the domain is put back onto the skin, and its velocity relative to the solid
+// loses its approaching normal part. What that does to the particle's energy against a moving
+// solid is the solid's work (monitor).
+void clamp_to_fluid(uint i, inout vec2 x, inout vec2 v, bool with_velocity) {
+    float b = pc.sys.skin;
+    float m = pc.sys.mass.v[i];
+    for (uint k = 0u; k < pc.sys.n_solids; ++k) {
+        vec2 n;
+        Solid s = pc.sys.solids.s[k];
+        float dist = solid_distance(s, x, n);
+        if (dist < b) {
+            x += (b - dist) * n;
+            if (with_velocity) {
+                vec2 u = v - s.velocity;
+                float un = dot(u, n);
+                if (un < 0.0) {
+                    vec2 dv = -un * n;
+                    pc.sys.work.v[i] += m * dot(dv, s.velocity);
+                    v += dv;
+                }
+            }
+        }
+    }
+    vec2 lo = vec2(b), hi = pc.sys.domain - b;
+    if (with_velocity) {
+        if (x.x < lo.x) v.x = max(v.x, 0.0);
+        if (x.x > hi.x) v.x = min(v.x, 0.0);
+        if (x.y < lo.y) v.y = max(v.y, 0.0);
+        if (x.y > hi.y) v.y = min(v.y, 0.0);
+    }
+    x = clamp(x, lo, hi);
+}
+
+// Coulomb friction once per substep: dv_wall is the velocity change the boundary particles'
+// pressure gave particle i this substep (its normal impulse per mass), u the velocity
+// relative to the boundary there. The tangential part of u loses at most mu_f |dv_wall|.
+vec2 coulomb(vec2 v, vec2 dvw, vec2 wall_velocity) {
+    float dn = length(dvw);
+    if (pc.sys.mu_f <= 0.0 || dn <= 0.0) return v;
+    vec2 n = dvw / dn;
+    vec2 u = v - wall_velocity;
+    vec2 ut = u - dot(u, n) * n;
+    float lt = length(ut);
+    if (lt <= 0.0) return v;
+    return v - ut * (min(lt, pc.sys.mu_f * dn) / lt);
+}
+
+// The W-weighted velocity of the boundary particles around particle i (0 for still walls).
+vec2 boundary_velocity(uint i, vec2 xi) {
+    vec2 sum = vec2(0.0);
+    float w = 0.0;
+    BOUNDARY_BEGIN(i, b, k)
+        float wb = pc.sys.bvol.v[b] * W_k(length(xi - pc.sys.bpos.v[b]));
+        sum += wb * pc.sys.bvel.v[b];
+        w += wb;
+    BOUNDARY_END
+    return w > 0.0 ? sum / w : vec2(0.0);
+}
+
+// --- end of a substep: kill zones, statistics, the CFL flag ----------------------------------
+// A particle that moved more than h in one substep has outrun the neighbours it should have
+// felt: flagged (counted in the first pass that flags any, so the count is of particles).
+void finish_particle(uint i, vec2 x, vec2 v, vec2 a, float moved) {
+    if (moved > pc.sys.h) {
+        uint first = atomicMin(pc.status.unstable_tag, pc.tag);
+        if (first >= pc.tag) atomicAdd(pc.status.unstable_count, 1u);
+    }
+    atomicMax(pc.stats.max_speed, floatBitsToUint(length(v)));
+    atomicMax(pc.stats.max_accel, floatBitsToUint(length(a)));
+    float g = length(pc.sys.gravity);
+    if (g > 0.0) {
+        float height = potential(x) / g;
+        atomicMax(pc.stats.max_height, floatBitsToUint(max(height, 0.0)));
+        atomicMax(pc.stats.max_depth, floatBitsToUint(max(pc.sys.h_domain - height, 0.0)));
+    }
+    for (uint k = 0u; k < pc.sys.n_kill; ++k) {
+        vec4 box = pc.sys.kill.b[k];
+        if (all(greaterThanEqual(x, box.xy)) && all(lessThanEqual(x, box.zw))) {
+            pc.sys.sink.v[i] += energy_of(pc.sys.mass.v[i], x, v);
+            pc.sys.mass.v[i] = 0.0;
+            uint id = pc.sys.id.v[i];
+            pc.sys.id.v[i] = NO_PARTICLE;
+            uint slot = atomicAdd(pc.stats.killed, 1u);
+            if (slot < pc.sys.capacity) {
+                pc.stats.killed_index[2u * slot] = i;
+                pc.stats.killed_index[2u * slot + 1u] = id;
+            }
+            break;
+        }
+    }
+}

@@ -1,0 +1,34 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
+// WCSPH ("compute_density"): the rest-volume density
+//   theta_i = V0_i W(0) + sum_j V0_j W_ij + sum_b V_b W_ib
+// and Tait's equation of state with the speed of sound c0 (Monaghan 1994; Becker & Teschner
+// 2007), clamped at 0: p = max(B (theta^7 - 1), 0), B = rho0 c0^2 / 7; kappa = p / theta^2.
+#include "common.glsl"
+#include "sph_types.glsl"
+layout(local_size_x_id = 0) in;
+layout(push_constant) uniform Push { SPH_HEADER } pc;
+#include "sph.glsl"
+#include "sph_solver.glsl"
+
+void main() {
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= pc.count || pc.sys.mass.v[i] <= 0.0) return;
+    vec2 xi = pc.sys.pos.v[i];
+    float theta = pc.sys.volume.v[i] * W_k(0.0);
+    FLUID_BEGIN(i, j, k)
+        theta += pc.sys.volume.v[j] * W_k(length(xi - pc.sys.pos.v[j]));
+    FLUID_END
+    BOUNDARY_BEGIN(i, b, k)
+        theta += pc.sys.bvol.v[b] * W_k(length(xi - pc.sys.bpos.v[b]));
+    BOUNDARY_END
+    float rho0 = rest_density(i);
+    float t2 = theta * theta, t4 = t2 * t2;
+    float p = max(rho0 * pc.sys.c0 * pc.sys.c0 / 7.0 * (t4 * t2 * theta - 1.0), 0.0);
+    pc.sys.theta.v[i] = theta;
+    pc.sys.kappa.v[i] = p / t2;
+    pc.sys.density.v[i] = rho0 * theta;
+    pc.sys.pressure.v[i] = p;
+    check_finite(theta + p);
+}

@@ -1,0 +1,64 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
+// WCSPH ("compute_forces"): gravity, the consistent symmetric pressure force on the
+// rest-volume density (kappa = p / theta^2, wall factor gamma, Akinci 2012)
+//   a^p_i = -(1/rho0_i) [ sum_j V0_j (kappa_i + kappa_j) gradW_ij + gamma kappa_i sum_b V_b gradW_ib ],
+// Monaghan's artificial viscosity for approaching pairs (v_ij.x_ij < 0; alpha, beta = 0,
+// smoothing length hs = h/2):
+//   mu_ij = hs v_ij.x_ij / (r^2 + 0.01 hs^2),  Pi_ij = -alpha c0 mu_ij / rho_bar_ij,
+//   a_i -= sum_j m_j Pi_ij gradW_ij   (not against boundary particles: free slip),
+// and, with viscosity, Morris 1997. dv_wall = dt times the boundary part (friction).
+#include "common.glsl"
+#include "sph_types.glsl"
+layout(local_size_x_id = 0) in;
+layout(constant_id = 2) const bool VISCOSITY = false;
+layout(push_constant) uniform Push { SPH_HEADER } pc;
+#include "sph.glsl"
+#include "sph_solver.glsl"
+
+void main() {
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= pc.count || pc.sys.mass.v[i] <= 0.0) return;
+    vec2 xi = pc.sys.pos.v[i], vi = pc.sys.vel.v[i];
+    float rho0_i = rest_density(i), ki = pc.sys.kappa.v[i];
+    float rho_i = rho0_i * pc.sys.theta.v[i];
+    float mu_i = VISCOSITY ? pc.sys.fluids.f[pc.sys.fluid.v[i]].viscosity : 0.0;
+    float hs = 0.5 * pc.sys.h;
+    vec2 ap = vec2(0.0), a = pc.sys.gravity;
+    FLUID_BEGIN(i, j, k)
+        vec2 d = xi - pc.sys.pos.v[j];
+        float r = length(d);
+        if (r > 0.0) {
+            vec2 g = (dW_k(r) / r) * d;
+            ap += pc.sys.volume.v[j] * (ki + pc.sys.kappa.v[j]) * g;
+            vec2 vij = vi - pc.sys.vel.v[j];
+            float vx = dot(vij, d);
+            float rho_j = rest_density(j) * pc.sys.theta.v[j];
+            if (vx < 0.0 && pc.sys.alpha > 0.0) {
+                float mu = hs * vx / (r * r + 0.01 * hs * hs);
+                float Pi = -pc.sys.alpha * pc.sys.c0 * mu / (0.5 * (rho_i + rho_j));
+                a -= (pc.sys.mass.v[j] * Pi) * g;
+            }
+            if (VISCOSITY) {
+                float mu_j = pc.sys.fluids.f[pc.sys.fluid.v[j]].viscosity;
+                if (mu_i + mu_j > 0.0)
+                    a += (pc.sys.mass.v[j] * (mu_i + mu_j) / (rho_i * rho_j) * dot(d, g) / (r * r + pc.sys.eta2)) * vij;
+            }
+        }
+    FLUID_END
+    vec2 aw = vec2(0.0);
+    float work = 0.0, m_i = pc.sys.mass.v[i];
+    if (ki != 0.0) {
+        BOUNDARY_BEGIN(i, b, k)
+            vec2 ab = -(pc.sys.wall_factor * ki * pc.sys.bvol.v[b] / rho0_i) * grad_k(xi - pc.sys.bpos.v[b]);
+            aw += ab;
+            work += m_i * pc.dt * dot(ab, pc.sys.bvel.v[b]);
+        BOUNDARY_END
+    }
+    a += aw - ap / rho0_i;
+    pc.sys.acc.v[i] = a;
+    pc.sys.dv_wall.v[i] = pc.dt * aw;
+    pc.sys.work.v[i] += work;
+    check_finite(a.x + a.y);
+}
