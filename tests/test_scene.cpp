@@ -691,8 +691,10 @@ TEST_CASE("bad particle input gives an error naming file, key path, value and al
          {"particles: expected an object, got array [1]", "allowed: an object with keys domain, h"}},
         {"an unknown particle key", sph_scene(R"("viscosity": 1)"),
          {"particles.viscosity: unknown key; allowed: domain, h, spacing, capacity, eos, gravity, "
-          "interface_tension, restitution, friction, substeps, cfl, energy_margin, speed_margin, fluids, "
-          "obstacles, blocks, hoses, bursts, kill_zones"}},
+          "interface_tension, restitution, friction, substeps, cfl, energy_margin, speed_margin, solver, "
+          "sound_speed, artificial_viscosity, fluids, obstacles, blocks, hoses, bursts, kill_zones"}},
+        {"an unknown particle solver", sph_scene(R"("solver": "sph")"),
+         {"particles.solver: \"sph\" is not a known particle solver", "allowed: \"muller\" or \"wcsph\""}},
         {"an energy margin below 1", sph_scene(R"("energy_margin": 0.5)"),
          {"particles.energy_margin: 0.5 is below 1", "allowed: 0 (off) or a number in [1, 100]"}},
         {"a negative speed margin", sph_scene(R"("speed_margin": -1)"),
@@ -1043,4 +1045,25 @@ TEST_CASE("a hose over its lattice rate is named with the rate that fits, and cl
         CHECK(w[1].find("the rate that fits is 320") != std::string::npos);
         CHECK(w[1].find("the engine emits at that rate") != std::string::npos);
     }
+}
+
+TEST_CASE("particles.solver wcsph defaults to free slip and inviscid fluids; muller keeps its defaults", "[scene][sph]") {
+    const SceneConfig m = parse_ok(sph_scene());
+    CHECK(m.particles->solver == ParticleSolver::Muller);
+    CHECK(m.particles->friction == 0.1f);
+    CHECK(m.particles->fluids[0].viscosity == 1.0f);
+    const SceneConfig w = parse_ok(sph_scene(R"("solver": "wcsph", "sound_speed": 30, "artificial_viscosity": 0.1)"));
+    CHECK(w.particles->solver == ParticleSolver::Wcsph);
+    CHECK(w.particles->friction == 0.0f);
+    CHECK(w.particles->fluids[0].viscosity == 0.0f);
+    CHECK(w.particles->sound_speed == 30.0f);
+    CHECK(w.particles->artificial_viscosity == 0.1f);
+    // Given values win over the solver's defaults.
+    const std::string given = R"({"particles": {"domain": [1, 0.5], "solver": "wcsph", "friction": 0.3,
+        "fluids": [{"name": "honey", "viscosity": 2}]}})";
+    const SceneConfig g = parse_ok(given);
+    CHECK(g.particles->friction == 0.3f);
+    CHECK(g.particles->fluids[0].viscosity == 2.0f);
+    // The Müller viscosity floor warning does not apply to wcsph.
+    CHECK(scene_warnings(w).empty());
 }

@@ -448,10 +448,11 @@ std::pair<glm::vec2, glm::vec2> read_rect(const Reader& r, glm::vec2 size, bool 
     return out;
 }
 
-FluidType read_fluid(const Reader& r, const std::vector<FluidType>& earlier) {
+FluidType read_fluid(const Reader& r, const std::vector<FluidType>& earlier, float default_viscosity) {
     r.expect_object({"name", "color", "rest_density", "stiffness", "viscosity", "surface_tension",
                      "interface_color"});
     FluidType f;
+    f.viscosity = default_viscosity;
     const Reader name = r.required("name");
     const std::string allowed = "a non-empty string unique among the fluids";
     f.name = name.string(allowed);
@@ -558,11 +559,26 @@ double lattice_points(double length, double spacing) {
     return std::max(1.0, std::abs(ratio - nearest) <= 1e-3 ? nearest : std::ceil(ratio));
 }
 
+// dfsph and pbf are in the engine (engine/sph/solvers.cpp) but not yet checked against a
+// reference: not selectable from a scene until they are.
+ParticleSolver read_particle_solver(const Reader& r) {
+    const std::string allowed = "\"muller\" or \"wcsph\"";
+    const std::string name = r.string(allowed);
+    if (name == "muller") return ParticleSolver::Muller;
+    if (name == "wcsph") return ParticleSolver::Wcsph;
+    r.fail(show(r.node()) + " is not a known particle solver", allowed);
+}
+
 ParticleConfig read_particles(const Reader& r, const std::optional<GridConfig>& grid) {
     r.expect_object({"domain", "h", "spacing", "capacity", "eos", "gravity", "interface_tension",
-                     "restitution", "friction", "substeps", "cfl", "energy_margin", "speed_margin", "fluids",
-                     "obstacles", "blocks", "hoses", "bursts", "kill_zones"});
+                     "restitution", "friction", "substeps", "cfl", "energy_margin", "speed_margin", "solver",
+                     "sound_speed", "artificial_viscosity", "fluids", "obstacles", "blocks", "hoses", "bursts",
+                     "kill_zones"});
     ParticleConfig p;
+    // The solver first: it sets the defaults of friction and of the fluids' viscosity.
+    if (auto v = r.find("solver")) p.solver = read_particle_solver(*v);
+    const bool muller = p.solver == ParticleSolver::Muller;
+    if (!muller) p.friction = 0.0f;   // free slip
     p.domain = read_domain(r, grid);
     const double h_max = double(std::min(p.domain.x, p.domain.y)) / 4.0;
     const Bounds h_bounds{0.0, h_max, true, false};
@@ -590,12 +606,14 @@ ParticleConfig read_particles(const Reader& r, const std::optional<GridConfig>& 
                     "0 (off) or a number in [1, 100]");
     }
     if (auto v = r.find("speed_margin")) p.speed_margin = v->number(Bounds{0.0, 1000.0, false, false});
+    if (auto v = r.find("sound_speed")) p.sound_speed = v->number(Bounds{0.0, 10000.0, false, false});
+    if (auto v = r.find("artificial_viscosity")) p.artificial_viscosity = v->number(kUnit);
 
     const std::string fluids_allowed =
         "an array of 1 to " + std::to_string(kMaxFluidTypes) + " fluid objects";
     const Reader fluids = r.required("fluids");
     for (const Reader& item : fluids.items(kMaxFluidTypes, fluids_allowed))
-        p.fluids.push_back(read_fluid(item, p.fluids));
+        p.fluids.push_back(read_fluid(item, p.fluids, muller ? 1.0f : 0.0f));
     if (p.fluids.empty()) fluids.fail("no fluids are defined", fluids_allowed);
 
     const std::size_t no_limit = std::numeric_limits<std::size_t>::max();
@@ -833,7 +851,7 @@ std::vector<std::string> scene_warnings(const SceneConfig& scene) {
     std::vector<std::string> out;
     if (!scene.particles) return out;
     const ParticleConfig& p = *scene.particles;
-    for (std::size_t k = 0; k < p.fluids.size(); ++k) {
+    for (std::size_t k = 0; k < p.fluids.size() && p.solver == ParticleSolver::Muller; ++k) {
         const FluidType& f = p.fluids[k];
         const double minimum = 0.005 * double(f.rest_density) * double(p.h) * std::sqrt(double(f.stiffness));
         if (double(f.viscosity) >= minimum) continue;

@@ -1,0 +1,195 @@
+// The weakly compressible solver's passes (particles.solver "wcsph", docs/kernels.md "Weakly
+// compressible SPH") on the GPU against an independent double-precision CPU reference written
+// here (brute-force neighbours, its own cubic spline), particle by particle: the rest-volume
+// density with boundary particles, Tait's pressure, the symmetric pressure force, Monaghan's
+// artificial viscosity, Morris's physical viscosity and the symplectic Euler step.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include <glm/geometric.hpp>
+
+#include "sph/particle_fluid.hpp"
+#include "support/gpu_fixture.hpp"
+
+using namespace slosh;
+
+namespace {
+
+const glm::vec2 kDomain{0.8f, 0.5f};
+
+// Cubic spline in 2D, support h (Monaghan 1992): W = s (6 (q^3 - q^2) + 1), q <= 1/2;
+// 2 s (1 - q)^3, q <= 1; s = 40 / (7 pi h^2).
+struct Cubic {
+    double h, s;
+    explicit Cubic(double h_) : h(h_), s(40.0 / (7.0 * std::numbers::pi * h_ * h_)) {}
+    double W(double r) const {
+        const double q = r / h;
+        if (q >= 1) return 0;
+        return q <= 0.5 ? s * (6 * (q * q * q - q * q) + 1) : 2 * s * (1 - q) * (1 - q) * (1 - q);
+    }
+    double dW(double r) const {
+        const double q = r / h;
+        if (q >= 1) return 0;
+        return q <= 0.5 ? s / h * (18 * q * q - 12 * q) : -6 * s / h * (1 - q) * (1 - q);
+    }
+    glm::dvec2 grad(glm::dvec2 d) const {
+        const double r = glm::length(d);
+        return r > 0 ? dW(r) / r * d : glm::dvec2(0);
+    }
+};
+
+ParticleConfig wcsph_config(bool viscous) {
+    ParticleConfig c;
+    c.solver = ParticleSolver::Wcsph;
+    c.domain = kDomain;
+    c.h = 0.04f;
+    c.capacity = 1024;
+    c.friction = 0.0f;
+    c.artificial_viscosity = 0.05f;
+    c.sound_speed = 20.0f;   // no blocks to set it from here
+    FluidType water, heavy;
+    water.name = "water";
+    water.viscosity = 0.0f;
+    heavy.name = "heavy";
+    heavy.rest_density = 2500.0f;
+    heavy.viscosity = viscous ? 3.0f : 0.0f;
+    c.fluids = {water, heavy};
+    Obstacle box;
+    box.min = {0.5f, 0.05f};
+    box.max = {0.6f, 0.2f};
+    Obstacle circle;
+    circle.shape = Obstacle::Shape::Circle;
+    circle.center = {0.25f, 0.3f};
+    circle.radius = 0.06f;
+    c.obstacles = {box, circle};
+    return c;
+}
+
+// A jittered lattice at the spacing with random velocities, compressed by up to 4 % so the
+// Tait pressure is far from 0, two fluids, near the walls and the obstacles.
+std::vector<sph::NewParticle> particles(const ParticleConfig& c, std::mt19937& rng) {
+    std::uniform_real_distribution<double> jitter(-0.002, 0.002), vel(-0.5, 0.5), u(0, 1);
+    std::vector<sph::NewParticle> out;
+    const double s = 0.96 * c.lattice();
+    for (double y = 0.012; y < 0.45; y += s)
+        for (double x = 0.012; x < 0.78; x += s) {
+            glm::dvec2 p{x + jitter(rng), y + jitter(rng)};
+            bool inside = false;
+            for (const Obstacle& o : c.obstacles) {
+                if (o.shape == Obstacle::Shape::Box)
+                    inside |= p.x > o.min.x - 0.01 && p.x < o.max.x + 0.01 && p.y > o.min.y - 0.01 && p.y < o.max.y + 0.01;
+                else
+                    inside |= glm::length(p - glm::dvec2(o.center)) < o.radius + 0.01;
+            }
+            if (inside) continue;
+            const int fluid = u(rng) < 0.3 ? 1 : 0;
+            const double m = double(c.fluids[std::size_t(fluid)].rest_density) * c.lattice() * c.lattice() * (0.9 + 0.2 * u(rng));
+            out.push_back({p, {vel(rng), vel(rng)}, m, fluid});
+        }
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE_METHOD(test::GpuFixture, "wcsph density, pressure, forces and step match the double reference",
+                 "[kernels][sph][wcsph]") {
+    const bool viscous = GENERATE(false, true);
+    std::mt19937 rng(viscous ? 7 : 5);
+    const ParticleConfig cfg = wcsph_config(viscous);
+    sph::ParticleFluid fluid(*ctx, cfg, kDomain, {});
+    const std::vector<sph::NewParticle> in = particles(cfg, rng);
+    fluid.import_now(fluid.allocate(in, 0));
+    const float dt = 2e-4f;
+    run([&](gpu::Recorder& rec) {
+        fluid.record_bin(rec);
+        fluid.record_find_neighbours(rec);
+        fluid.record_wcsph_density(rec);
+        fluid.record_wcsph_forces(rec, dt);
+    });
+    const sph::ParticleData d = fluid.download_solver();
+    run([&](gpu::Recorder& rec) { fluid.record_advect(rec, dt, true); });
+    const sph::ParticleData after = fluid.download();
+    CHECK(first_bad_tag() == gpu::kNoTag);
+
+    // The reference, in double, from the same inputs (the imported particles and the
+    // engine's boundary particles, which are input preparation shared with every solver).
+    const sph::BoundaryParticles& B = fluid.boundary();
+    REQUIRE(B.size() > 100);
+    const std::size_t n = d.m.size();
+    REQUIRE(n == in.size());
+    const Cubic K(cfg.h);
+    const double c0 = fluid.sound_speed(), alpha = cfg.artificial_viscosity, hs = 0.5 * cfg.h;
+    REQUIRE(c0 > 1.0);
+    std::vector<double> rho0(n), V(n), theta(n), p(n), kappa(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        rho0[i] = cfg.fluids[std::size_t(in[i].fluid)].rest_density;
+        V[i] = in[i].m / rho0[i];
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        double t = V[i] * K.W(0);
+        for (std::size_t j = 0; j < n; ++j)
+            if (j != i) t += V[j] * K.W(glm::length(in[i].x - in[j].x));
+        for (std::size_t b = 0; b < B.size(); ++b) t += double(B.V[b]) * K.W(glm::length(in[i].x - glm::dvec2(B.x[b])));
+        theta[i] = t;
+        p[i] = std::max(rho0[i] * c0 * c0 / 7.0 * (std::pow(t, 7) - 1.0), 0.0);
+        kappa[i] = p[i] / (t * t);
+    }
+    double worst_theta = 0, worst_p = 0, worst_a = 0, worst_x = 0, worst_v = 0, a_scale = 0, p_max = 0;
+    std::vector<glm::dvec2> acc(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const double rho_i = rho0[i] * theta[i];
+        const double mu_i = cfg.fluids[std::size_t(in[i].fluid)].viscosity;
+        glm::dvec2 a(cfg.gravity);
+        for (std::size_t j = 0; j < n; ++j) {
+            const glm::dvec2 dx = in[i].x - in[j].x;
+            const double r = glm::length(dx);
+            if (j == i || r >= cfg.h || r == 0) continue;
+            const glm::dvec2 g = K.grad(dx);
+            // m_j (p_i / rho_i^2 + p_j / rho_j^2) grad W, written on rest volumes.
+            a -= V[j] * (kappa[i] + kappa[j]) / rho0[i] * g;
+            const glm::dvec2 vij = in[i].v - in[j].v;
+            const double vx = glm::dot(vij, dx), rho_j = rho0[j] * theta[j];
+            if (vx < 0) {
+                const double mu = hs * vx / (r * r + 0.01 * hs * hs);
+                a -= in[j].m * (-alpha * c0 * mu / (0.5 * (rho_i + rho_j))) * g;
+            }
+            const double mu_j = cfg.fluids[std::size_t(in[j].fluid)].viscosity;
+            if (mu_i + mu_j > 0)
+                a += in[j].m * (mu_i + mu_j) / (rho_i * rho_j) * glm::dot(dx, g) / (r * r + 0.01 * cfg.h * cfg.h) * vij;
+        }
+        if (kappa[i] != 0)
+            for (std::size_t b = 0; b < B.size(); ++b)
+                a -= kappa[i] * double(B.V[b]) / rho0[i] * K.grad(in[i].x - glm::dvec2(B.x[b]));
+        acc[i] = a;
+        a_scale = std::max(a_scale, glm::length(a));
+        p_max = std::max(p_max, p[i]);
+    }
+    int compressed = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        compressed += p[i] > 0;
+        worst_theta = std::max(worst_theta, std::abs(double(d.theta[i]) - theta[i]));
+        worst_p = std::max(worst_p, std::abs(double(d.p[i]) - p[i]) / p_max);
+        worst_a = std::max(worst_a, glm::length(glm::dvec2(d.a[i]) - acc[i]) / a_scale);
+        // The step: v += dt a, x += dt v (no contact this close to rest, friction 0).
+        const glm::dvec2 v1 = in[i].v + double(dt) * acc[i], x1 = in[i].x + double(dt) * v1;
+        worst_v = std::max(worst_v, glm::length(glm::dvec2(after.v[i]) - v1));
+        worst_x = std::max(worst_x, glm::length(glm::dvec2(after.x[i]) - x1));
+    }
+    INFO(n << " particles, " << B.size() << " boundary particles, " << compressed << " compressed, c0 " << c0
+            << " m/s, max p " << p_max << " Pa, max |a| " << a_scale << " m/s^2");
+    INFO("worst: theta " << worst_theta << ", p " << worst_p << " of max p, a " << worst_a << " of max |a|, v " << worst_v
+                         << " m/s, x " << worst_x << " m");
+    CHECK(compressed > int(n) / 2);   // the pressure term is exercised
+    // theta: a sum of ~12 float terms near 1: a few ulps. p = B (theta^7 - 1) amplifies
+    // theta's rounding 7x; the force sums ~20 terms of size p/rho h against their total.
+    CHECK(worst_theta < 2e-6);
+    CHECK(worst_p < 1e-4);
+    CHECK(worst_a < 1e-4);
+    // One step of 2e-4 s: |dv| = dt |a| error ~1e-4 dt max|a|, plus float rounding of v and x.
+    CHECK(worst_v < 1e-4 * double(dt) * a_scale + 1e-6);
+    CHECK(worst_x < 1e-6);
+}
