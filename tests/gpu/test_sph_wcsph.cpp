@@ -2,7 +2,8 @@
 // compressible SPH") on the GPU against an independent double-precision CPU reference written
 // here (brute-force neighbours, its own cubic spline), particle by particle: the rest-volume
 // density with boundary particles, Tait's pressure, the symmetric pressure force, Monaghan's
-// artificial viscosity, Morris's physical viscosity and the symplectic Euler step.
+// artificial viscosity, Morris's physical viscosity and the symplectic Euler step with
+// Coulomb wall friction.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -98,8 +99,10 @@ std::vector<sph::NewParticle> particles(const ParticleConfig& c, std::mt19937& r
 TEST_CASE_METHOD(test::GpuFixture, "wcsph density, pressure, forces and step match the double reference",
                  "[kernels][sph][wcsph]") {
     const bool viscous = GENERATE(false, true);
+    const float mu_f = GENERATE(0.0f, 0.4f);   // free slip; Coulomb friction at the walls
     std::mt19937 rng(viscous ? 7 : 5);
-    const ParticleConfig cfg = wcsph_config(viscous);
+    ParticleConfig cfg = wcsph_config(viscous);
+    cfg.friction = mu_f;
     sph::ParticleFluid fluid(*ctx, cfg, kDomain, {});
     const std::vector<sph::NewParticle> in = particles(cfg, rng);
     fluid.import_now(fluid.allocate(in, 0));
@@ -139,7 +142,7 @@ TEST_CASE_METHOD(test::GpuFixture, "wcsph density, pressure, forces and step mat
         kappa[i] = p[i] / (t * t);
     }
     double worst_theta = 0, worst_p = 0, worst_a = 0, worst_x = 0, worst_v = 0, a_scale = 0, p_max = 0;
-    std::vector<glm::dvec2> acc(n);
+    std::vector<glm::dvec2> acc(n), wall(n);
     for (std::size_t i = 0; i < n; ++i) {
         const double rho_i = rho0[i] * theta[i];
         const double mu_i = cfg.fluids[std::size_t(in[i].fluid)].viscosity;
@@ -161,29 +164,42 @@ TEST_CASE_METHOD(test::GpuFixture, "wcsph density, pressure, forces and step mat
             if (mu_i + mu_j > 0)
                 a += in[j].m * (mu_i + mu_j) / (rho_i * rho_j) * glm::dot(dx, g) / (r * r + 0.01 * cfg.h * cfg.h) * vij;
         }
+        glm::dvec2 aw(0);
         if (kappa[i] != 0)
             for (std::size_t b = 0; b < B.size(); ++b)
-                a -= kappa[i] * double(B.V[b]) / rho0[i] * K.grad(in[i].x - glm::dvec2(B.x[b]));
-        acc[i] = a;
+                aw -= kappa[i] * double(B.V[b]) / rho0[i] * K.grad(in[i].x - glm::dvec2(B.x[b]));
+        acc[i] = a + aw;
+        wall[i] = aw;
         a_scale = std::max(a_scale, glm::length(a));
         p_max = std::max(p_max, p[i]);
     }
-    int compressed = 0;
+    int compressed = 0, slowed = 0;
     for (std::size_t i = 0; i < n; ++i) {
         compressed += p[i] > 0;
         worst_theta = std::max(worst_theta, std::abs(double(d.theta[i]) - theta[i]));
         worst_p = std::max(worst_p, std::abs(double(d.p[i]) - p[i]) / p_max);
         worst_a = std::max(worst_a, glm::length(glm::dvec2(d.a[i]) - acc[i]) / a_scale);
-        // The step: v += dt a, x += dt v (no contact this close to rest, friction 0).
-        const glm::dvec2 v1 = in[i].v + double(dt) * acc[i], x1 = in[i].x + double(dt) * v1;
+        // The step: v += dt a; Coulomb: the tangential velocity (to the wall's normal impulse
+        // dv_n = dt a_wall, still walls) loses at most mu_f |dv_n|; x += dt v. (No particle
+        // reaches the SDF clamp's skin in one step here.)
+        glm::dvec2 v1 = in[i].v + double(dt) * acc[i];
+        const glm::dvec2 dvn = double(dt) * wall[i];
+        if (mu_f > 0 && glm::length(dvn) > 0) {
+            const glm::dvec2 nrm = dvn / glm::length(dvn), ut = v1 - glm::dot(v1, nrm) * nrm;
+            const double lt = glm::length(ut);
+            if (lt > 0) v1 -= ut * (std::min(lt, double(mu_f) * glm::length(dvn)) / lt);
+            slowed += std::min(lt, double(mu_f) * glm::length(dvn)) > 1e-4;
+        }
+        const glm::dvec2 x1 = in[i].x + double(dt) * v1;
         worst_v = std::max(worst_v, glm::length(glm::dvec2(after.v[i]) - v1));
         worst_x = std::max(worst_x, glm::length(glm::dvec2(after.x[i]) - x1));
     }
     INFO(n << " particles, " << B.size() << " boundary particles, " << compressed << " compressed, c0 " << c0
-            << " m/s, max p " << p_max << " Pa, max |a| " << a_scale << " m/s^2");
+            << " m/s, mu_f " << mu_f << ", " << slowed << " slowed by friction, max p " << p_max << " Pa, max |a| " << a_scale << " m/s^2");
     INFO("worst: theta " << worst_theta << ", p " << worst_p << " of max p, a " << worst_a << " of max |a|, v " << worst_v
                          << " m/s, x " << worst_x << " m");
     CHECK(compressed > int(n) / 2);   // the pressure term is exercised
+    if (mu_f > 0) CHECK(slowed > 20);   // friction changes the step of the wall rows by > 1e-4 m/s
     // theta: a sum of ~12 float terms near 1: a few ulps. p = B (theta^7 - 1) amplifies
     // theta's rounding 7x; the force sums ~20 terms of size p/rho h against their total.
     CHECK(worst_theta < 2e-6);

@@ -75,3 +75,40 @@ TEST_CASE("a wcsph pool at rest stays calm and within 1 % of its rest density, i
     CHECK_FALSE(sim->blowup());
     check_validation(*sim);
 }
+
+// Coulomb wall friction (docs/kernels.md): the tangential velocity loses at most mu_f x the
+// normal velocity change the wall's pressure gave in that substep, so the friction a flow
+// feels is set by its momentum exchange with the wall, not by how many substeps it is cut
+// into. The h = 0.04 dam (800 particles), front Z = max x / a at T = 2.1 (18 frames), mu_f 0.2,
+// at 90 and 180 substeps per frame. Measured: Z 2.582 / 2.597 (0.6 % apart), against 2.656 /
+// 2.660 frictionless (friction slows the front by 2.8 %). Bounds: the two substep counts within
+// 1.5 %; friction slows the front by 1-6 %. (Müller's rule, a fraction of v_t per contact per
+// substep, moved Z by 2.4 % between 40 and 80 substeps, measured in the same session.)
+TEST_CASE("wcsph's Coulomb wall friction slows a dam break the same at twice the substeps", "[sph][physics][wcsph][slow]") {
+    auto front = [](float mu_f, int substeps) {
+        ParticleConfig pc;
+        pc.solver = ParticleSolver::Wcsph;
+        pc.domain = {1.6f, 1.0f};
+        pc.h = 0.04f;
+        pc.capacity = 1024;
+        pc.substeps = substeps;
+        pc.friction = mu_f;
+        FluidType w;
+        w.name = "water";
+        w.viscosity = 0.0f;
+        pc.fluids = {w};
+        pc.blocks = {{{0.0f, 0.0f}, {0.4f, 0.8f}, 0, {0, 0}}};
+        auto sim = start(scene_of(pc));
+        for (int f = 0; f < 18; ++f) REQUIRE(sim->advance(false));
+        sim->finish();
+        double x = 0;
+        for (const P& p : particles(*sim)) x = std::max(x, p.x.x);
+        check_validation(*sim);
+        return x / 0.4;
+    };
+    const double slip = front(0.0f, 90), coarse = front(0.2f, 90), fine = front(0.2f, 180);
+    INFO("Z(T = 2.1): free slip " << slip << ", mu_f 0.2 at 90 substeps " << coarse << ", at 180 " << fine);
+    CHECK(std::abs(fine - coarse) / coarse < 0.015);
+    CHECK(coarse < 0.99 * slip);
+    CHECK(coarse > 0.94 * slip);
+}
