@@ -34,17 +34,9 @@ std::string grid_scene(const std::string& grid_body) {
     return R"({"grid": {"size": [100, 50], )" + grid_body + "}}";
 }
 
-// The blocks' particle count as the parser's capacity check counts it: ceil(w/s) x ceil(h/s) per
-// block, an upper bound on what the engine places (docs/scenes.md "How particles are placed").
-double block_particles(const ParticleConfig& p) {
-    const auto points = [&](double length) {
-        const double ratio = length / p.lattice();
-        return std::max(1.0, std::abs(ratio - std::round(ratio)) <= 1e-3 ? std::round(ratio) : std::ceil(ratio));
-    };
-    double n = 0.0;
-    for (const Block& b : p.blocks) n += points(double(b.max.x) - b.min.x) * points(double(b.max.y) - b.min.y);
-    return n;
-}
+// The blocks' particle count, exactly what the engine places (docs/scenes.md "How particles are
+// placed"; tests/test_scene_lattice.cpp checks it against the emitter).
+double block_particles(const ParticleConfig& p) { return double(block_particle_count(p)); }
 
 const std::string kTwoLayers =
     R"("layers": [{"name": "water"}, {"name": "oil"}])";
@@ -343,93 +335,40 @@ TEST_CASE("every scene in scenes/ parses", "[scene]") {
     CHECK(load("many_layers.json").grid->layers.size() == std::size_t(kMaxDyeLayers));
 }
 
-TEST_CASE("default_scene() matches scenes/default.json", "[scene]") {
+TEST_CASE("default_scene() is scenes/default.json", "[scene]") {
+    // The built-in scene is the file, embedded at build time: the same document both ways.
     const SceneConfig code = default_scene();
     const SceneConfig file = load("default.json");
-    CHECK(code.name == file.name);
-    CHECK(code.seed == file.seed);
-    CHECK(code.time.dt == Approx(file.time.dt));
-    CHECK(code.time.steps_per_frame == file.time.steps_per_frame);
-    CHECK(code.time.frames == file.time.frames);
-    CHECK(code.render.width == file.render.width);
-    CHECK(code.render.height == file.render.height);
-    CHECK(code.render.background == file.render.background);
-    CHECK(code.render.obstacle_color == file.render.obstacle_color);
-    CHECK(code.render.exposure == file.render.exposure);
-
-    REQUIRE(code.grid);
-    REQUIRE(file.grid);
-    const GridConfig &a = *code.grid, &b = *file.grid;
-    CHECK(a.width == b.width);
-    CHECK(a.height == b.height);
-    CHECK(a.h() == b.h());
-    CHECK(a.viscosity == b.viscosity);
-    CHECK(a.solver == b.solver);
-    CHECK(a.diffusion_iterations == b.diffusion_iterations);
-    CHECK(a.pressure_iterations == b.pressure_iterations);
-    CHECK(a.pressure_warm_start == b.pressure_warm_start);
-
-    REQUIRE(a.layers.size() == b.layers.size());
-    for (std::size_t k = 0; k < a.layers.size(); ++k) {
-        INFO("layer " << k);
-        CHECK(a.layers[k].name == b.layers[k].name);
-        CHECK(a.layers[k].color == b.layers[k].color);
-        CHECK(a.layers[k].diffusion == b.layers[k].diffusion);
-    }
-    REQUIRE(a.obstacles.size() == b.obstacles.size());
-    for (std::size_t k = 0; k < a.obstacles.size(); ++k) {
-        INFO("obstacle " << k);
-        CHECK(a.obstacles[k].shape == b.obstacles[k].shape);
-        CHECK(a.obstacles[k].min == b.obstacles[k].min);
-        CHECK(a.obstacles[k].max == b.obstacles[k].max);
-        CHECK(a.obstacles[k].center == b.obstacles[k].center);
-        CHECK(a.obstacles[k].radius == b.obstacles[k].radius);
-    }
-    REQUIRE(a.emitters.size() == b.emitters.size());
-    for (std::size_t k = 0; k < a.emitters.size(); ++k) {
-        INFO("emitter " << k);
-        CHECK(a.emitters[k].position == b.emitters[k].position);
-        CHECK(a.emitters[k].radius == b.emitters[k].radius);
-        CHECK(a.emitters[k].layer == b.emitters[k].layer);
-        CHECK(a.emitters[k].rate == b.emitters[k].rate);
-        CHECK(a.emitters[k].force == b.emitters[k].force);
-        CHECK(a.emitters[k].start == b.emitters[k].start);
-        CHECK(a.emitters[k].stop == b.emitters[k].stop);
-    }
-    REQUIRE(a.splats.size() == b.splats.size());
-    for (std::size_t k = 0; k < a.splats.size(); ++k) {
-        INFO("splat " << k);
-        CHECK(a.splats[k].time == b.splats[k].time);
-        CHECK(a.splats[k].position == b.splats[k].position);
-        CHECK(a.splats[k].radius == b.splats[k].radius);
-        CHECK(a.splats[k].layer == b.splats[k].layer);
-        CHECK(a.splats[k].amount == b.splats[k].amount);
-        CHECK(a.splats[k].velocity == b.splats[k].velocity);
-    }
+    CHECK(to_json(code) == to_json(file));
+    CHECK(code.name == "default");
 }
 
-TEST_CASE("the default scene is what the brief asks for", "[scene]") {
+TEST_CASE("the default scene is the level issue 7 asks for", "[scene][player]") {
+    // A pool, a spout, a jump and a basin of another fluid, with steam behind: the sponge
+    // fills, walks on past the spout, jumps heavier and releases into the basin.
     const SceneConfig s = default_scene();
     REQUIRE(s.grid);
-    const GridConfig& g = *s.grid;
-    CHECK(g.width == 256);
-    CHECK(g.height == 256);
-    CHECK(g.layers.size() == 4);
-    CHECK(g.obstacles.size() >= 2);
-    CHECK(g.obstacles.size() <= 4);
-    CHECK(g.emitters.size() >= 2);
-    CHECK_FALSE(g.splats.empty());
-    for (const DyeLayer& l : g.layers) {
-        CHECK(l.diffusion >= 1e-6f);
-        CHECK(l.diffusion <= 1e-5f);
+    REQUIRE(s.particles);
+    REQUIRE(s.player);
+    CHECK(s.grid->layers.size() >= 1);                  // steam in the background
+    CHECK_FALSE(s.grid->emitters.empty());
+    CHECK(s.particles->fluids.size() >= 2);             // water, and the basin's other fluid
+    CHECK(s.particles->fluids[0].rest_density != s.particles->fluids[1].rest_density);   // they layer
+    CHECK(s.particles->hoses.size() >= 1);              // the spout's fountain
+    CHECK(s.particles->kill_zones.size() >= 1);         // its drain: the level does not flood
+    CHECK(s.player->spouts.size() >= 1);
+    CHECK(s.time.frames * s.time.dt >= 6.0f);           // long enough to play it through
+    // The timeline absorbs, jumps, then releases, in that order.
+    double first_absorb = -1, last_jump = -1, first_release = -1;
+    for (const InputKey& k : s.player->inputs.keys) {
+        if (k.absorb.value_or(false) && first_absorb < 0) first_absorb = k.t;
+        if (k.jump) last_jump = k.t;
+        if (k.release.value_or(false) && first_release < 0) first_release = k.t;
     }
-    // Sources sit inside the 1 m x 1 m domain.
-    for (const Emitter& e : g.emitters) {
-        CHECK(e.position.x >= 0.0f);
-        CHECK(e.position.x <= 1.0f);
-        CHECK(e.position.y >= 0.0f);
-        CHECK(e.position.y <= 1.0f);
-    }
+    CHECK(first_absorb >= 0);
+    CHECK(last_jump > first_absorb);
+    CHECK(first_release > last_jump);
+    CHECK(first_release < s.time.frames * s.time.dt);
 }
 
 TEST_CASE("has_velocity() is true exactly when a force or splat velocity exists", "[scene]") {
@@ -649,7 +588,7 @@ TEST_CASE("particle keys left out take their defaults", "[scene][sph]") {
             "fluids": [{"name": "1"}, {"name": "2"}, {"name": "3"}, {"name": "4"},
                        {"name": "5"}, {"name": "6"}, {"name": "7"}, {"name": "8", "viscosity": 0}],
             "bursts": [{"position": [1, 0.5], "count": 1000000, "speed": 0}],
-            "hoses": [{"position": [0, 0], "speed": 0}]}})");
+            "hoses": [{"position": [0, 0], "speed": 1e-6}]}})");
         CHECK(s.particles->h == 0.125f);
         CHECK(s.particles->fluids.size() == std::size_t(kMaxFluidTypes));
         CHECK(s.particles->fluids[7].interface_color == 7.0f);
@@ -670,12 +609,13 @@ TEST_CASE("the blocks' particle count is checked against capacity", "[scene][sph
     CHECK_THAT(message, Catch::StartsWith("cap.json: particles.blocks: the blocks place 400 particles at "
                                           "spacing 0.015 m, more than capacity 399; allowed: at most capacity (399)"));
 
-    // ceil(0.25 / 0.02) x ceil(0.1 / 0.02) = 13 x 5, summed over the blocks.
+    // floor(0.25 / 0.02) x floor(0.1 / 0.02) = 12 x 5 (the lattice stays inside the block, leaving a
+    // gap of 0.01 m), summed over the blocks: the count is exact, not an upper bound.
     const std::string two = R"("spacing": 0.02, "blocks": [{"min": [0, 0], "max": [0.25, 0.1]},
                                                            {"min": [0.5, 0], "max": [0.75, 0.1]}])";
-    CHECK(parse_scene(sph_scene(R"("capacity": 130, )" + two), "x.json").ok());
-    CHECK_THAT(error_of(sph_scene(R"("capacity": 129, )" + two)),
-               Catch::Contains("particles.blocks: the blocks place 130 particles"));
+    CHECK(parse_scene(sph_scene(R"("capacity": 120, )" + two), "x.json").ok());
+    CHECK_THAT(error_of(sph_scene(R"("capacity": 119, )" + two)),
+               Catch::Contains("particles.blocks: the blocks place 120 particles"));
 }
 
 TEST_CASE("bad particle input gives an error naming file, key path, value and allowed range", "[scene][sph]") {
@@ -690,9 +630,9 @@ TEST_CASE("bad particle input gives an error naming file, key path, value and al
         {"particles not an object", R"({"particles": [1]})",
          {"particles: expected an object, got array [1]", "allowed: an object with keys domain, h"}},
         {"an unknown particle key", sph_scene(R"("viscosity": 1)"),
-         {"particles.viscosity: unknown key; allowed: domain, h, spacing, capacity, eos, gravity, "
-          "interface_tension, restitution, friction, substeps, cfl, energy_margin, speed_margin, solver, "
-          "sound_speed, artificial_viscosity, fluids, obstacles, blocks, hoses, bursts, kill_zones"}},
+         {"particles.viscosity: unknown key; allowed: domain, h, spacing, capacity, "
+          "solver, eos, gravity, interface_tension, restitution, friction, substeps, cfl, sound_speed, "
+          "artificial_viscosity, energy_margin, speed_margin, fluids, obstacles, blocks, hoses, bursts, kill_zones"}},
         {"an unknown particle solver", sph_scene(R"("solver": "sph")"),
          {"particles.solver: \"sph\" is not a known particle solver", "allowed: \"muller\" or \"wcsph\""}},
         {"an energy margin below 1", sph_scene(R"("energy_margin": 0.5)"),
@@ -702,9 +642,9 @@ TEST_CASE("bad particle input gives an error naming file, key path, value and al
         // domain
         {"no domain and no grid", R"({"particles": {)" + kFluid + "}}",
          {"particles.domain: required key is missing",
-          "allowed: [w, h] in m, each a number > 0 (required when there is no grid)"}},
+          "allowed: [w, h] in m, each a number in [0.0004, 10000] (required when there is no grid)"}},
         {"a zero domain side", R"({"particles": {"domain": [0, 1], )" + kFluid + "}}",
-         {"particles.domain[0]: 0 is out of range", "allowed: a number > 0"}},
+         {"particles.domain[0]: 0 is out of range", "allowed: a number in [0.0004, 10000]"}},
         {"a domain of the wrong length", R"({"particles": {"domain": [1, 1, 1], )" + kFluid + "}}",
          {"particles.domain: expected 2 entries, got 3", "allowed: [w, h] in m"}},
         {"a domain that is not the grid's extent", R"({"grid": {"size": [100, 50]}, "particles": {"domain": [2, 1.1], )" + kFluid + "}}",
@@ -713,16 +653,21 @@ TEST_CASE("bad particle input gives an error naming file, key path, value and al
         {"a domain off the grid's extent by 1e-5", R"({"grid": {"size": [100, 50]}, "particles": {"domain": [2.00002, 1], )" + kFluid + "}}",
          {"particles.domain: [2.00002,1] is not the grid's extent", "allowed: the grid's extent [2, 1]"}},
         // h, spacing, capacity, eos
-        {"h zero", sph_scene(R"("h": 0)"), {"particles.h: 0 is out of range", "allowed: a number in (0, 0.125]"}},
+        {"h zero", sph_scene(R"("h": 0)"),
+         {"particles.h: 0 is out of range", "allowed: a number in [0.0001, 0.125] (0.0001 m to min(domain) / 4)"}},
+        {"h below kMinParticleH", sph_scene(R"("h": 0.00005)"),
+         {"particles.h: 5e-05 is out of range", "allowed: a number in [0.0001, 0.125]"}},
         {"h above min(domain)/4", sph_scene(R"("h": 0.13)"),
-         {"particles.h: 0.13 is out of range", "allowed: a number in (0, 0.125]"}},
+         {"particles.h: 0.13 is out of range", "allowed: a number in [0.0001, 0.125]"}},
         {"the default h too large for the domain", R"({"particles": {"domain": [0.1, 0.12], )" + kFluid + "}}",
          {"particles.h: the default 0.04 is too large for the domain [0.1, 0.12]",
-          "allowed: a number in (0, 0.025] (min(domain) / 4)"}},
+          "allowed: a number in [0.0001, 0.025] (0.0001 m to min(domain) / 4)"}},
         {"spacing above h", sph_scene(R"("h": 0.04, "spacing": 0.05)"),
-         {"particles.spacing: 0.05 is out of range", "allowed: a number in (0, 0.04]"}},
+         {"particles.spacing: 0.05 is out of range", "allowed: a number in [0.004, 0.04] (h/10 to h)"}},
         {"spacing zero", sph_scene(R"("spacing": 0)"),
-         {"particles.spacing: 0 is out of range", "allowed: a number in (0, 0.04]"}},
+         {"particles.spacing: 0 is out of range", "allowed: a number in [0.004, 0.04] (h/10 to h)"}},
+        {"spacing below h/10", sph_scene(R"("h": 0.04, "spacing": 0.0039)"),
+         {"particles.spacing: 0.0039 is out of range", "allowed: a number in [0.004, 0.04] (h/10 to h)"}},
         {"capacity zero", sph_scene(R"("capacity": 0)"),
          {"particles.capacity: 0 is out of range", "allowed: an integer in [1, 4194304]"}},
         {"capacity too large", sph_scene(R"("capacity": 4194305)"),
@@ -814,7 +759,9 @@ TEST_CASE("bad particle input gives an error naming file, key path, value and al
         {"a hose with no direction", sph_scene(R"("hoses": [{"position": [0.5, 0.4], "direction": [0, 0]}])"),
          {"particles.hoses[0].direction: [0,0] has no direction", "allowed: [dx, dy], a non-zero vector"}},
         {"a negative hose speed", sph_scene(R"("hoses": [{"position": [0.5, 0.4], "speed": -1}])"),
-         {"particles.hoses[0].speed: -1 is out of range", "allowed: a number >= 0"}},
+         {"particles.hoses[0].speed: -1 is out of range", "allowed: a number > 0"}},
+        {"a hose at rest", sph_scene(R"("hoses": [{"position": [0.5, 0.4], "speed": 0}])"),
+         {"particles.hoses[0].speed: 0 is out of range", "allowed: a number > 0"}},
         {"a zero hose rate", sph_scene(R"("hoses": [{"position": [0.5, 0.4], "rate": 0}])"),
          {"particles.hoses[0].rate: 0 is out of range", "allowed: a number > 0"}},
         {"a zero hose width", sph_scene(R"("hoses": [{"position": [0.5, 0.4], "width": 0}])"),
@@ -1026,9 +973,9 @@ TEST_CASE("a hose over its lattice rate is named with the rate that fits, and cl
         scene.particles = p;
         const std::vector<std::string> w = scene_warnings(scene);
         REQUIRE(w.size() == 1);
-        CHECK(w[0].find("particles.hoses[0].rate: 448 particles/s is more than its lattice holds") != std::string::npos);
-        CHECK(w[0].find("the rate that fits is 400") != std::string::npos);
-        CHECK(w[0].find("muller emits as asked") != std::string::npos);
+        CHECK(w[0].find("particles.hoses[0].rate: 448 particles/s puts its rows 0.0179 m apart") != std::string::npos);
+        CHECK(w[0].find("at most 400 particles/s fit") != std::string::npos);
+        CHECK(w[0].find("the engine emits") == std::string::npos);   // muller emits as asked
     }
     SECTION("wcsph: clamped to 0.8x the lattice rate") {
         p.solver = ParticleSolver::Wcsph;
@@ -1042,7 +989,7 @@ TEST_CASE("a hose over its lattice rate is named with the rate that fits, and cl
         const std::vector<std::string> w = scene_warnings(scene);
         REQUIRE(w.size() == 2);
         CHECK(w[1].find("particles.hoses[1].rate: 400") != std::string::npos);
-        CHECK(w[1].find("the rate that fits is 320") != std::string::npos);
+        CHECK(w[1].find("at most 320 particles/s fit") != std::string::npos);
         CHECK(w[1].find("the engine emits at that rate") != std::string::npos);
     }
 }

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <numbers>
 
+#include <glm/geometric.hpp>
+
+#include "geometry/lattice.hpp"
 #include "sph/kernels.hpp"
 
 namespace slosh::sph {
@@ -17,14 +20,13 @@ std::vector<NewParticle> block_particles(const ParticleConfig& cfg) {
     const double s = cfg.lattice();
     for (const Block& b : cfg.blocks) {
         const double m = lattice_mass(cfg, b.fluid);
-        // Lattice points per side; a ratio within 1e-3 of a whole number counts as that
-        // number, so float noise in the scene's numbers never drops a row.
-        const int nx = std::max(1, int(std::floor((double(b.max.x) - double(b.min.x)) / s + 1e-3)));
-        const int ny = std::max(1, int(std::floor((double(b.max.y) - double(b.min.y)) / s + 1e-3)));
-        for (int j = 0; j < ny; ++j)
-            for (int i = 0; i < nx; ++i)
-                out.push_back({{double(b.min.x) + (i + 0.5) * s, double(b.min.y) + (j + 0.5) * s},
-                               glm::dvec2(b.velocity), m, b.fluid});
+        // The lattice rule the scene's capacity check counts with (geometry/lattice.hpp).
+        const glm::dvec2 min{double(b.min.x), double(b.min.y)};
+        const std::int64_t nx = geometry::lattice_points(double(b.max.x) - double(b.min.x), s);
+        const std::int64_t ny = geometry::lattice_points(double(b.max.y) - double(b.min.y), s);
+        for (std::int64_t j = 0; j < ny; ++j)
+            for (std::int64_t i = 0; i < nx; ++i)
+                out.push_back({geometry::lattice_point(min, i, j, s), glm::dvec2(b.velocity), m, b.fluid});
     }
     return out;
 }
@@ -32,7 +34,7 @@ std::vector<NewParticle> block_particles(const ParticleConfig& cfg) {
 namespace {
 
 // Particles across a hose's nozzle: its width filled at the lattice spacing.
-int across_of(const Hose& hose, double s) { return std::max(1, int(std::lround(double(hose.width) / s))); }
+int across_of(const Hose& hose, double s) { return int(geometry::nozzle_slots(double(hose.width), s)); }
 
 // The most particles per second a hose's lattice holds: rows `across` wide one lattice
 // spacing apart along the jet, leaving at `speed` (x 0.8 for wcsph: docs/stability.md).
@@ -56,8 +58,9 @@ double hose_rate(const ParticleConfig& cfg, const Hose& hose) {
 double hose_lattice_rate(const ParticleConfig& cfg, const Hose& hose) {
     const double rate = double(hose.rate);
     const double fits = lattice_rate(cfg, hose);
-    // Within 1e-4 of the lattice rate counts as it (float noise in the scene's numbers).
-    return rate > fits * (1.0 + 1e-4) ? fits : rate;
+    // Rows up to 1 % closer than the spacing count as fitting (float noise in the scene's
+    // numbers; such a stream is harmless): the tolerance scene_warnings uses.
+    return rate * (1.0 - kHoseGapTolerance) > fits ? fits : rate;
 }
 
 Emitters::Emitters(const ParticleConfig& cfg)
@@ -81,10 +84,11 @@ std::vector<NewParticle> Emitters::emit(double t, double dt) {
         // follow each other at `gap` along the jet, so that rate particles leave per second.
         // Rows keep that exact spacing across steps (each step moves the newest row on by
         // speed dt and fills the gap behind it), so no two particles ever start too close.
-        // The rate is clamped to what the lattice holds (hose_rate), so gap >= s.
-        const int across = across_of(hose, s);
+        // The rate is clamped to what the lattice holds (hose_rate), so gap >= s outside muller.
+        const int across = int(geometry::nozzle_slots(double(hose.width), s));
         const double gap = double(hose.speed) * across / rate_[k];
-        const glm::dvec2 dir(hose.direction), side(-dir.y, dir.x);
+        // A config built in code may hold any non-zero direction: normalised here too.
+        const glm::dvec2 dir = glm::normalize(glm::dvec2(hose.direction)), side(-dir.y, dir.x);
         double& front = hose_front_[k];
         front += double(hose.speed) * dt;
         while (front >= gap) {

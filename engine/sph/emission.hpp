@@ -24,6 +24,8 @@ std::vector<NewParticle> block_particles(const ParticleConfig& cfg);
 double hose_rate(const ParticleConfig& cfg, const Hose& hose);
 // The most a hose's lattice holds, or its own rate when that is less (any solver).
 double hose_lattice_rate(const ParticleConfig& cfg, const Hose& hose);
+// Rows may sit this much closer than the lattice spacing before a hose counts as over its rate.
+inline constexpr double kHoseGapTolerance = 0.01;
 
 // Emission during the step [t, t + dt): hoses and bursts due. Holds each hose's fractional
 // particle count between steps.

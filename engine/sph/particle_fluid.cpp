@@ -20,6 +20,9 @@ namespace {
 
 constexpr std::uint32_t kLocal = 128;            // particles per workgroup
 constexpr std::uint32_t kScanBlock = 1024;       // values per scan_blocks workgroup
+constexpr std::uint32_t kScanBlocks = 4096;      // block totals scan_sums scans in one workgroup
+static_assert(std::int64_t(kScanBlock) * kScanBlocks == kMaxNeighbourCells,
+              "the scene's neighbour-cell limit is the prefix sum's capacity");
 // Bytes per particle slot, every solver: pos, vel, acc (vec2), mass, fluid, density,
 // pressure, cell, sorted, id, slot_of (4 bytes each); volume, theta, kappa, kappa_v, sink,
 // work (4 each), pred, dv_wall (vec2). The incompressible solvers add factor, dkappa, rank,
@@ -59,15 +62,15 @@ constexpr std::uint32_t kIndexBits = 24;
 ParticleId make_id(std::uint32_t index, std::uint8_t generation) { return std::uint32_t(generation) << kIndexBits | index; }
 
 glm::ivec2 neighbour_cells(const ParticleConfig& cfg, glm::vec2 domain) {
-    return {std::max(1, int(std::ceil(domain.x / cfg.h))), std::max(1, int(std::ceil(domain.y / cfg.h)))};
+    const glm::dvec2 n = neighbour_grid(domain, cfg.h);   // the scene's sizing rule
+    return {int(n.x), int(n.y)};
 }
 
 }  // namespace
 
 std::uint64_t ParticleFluid::neighbour_cells_needed(const ParticleConfig& cfg, glm::vec2 domain) {
-    const double nx = std::max(1.0, std::ceil(double(domain.x) / double(cfg.h)));
-    const double ny = std::max(1.0, std::ceil(double(domain.y) / double(cfg.h)));
-    const double cells = nx * ny;
+    const glm::dvec2 n = neighbour_grid(domain, cfg.h);
+    const double cells = n.x * n.y;
     return cells >= 1.8e19 ? ~std::uint64_t(0) : std::uint64_t(cells);
 }
 
@@ -507,6 +510,9 @@ void ParticleFluid::harvest_export(int frame) {
             out.set_column(Attribute(a), std::move(column));
         }
     }
+    auto& recent = recent_exports_[owner];
+    recent[frame] = out;
+    while (recent.size() > std::size_t(2 * frame::kFramesInFlight)) recent.erase(recent.begin());
     latest_exports_[owner] = std::move(out);
     }
     pending_exports_.erase(it);
@@ -517,6 +523,13 @@ void ParticleFluid::harvest_export(int frame) {
 const ParticleExport ParticleFluid::kNoExport{};
 
 void ParticleFluid::set_export(const ExportRequest& request, std::uint32_t owner) { export_requests_[owner] = request; }
+
+const ParticleExport* ParticleFluid::export_of(std::uint32_t owner, int frame) const {
+    auto o = recent_exports_.find(owner);
+    if (o == recent_exports_.end()) return nullptr;
+    auto it = o->second.find(frame);
+    return it == o->second.end() ? nullptr : &it->second;
+}
 
 const ParticleExport& ParticleFluid::latest_export(std::uint32_t owner) const {
     auto it = latest_exports_.find(owner);

@@ -50,8 +50,8 @@ struct NeighbourLists {
 inline constexpr std::uint32_t kMaxNeighbours = 32;
 
 // The neighbour grid's prefix sum runs in two levels of 1024-value blocks (scan_blocks, then
-// scan_sums over the block totals in one workgroup): at most 1024 × 4096 cells.
-inline constexpr std::uint64_t kMaxNeighbourCells = 1024ull * 4096ull;
+// scan_sums over the block totals in one workgroup): at most 1024 × 4096 cells, the scene's
+// kMaxNeighbourCells (checked in particle_fluid.cpp).
 
 class ParticleFluid final : public frame::System {
 public:
@@ -87,6 +87,9 @@ public:
     // rejections: the game (0) and the engine's own clients do not see each other's.
     void set_export(const ExportRequest& request, std::uint32_t owner = 0);   // from the next frame; no attributes = off
     const ParticleExport& latest_export(std::uint32_t owner = 0) const;
+    // The owner's export of exactly frame `frame`, while it is among the last few harvested
+    // (clients that must not depend on when the caller waited read the retired frame's).
+    const ParticleExport* export_of(std::uint32_t owner, int frame) const;
     // New particles for the next frame; their ids (kNoParticle for one refused: capacity full).
     // Slots freed in frames up to `retired` are reused.
     std::vector<ParticleId> spawn(std::span<const ParticleSpawn> particles, int retired);
@@ -236,6 +239,7 @@ private:
     };
     std::map<int, PendingEdits> pending_edits_;
     std::map<std::uint32_t, ParticleExport> latest_exports_;
+    std::map<std::uint32_t, std::map<int, ParticleExport>> recent_exports_;   // per owner, the last few frames
     std::vector<Rejection> rejections_;
     static const ParticleExport kNoExport;
     std::map<int, FrameStats> stats_;                // by frame, until used

@@ -12,6 +12,7 @@
 #include "slosh/device.hpp"
 #include "slosh/exchange.hpp"
 #include "slosh/image.hpp"
+#include "slosh/player.hpp"
 #include "slosh/result.hpp"
 #include "slosh/scene.hpp"
 #include "slosh/snapshot.hpp"
@@ -109,12 +110,21 @@ public:
     void push_particles(glm::vec2 center, float radius, glm::vec2 dv);
     bool move_obstacle(std::size_t index, const Obstacle& where, glm::vec2 velocity);
     std::vector<Rejection> take_particle_rejections();
-    // Grid dye and velocity.
-    // What will be added (<= amount: cells x the float each gets), 0 when refused.
+    // Grid dye and velocity. Dye amounts are integrals over the region: concentration x m^2
+    // (a cell of concentration c holds c h^2), the units the player's dye is counted in.
+    // What will be added (<= amount: cells x h^2 x the float each gets), 0 when refused.
     double deposit_dye(int layer, const Box& region, double amount);
     std::uint64_t take_dye(int layer, const Box& region, double up_to);   // 0: refused
     std::vector<DyeTake> take_dye_reports();
     void splat(const Splat& splat);
+    // --- the player (a scene with a "player": docs/player.md) ------------------------------
+    const Player* player() const;   // null without one; its state after the last recorded frame
+    // The next frame's inputs, instead of the scene's input timeline (a game's controller).
+    void set_player_input(const PlayerInputs& inputs);
+    // One record per frame stepped, in order (the player.csv rows); taken once.
+    std::vector<PlayerRecord> take_player_records();
+    std::string player_csv_header() const;   // "" without a player
+
     // Waits on the GPU so far: fence waits of the frame pipeline (one per retired frame) and
     // blocking submissions (uploads, downloads, snapshots). Tests use it to prove that the
     // exchange adds none on the hot path.
