@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include <glm/geometric.hpp>
 
@@ -111,4 +112,23 @@ TEST_CASE("wcsph's Coulomb wall friction slows a dam break the same at twice the
     CHECK(std::abs(fine - coarse) / coarse < 0.015);
     CHECK(coarse < 0.99 * slip);
     CHECK(coarse > 0.94 * slip);
+}
+
+// Determinism (docs/architecture.md): the same wcsph scene gives byte-identical particles. The
+// neighbour lists follow the sorted cell order and every sum runs in list order.
+TEST_CASE("a wcsph scene runs byte-identically twice", "[sph][wcsph]") {
+    ParticleConfig pc = wcsph_pool();
+    pc.blocks[0].velocity = {0.3f, 0.0f};   // a sloshing pool, not one at rest
+    auto run = [&] {
+        auto sim = start(scene_of(pc));
+        for (int f = 0; f < 20; ++f) REQUIRE(sim->advance(false));
+        sim->finish();
+        check_validation(*sim);
+        return sim->particle_snapshot();
+    };
+    const ParticleSnapshot a = run(), b = run();
+    REQUIRE(a.count == 240);
+    REQUIRE(a.count == b.count);
+    REQUIRE(a.rows.size() == b.rows.size());
+    CHECK(std::memcmp(a.rows.data(), b.rows.data(), a.rows.size() * sizeof(a.rows[0])) == 0);
 }
