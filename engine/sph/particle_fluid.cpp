@@ -258,7 +258,10 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
     }
     initial_depth_ = float(blocks.empty() ? top : top - bottom);
     v_src_ = initial_speed_;
-    if (cfg.solver == ParticleSolver::Wcsph) c0_ = float(wcsph_sound_speed(cfg_, initial_speed_, top));
+    // A scene whose fluid only arrives later (the game's spawns, a burst set in C++ at 0 height)
+    // has no fill height to go by: the domain's height along gravity bounds any fall.
+    if (cfg.solver == ParticleSolver::Wcsph)
+        c0_ = float(wcsph_sound_speed(cfg_, initial_speed_, top > 0.0 ? top : double(h_domain_)));
     sys.c0 = c0_;
     system_ = device(sizeof(sys));
     system_.upload(&sys, sizeof(sys));

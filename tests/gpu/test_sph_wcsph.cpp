@@ -209,3 +209,19 @@ TEST_CASE_METHOD(test::GpuFixture, "wcsph density, pressure, forces and step mat
     CHECK(worst_v < 1e-4 * double(dt) * a_scale + 1e-6);
     CHECK(worst_x < 1e-6);
 }
+
+// c0 = 10 sqrt(v_src^2 + 2 g H): H the highest initial fluid, or with none (a scene the game
+// fills) the domain's height, so the Tait stiffness is never degenerate.
+TEST_CASE_METHOD(test::GpuFixture, "wcsph's speed of sound comes from the fill height, else the domain's",
+                 "[kernels][sph][wcsph]") {
+    ParticleConfig c = wcsph_config(false);
+    c.sound_speed = 0.0f;
+    c.obstacles.clear();
+    {
+        sph::ParticleFluid empty(*ctx, c, kDomain, {});
+        CHECK(empty.sound_speed() == Approx(10.0 * std::sqrt(2.0 * 9.81 * 0.5)).epsilon(1e-5));
+    }
+    c.blocks = {{{0.0f, 0.0f}, {0.2f, 0.2f}, 0, {0, 0}}};
+    sph::ParticleFluid pool(*ctx, c, kDomain, {});
+    CHECK(pool.sound_speed() == Approx(10.0 * std::sqrt(2.0 * 9.81 * 0.2)).epsilon(1e-5));
+}
