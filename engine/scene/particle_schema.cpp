@@ -14,9 +14,14 @@ namespace {
 RefSpec fluid_refs(const ParticleConfig& p) { return {"fluid", "particles.fluids", names_of(p.fluids), false}; }
 
 template <class V, class F>
-void fluid_schema(V& v, F& f, std::size_t index) {
+void fluid_schema(V& v, F& f, std::size_t index, ParticleSolver solver) {
     v.keys({"name", "color", "rest_density", "stiffness", "viscosity", "surface_tension", "interface_color"});
-    if constexpr (V::kReading) f.interface_color = float(index);   // the default: the fluid's index
+    if constexpr (V::kReading) {
+        f.interface_color = float(index);   // the default: the fluid's index
+        // Müller's mode needs viscosity as its stabiliser (default 1); the other solvers treat
+        // it as physical viscosity and are calm inviscid (default 0).
+        if (solver != ParticleSolver::Muller) f.viscosity = 0.0f;
+    }
     v.text("name", f.name, "a non-empty string unique among the fluids", Need::Required);
     v.color("color", f.color);
     v.number("rest_density", f.rest_density, above(0.0));
@@ -151,8 +156,16 @@ void check_bursts(const Checker& v, const ParticleConfig& p) {
 
 template <class V, class P>
 void particles_schema(V& v, P& p, const SceneConfig& scene) {
-    v.keys({"domain", "h", "spacing", "capacity", "eos", "gravity", "interface_tension", "restitution", "friction",
-            "substeps", "cfl", "fluids", "obstacles", "blocks", "hoses", "bursts", "kill_zones"});
+    v.keys({"domain", "h", "spacing", "capacity", "solver", "eos", "gravity", "interface_tension", "restitution",
+            "friction", "substeps", "cfl", "sound_speed", "artificial_viscosity", "energy_margin", "speed_margin",
+            "fluids", "obstacles", "blocks", "hoses", "bursts", "kill_zones"});
+    // The solver first: it sets the defaults of friction and of the fluids' viscosity. dfsph
+    // and pbf are in the engine but not yet checked against a reference: not selectable.
+    v.choice("solver", p.solver, {{"muller", ParticleSolver::Muller}, {"wcsph", ParticleSolver::Wcsph}},
+             "particle solver");
+    if constexpr (V::kReading) {
+        if (p.solver != ParticleSolver::Muller) p.friction = 0.0f;   // free slip
+    }
     // domain, h, spacing in that order: each limit depends on the keys before it.
     domain_schema(v, p, scene);
     const glm::vec2 domain = particle_domain(scene);
@@ -191,11 +204,26 @@ void particles_schema(V& v, P& p, const SceneConfig& scene) {
     v.number("friction", p.friction, kUnit);
     v.integer("substeps", p.substeps, {0, kMaxSubsteps, {}});
     v.number("cfl", p.cfl, Bounds{0.0, 2.0, true, false});
+    v.number("sound_speed", p.sound_speed, Bounds{0.0, 10000.0});
+    v.number("artificial_viscosity", p.artificial_viscosity, kUnit);
+    // The energy and speed monitor (docs/stability.md); 0 turns a rule off, a negative value in
+    // a config means the solver's default (never written).
+    if (p.energy_margin >= 0.0f || v.has("energy_margin")) {
+        v.number("energy_margin", p.energy_margin, Bounds{0.0, 100.0});
+        if constexpr (V::kChecking) {
+            if (p.energy_margin > 0.0f && p.energy_margin < 1.0f)
+                v.fail("energy_margin",
+                       v.show("energy_margin", p.energy_margin) +
+                           " is below 1: a run could not even keep the energy it started with",
+                       "0 (off) or a number in [1, 100]");
+        }
+    }
+    if (p.speed_margin >= 0.0f || v.has("speed_margin")) v.number("speed_margin", p.speed_margin, Bounds{0.0, 1000.0});
 
     // Fluids before everything that refers to them.
     const std::string fluids = "an array of 1 to " + std::to_string(kMaxFluidTypes) + " fluid objects";
     v.list("fluids", p.fluids, kMaxFluidTypes, fluids,
-           [](auto& c, auto& f, std::size_t i) { fluid_schema(c, f, i); }, Need::Required);
+           [&](auto& c, auto& f, std::size_t i) { fluid_schema(c, f, i, p.solver); }, Need::Required);
     if constexpr (V::kChecking) {
         if (p.fluids.empty()) v.fail("fluids", "no fluids are defined", fluids);
         check_names(v, "fluids", p.fluids, "fluids");
