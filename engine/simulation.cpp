@@ -9,6 +9,7 @@
 #include "render/params.hpp"
 #include "sph/particle_fluid.hpp"
 #include "sph/time_step.hpp"
+#include "stats/frame_stats.hpp"
 
 namespace slosh {
 
@@ -53,6 +54,7 @@ struct Simulation::Impl {
     std::vector<std::unique_ptr<frame::System>> systems;   // in step order
     grid::GridFluid* grid = nullptr;                      // typed views of two of them
     sph::ParticleFluid* particles = nullptr;
+    stats::FrameStatsSystem* stats = nullptr;             // with options.frame_stats
     std::unique_ptr<frame::Pipeline> pipeline;            // destroyed first: waits for the GPU
 };
 
@@ -107,13 +109,23 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const SceneConfig& scene,
         impl->systems.push_back(std::move(p));
     }
 
+    // The statistics observe the end state of every solver: they come last.
+    if (options.frame_stats) {
+        auto s = std::make_unique<stats::FrameStatsSystem>(c, impl->grid, impl->particles);
+        impl->stats = s.get();
+        impl->systems.push_back(std::move(s));
+    }
+
     frame::PipelineOptions po;
     po.steps_per_frame = scene.time.steps_per_frame;
     po.dt = double(scene.time.dt);
     po.width = options.render_width > 0 ? options.render_width : scene.render.width;
     po.height = options.render_height > 0 ? options.render_height : scene.render.height;
-    po.background = render::packed_background(scene.render);
+    po.background = options.transparent ? 0u : render::packed_background(scene.render);
     po.profile = options.profile;
+    po.style = (options.transparent ? render::kTransparent : 0u) |
+               (options.obstacles == ObstacleDrawing::Draw ? 0u : render::kNoObstacles);
+    po.obstacle_layer = options.obstacles == ObstacleDrawing::Layer;
     std::vector<frame::System*> systems;
     for (auto& s : impl->systems) systems.push_back(s.get());
     impl->pipeline = std::make_unique<frame::Pipeline>(c, std::move(systems), po);
@@ -158,9 +170,12 @@ ParticleSnapshot Simulation::particle_snapshot() {
     ParticleSnapshot s;
     if (!impl_->particles) return s;
     const sph::ParticleData d = impl_->particles->download();
+    const std::vector<std::uint32_t> ids = impl_->particles->download_ids();
     for (std::size_t i = 0; i < d.m.size(); ++i) {
         if (d.m[i] <= 0) continue;
         s.rows.insert(s.rows.end(), {d.x[i].x, d.x[i].y, d.v[i].x, d.v[i].y, d.m[i], float(d.fluid[i]), d.rho[i], d.p[i]});
+        s.ids.push_back(ids[i]);
+        s.acceleration.insert(s.acceleration.end(), {d.a[i].x, d.a[i].y});
         ++s.count;
     }
     return s;
@@ -170,6 +185,13 @@ std::optional<ParticleStats> Simulation::particle_stats() const {
     if (!impl_->particles) return std::nullopt;
     const sph::ParticleFluid& p = *impl_->particles;
     return ParticleStats{p.alive(), p.refused(), p.last_substeps(), p.capped_steps()};
+}
+
+std::optional<FrameStats> Simulation::take_frame_stats() {
+    if (!impl_->stats) return std::nullopt;
+    std::optional<FrameStats> s = impl_->stats->take();
+    if (s) s->gpu_ms = impl_->pipeline->frame_gpu_ms(s->frame);
+    return s;
 }
 
 const DeviceInfo& Simulation::device() const { return impl_->ctx->info(); }

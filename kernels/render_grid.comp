@@ -3,7 +3,9 @@
 #extension GL_EXT_control_flow_attributes : require
 // Composites the dye layers into an RGBA8 image (row 0 at the top): each layer's colour
 // weighted by its amount, opacity 1 - exp(-exposure * total), obstacles drawn with
-// anti-aliased edges from the bilinear solid mask, sRGB-ish gamma.
+// anti-aliased edges from the bilinear solid mask, sRGB-ish gamma. Transparent (style): the
+// background has alpha 0 and the dye's opacity is the alpha; obstacles may be left out, or drawn
+// alone (a separate layer).
 #include "common.glsl"
 #include "render.glsl"
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
@@ -17,6 +19,8 @@ layout(push_constant) uniform Push {
     RenderParams params;
     int out_w;
     int out_h;
+    uint style;   // STYLE_* (render.glsl)
+    uint pad;
 } pc;
 #include "grid.glsl"
 
@@ -51,9 +55,22 @@ void main() {
         colour += d * pc.params.colors[k].rgb;
         total += d;
     }
-    vec3 rgb = pc.params.background.rgb;
-    if (total > 1e-6) rgb = mix(rgb, colour / total, 1.0 - exp(-pc.params.exposure * total));
-    float solid = smoothstep(0.35, 0.65, bilinear_solid(gs));
-    rgb = mix(rgb, pc.params.obstacle.rgb, solid);
-    pc.image.v[px.x + px.y * pc.out_w] = packUnorm4x8(vec4(encode_gamma(rgb), 1.0));
+    bool content = (pc.style & STYLE_OBSTACLES_ONLY) == 0u;
+    bool obstacles = (pc.style & STYLE_NO_OBSTACLES) == 0u;
+    float opacity = content && total > 1e-6 ? 1.0 - exp(-pc.params.exposure * total) : 0.0;
+    float solid = obstacles ? smoothstep(0.35, 0.65, bilinear_solid(gs)) : 0.0;
+    uint pixel;
+    if ((pc.style & STYLE_TRANSPARENT) == 0u) {
+        vec3 rgb = pc.params.background.rgb;
+        if (opacity > 0.0) rgb = mix(rgb, colour / total, opacity);
+        rgb = mix(rgb, pc.params.obstacle.rgb, solid);
+        pixel = packUnorm4x8(vec4(encode_gamma(rgb), 1.0));
+    } else {
+        vec3 premultiplied = vec3(0.0);
+        float alpha = 0.0;
+        if (opacity > 0.0) over(premultiplied, alpha, colour / total, opacity);
+        over(premultiplied, alpha, pc.params.obstacle.rgb, solid);
+        pixel = pack_straight(premultiplied, alpha);
+    }
+    pc.image.v[px.x + px.y * pc.out_w] = pixel;
 }

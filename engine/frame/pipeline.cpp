@@ -32,6 +32,7 @@ struct Pipeline::Slot {
     bool in_flight = false;
     gpu::Buffer status;
     gpu::Buffer image, image_readback;
+    gpu::Buffer layer, layer_readback;   // the obstacle layer (PipelineOptions::obstacle_layer)
     std::unique_ptr<gpu::TimestampPool> timestamps;
     HostArena uploads, readbacks;
     std::vector<gpu::PassMark> passes;
@@ -96,6 +97,11 @@ void Pipeline::harvest(Slot& s) {
         Image img{s.frame, options_.width, options_.height,
                   std::vector<std::uint8_t>(std::size_t(options_.width) * std::size_t(options_.height) * 4)};
         std::memcpy(img.rgba.data(), s.image_readback.mapped(), img.rgba.size());
+        if (options_.obstacle_layer) {
+            s.layer_readback.invalidate();
+            img.obstacles.resize(img.rgba.size());
+            std::memcpy(img.obstacles.data(), s.layer_readback.mapped(), img.obstacles.size());
+        }
         ready_.push_back(std::move(img));
     }
 }
@@ -169,8 +175,17 @@ bool Pipeline::advance(bool render) {
             s.image = gpu::Buffer(ctx_, bytes);
             s.image_readback = gpu::Buffer(ctx_, bytes, gpu::Memory::Readback);
         }
-        render::composite(rec, systems_, s.image, options_.width, options_.height, options_.background);
+        render::composite(rec, systems_, s.image, options_.width, options_.height, options_.background, options_.style);
         rec.copy(s.image, s.image_readback, s.image.size());
+        if (options_.obstacle_layer) {
+            if (!s.layer) {
+                s.layer = gpu::Buffer(ctx_, s.image.size());
+                s.layer_readback = gpu::Buffer(ctx_, s.image.size(), gpu::Memory::Readback);
+            }
+            render::composite(rec, systems_, s.layer, options_.width, options_.height, 0,
+                              render::kTransparent | render::kObstaclesOnly);
+            rec.copy(s.layer, s.layer_readback, s.layer.size());
+        }
     }
     rec.to_host();
     rec.finish();
@@ -215,6 +230,10 @@ Profile Pipeline::profile() const {
     for (std::size_t k = 0; k < pass_order_.size(); ++k)
         p.passes.push_back({pass_order_[k], median(pass_ms_[k]), median(pass_dispatches_[k])});
     return p;
+}
+
+double Pipeline::frame_gpu_ms(int frame) const {
+    return frame >= 0 && std::size_t(frame) < frame_gpu_ms_.size() ? frame_gpu_ms_[std::size_t(frame)] : -1.0;
 }
 
 std::vector<std::string> Pipeline::step_passes() const {

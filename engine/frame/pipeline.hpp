@@ -32,6 +32,8 @@ struct PipelineOptions {
     int width = 0, height = 0;        // rendered image
     std::uint32_t background = 0xff000000u;   // packed RGBA8, when no system draws
     bool profile = false;             // GPU timestamps per pass
+    std::uint32_t style = 0;          // render::Style of the frames
+    bool obstacle_layer = false;      // also the obstacles alone into Image::obstacles
 };
 
 class Pipeline {
@@ -56,6 +58,8 @@ public:
     long steps() const { return steps_; }
     std::uint32_t last_dispatches() const { return last_dispatches_; }
     Profile profile() const;
+    // The GPU time of a harvested frame from its timestamps (options.profile); < 0 without.
+    double frame_gpu_ms(int frame) const;
     std::vector<std::string> step_passes() const;
     // Fence waits so far: one per retired frame (the only wait on the hot path).
     std::uint64_t fence_waits() const { return fence_waits_; }
@@ -82,7 +86,7 @@ private:
     // Profiling: per pass name, per-frame totals, in first-recorded order.
     std::vector<std::string> pass_order_;
     std::vector<std::vector<double>> pass_ms_, pass_dispatches_;
-    std::vector<double> frame_gpu_ms_, frame_dispatches_;
+    std::vector<double> frame_gpu_ms_, frame_dispatches_;   // per harvested frame, from frame 0
 };
 
 }  // namespace slosh::frame

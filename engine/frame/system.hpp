@@ -39,7 +39,9 @@ public:
     // status words (status_bytes() of them) and its readback spans can be read now.
     virtual void harvest(const Retired& retired) { (void)retired; }
 
-    // Where the system draws in the compositing order, and the drawing.
+    // Where the system draws in the compositing order, and the drawing. A system that draws
+    // nothing (an observer, e.g. the frame statistics) says so and is never asked to draw.
+    virtual bool draws() const { return true; }
     virtual render::Layer layer() const = 0;
     virtual void record_render(gpu::Recorder& rec, const render::Target& target) const = 0;
 

@@ -396,7 +396,7 @@ void GridFluid::record_advect(gpu::Recorder& rec, Field& f, const Field& by) {
 
 void GridFluid::record_render(gpu::Recorder& rec, const render::Target& target) const {
     RenderPush p{header(rec), dye_ ? dye_.current().address() : 0, target.image, render_params_.address(),
-                 target.width, target.height};
+                 target.width, target.height, target.style, 0};
     rec.dispatch(*render_, std::uint32_t(target.width), std::uint32_t(target.height), p);
 }
 

@@ -81,6 +81,14 @@ public:
     std::vector<float> download(FieldId id) const;
     void upload(FieldId id, const std::vector<float>& values);
 
+    // For observers that read the state the frame recorded so far (the frame statistics): the
+    // solid mask, and the buffer that holds a field now (0 when the scene has no such field).
+    VkDeviceAddress solid_address() const { return solid_.address(); }
+    VkDeviceAddress current_address(FieldId id) const {
+        const Field& f = field(id);
+        return f ? f.current().address() : 0;
+    }
+
     const GridConfig& config() const { return cfg_; }
     int cells() const { return (cfg_.width + 2) * (cfg_.height + 2); }
     bool has_velocity() const { return bool(velocity_); }

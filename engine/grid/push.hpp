@@ -70,8 +70,9 @@ struct RenderPush {
     GridHeader g;
     VkDeviceAddress dye, image, params;
     std::int32_t out_w, out_h;
+    std::uint32_t style, pad;   // render::Style
 };
-static_assert(offsetof(RenderPush, out_h) == 60);
+static_assert(offsetof(RenderPush, out_h) == 60 && sizeof(RenderPush) == 72);
 
 struct TakeDyePush {
     GridHeader g;

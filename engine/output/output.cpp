@@ -21,12 +21,14 @@ fs::path frame_path(const fs::path& dir, int frame) {
     return dir / name;
 }
 
-namespace {
 bool is_output_file(const fs::path& p) {
-    const std::string name = p.filename().string();
-    return (name.rfind("frame_", 0) == 0 && (p.extension() == ".png" || p.extension() == ".npy"));
+    const std::string name = p.filename().string(), ext = p.extension().string();
+    auto starts = [&](const char* prefix) { return name.rfind(prefix, 0) == 0; };
+    return (starts("frame_") && (ext == ".png" || ext == ".npy")) || (starts("obstacles_") && ext == ".png") ||
+           (starts("grid_") && (ext == ".vti" || ext == ".vtu")) ||
+           (starts("particles_") && (ext == ".vtp" || ext == ".vtu")) || name == "grid.pvd" || name == "particles.pvd" ||
+           name == "run.csv" || name == "run.json";
 }
-}  // namespace
 
 std::vector<fs::path> old_frames(const fs::path& dir) {
     std::vector<fs::path> old;
@@ -99,15 +101,25 @@ void FrameWriter::run() {
             queue_.pop_front();
             changed_.notify_all();
         }
-        const fs::path final_path = frame_path(dir_, img.frame);
-        const fs::path tmp = fs::path(final_path.string() + ".tmp");
-        const bool ok = stbi_write_png(tmp.c_str(), img.width, img.height, 4, img.rgba.data(), img.width * 4) != 0;
-        std::error_code ec;
-        if (ok) fs::rename(tmp, final_path, ec);
+        // The obstacle layer first: a frame counts as written once its frame_ file is there.
+        std::string error;
+        auto png = [&](const fs::path& final_path, const std::vector<std::uint8_t>& rgba) {
+            const fs::path tmp = fs::path(final_path.string() + ".tmp");
+            const bool ok = stbi_write_png(tmp.c_str(), img.width, img.height, 4, rgba.data(), img.width * 4) != 0;
+            std::error_code ec;
+            if (ok) fs::rename(tmp, final_path, ec);
+            if (!ok || ec) {
+                error = final_path.string() + ": cannot write the PNG" + (ec ? " (" + ec.message() + ")" : "");
+                fs::remove(tmp, ec);
+            }
+            return error.empty();
+        };
+        char name[32];
+        std::snprintf(name, sizeof(name), "obstacles_%05d.png", img.frame);
+        if (img.obstacles.empty() || png(dir_ / name, img.obstacles)) png(frame_path(dir_, img.frame), img.rgba);
         std::lock_guard lock(mutex_);
-        if (!ok || ec) {
-            if (error_.empty()) error_ = final_path.string() + ": cannot write the PNG" + (ec ? " (" + ec.message() + ")" : "");
-            fs::remove(tmp, ec);
+        if (!error.empty()) {
+            if (error_.empty()) error_ = error;
         } else {
             ++written_;
         }

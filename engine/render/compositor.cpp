@@ -5,11 +5,13 @@
 namespace slosh::render {
 
 void composite(gpu::Recorder& rec, const std::vector<frame::System*>& systems, const gpu::Buffer& image, int width,
-               int height, std::uint32_t packed_background) {
-    std::vector<const frame::System*> order(systems.begin(), systems.end());
+               int height, std::uint32_t packed_background, std::uint32_t style) {
+    std::vector<const frame::System*> order;
+    for (const frame::System* s : systems)
+        if (s->draws()) order.push_back(s);
     std::stable_sort(order.begin(), order.end(),
                      [](const frame::System* a, const frame::System* b) { return a->layer() < b->layer(); });
-    Target target{image.address(), width, height, /*clear=*/true};
+    Target target{image.address(), width, height, /*clear=*/true, style};
     if (order.empty()) rec.fill(image, packed_background);
     for (const frame::System* s : order) {
         s->record_render(rec, target);

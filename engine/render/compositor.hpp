@@ -1,7 +1,9 @@
 #pragma once
 // The compositing order of a frame, in one place: the background, then every system that
 // draws, back to front by render::Layer (dye, liquid, player, HUD). The first layer drawn
-// clears to the background; the rest blend over what is there.
+// clears to the background; the rest blend over what is there. `style` (render::Style) says
+// whether the background is transparent and how obstacles are drawn; systems that draw
+// nothing (System::draws()) are skipped.
 #include <cstdint>
 #include <vector>
 
@@ -12,6 +14,6 @@
 namespace slosh::render {
 
 void composite(gpu::Recorder& rec, const std::vector<frame::System*>& systems, const gpu::Buffer& image, int width,
-               int height, std::uint32_t packed_background);
+               int height, std::uint32_t packed_background, std::uint32_t style = 0);
 
 }  // namespace slosh::render

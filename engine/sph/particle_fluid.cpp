@@ -30,7 +30,7 @@ struct RenderPush {
     SphPush s;
     VkDeviceAddress image, params;
     std::int32_t out_w, out_h;
-    std::uint32_t clear, pad;
+    std::uint32_t clear, style;   // render::Style
 };
 static_assert(sizeof(RenderPush) == 72);
 
@@ -534,7 +534,7 @@ void ParticleFluid::record_integrate(gpu::Recorder& rec, float dt) {
 
 void ParticleFluid::record_render(gpu::Recorder& rec, const render::Target& target) const {
     RenderPush p{push(rec), target.image, render_params_.address(), target.width, target.height,
-                 target.clear ? 1u : 0u, 0};
+                 target.clear ? 1u : 0u, target.style};
     rec.dispatch(*render_, std::uint32_t(target.width), std::uint32_t(target.height), p);
 }
 
@@ -559,6 +559,7 @@ ParticleData ParticleFluid::download() const {
     return d;
 }
 
+std::vector<std::uint32_t> ParticleFluid::download_ids() const { return id_.download_as<std::uint32_t>(0, count_); }
 std::vector<std::uint32_t> ParticleFluid::download_sorted() const { return sorted_.download_as<std::uint32_t>(0, count_); }
 std::vector<std::uint32_t> ParticleFluid::download_cell_start() const { return cell_start_.download_as<std::uint32_t>(0, n_cells_); }
 std::vector<std::uint32_t> ParticleFluid::download_cell_count() const { return cell_count_.download_as<std::uint32_t>(0, n_cells_); }

@@ -98,9 +98,16 @@ public:
     // Blocking: writes records now (tests, the initial blocks).
     void import_now(const std::vector<ParticleRecord>& records);
     ParticleData download() const;
+    std::vector<std::uint32_t> download_ids() const;          // per slot: the stable id (kNoParticle: free)
     std::vector<std::uint32_t> download_sorted() const;       // the neighbour grid's index list
     std::vector<std::uint32_t> download_cell_start() const;
     std::vector<std::uint32_t> download_cell_count() const;
+
+    // The particle buffers, for observers that read them at a frame's end (frame statistics).
+    struct Columns {
+        VkDeviceAddress pos, vel, mass, fluid;
+    };
+    Columns columns() const { return {pos_.address(), vel_.address(), mass_.address(), fluid_.address()}; }
 
     const ParticleConfig& config() const { return cfg_; }
     std::uint32_t count() const { return count_; }      // slots in use or used (high-water mark)

@@ -19,15 +19,21 @@ namespace slosh {
 // "<dir>/frame_00042.png"
 std::filesystem::path frame_path(const std::filesystem::path& dir, int frame);
 
+// The files a run writes, which an output folder must not hold already (unless --overwrite)
+// and which --overwrite removes: frame_*.png, frame_*.npy, obstacles_*.png, run.csv, run.json,
+// grid_*.vti/.vtu, particles_*.vtp/.vtu, grid.pvd, particles.pvd. Nothing else is touched.
+bool is_output_file(const std::filesystem::path& p);
+
 // Checks, without changing anything, that `dir` can take a new frame sequence: the path is not
 // empty; it is a writable folder, or missing with a writable folder as its nearest existing
-// ancestor; and it holds no frames (frame_*.png or dump files) unless `overwrite`.
+// ancestor; and it holds no outputs (is_output_file) unless `overwrite`.
 Result<bool> check_output_dir(const std::filesystem::path& dir, bool overwrite);
 // check_output_dir, then creates the folder and removes the old frames it holds. Nothing
 // else in the folder is touched.
 Result<bool> prepare_output_dir(const std::filesystem::path& dir, bool overwrite);
 
-// Writes frames as "<dir>/frame_NNNNN.png". The folder is prepared (prepare_output_dir) when
+// Writes frames as "<dir>/frame_NNNNN.png" (and an obstacle layer, when the image has one, as
+// "<dir>/obstacles_NNNNN.png"). The folder is prepared (prepare_output_dir) when
 // the first frame arrives, not before: a run that is refused or stops before its first frame
 // creates and removes nothing.
 class FrameWriter {

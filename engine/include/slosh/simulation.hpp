@@ -11,6 +11,7 @@
 
 #include "slosh/device.hpp"
 #include "slosh/exchange.hpp"
+#include "slosh/frame_stats.hpp"
 #include "slosh/image.hpp"
 #include "slosh/result.hpp"
 #include "slosh/scene.hpp"
@@ -18,12 +19,26 @@
 
 namespace slosh {
 
+// How obstacles appear in rendered frames.
+enum class ObstacleDrawing {
+    Draw,    // drawn into the frame (the default)
+    Omit,    // left out
+    Layer,   // left out of the frame and drawn alone, transparent, into Image::obstacles
+};
+
 struct SimulationOptions {
     std::string device;          // "" = best device; index or part of a name
     bool validation = false;     // Vulkan validation layers with a message counter
     bool profile = false;        // GPU timestamps per pass
     int render_width = 0;        // 0 = the scene's render size
     int render_height = 0;
+    // Frames for compositing: the background has alpha 0 and what is drawn gives the alpha
+    // (the dye's opacity, the liquid's coverage, the obstacles' edges), straight alpha.
+    bool transparent = false;
+    ObstacleDrawing obstacles = ObstacleDrawing::Draw;
+    // Per-frame statistics (slosh/frame_stats.hpp), reduced on the GPU at each frame's end:
+    // a few dispatches per frame, no wait. Take them with take_frame_stats().
+    bool frame_stats = false;
 };
 
 struct PassProfile {
@@ -82,8 +97,12 @@ public:
     std::uint32_t dispatches_per_step() const; // measured on the last recorded frame
     Profile profile() const;
     GridSnapshot snapshot();                   // blocking
-    ParticleSnapshot particle_snapshot();      // blocking
+    ParticleSnapshot particle_snapshot();      // blocking, every attribute
     std::optional<ParticleStats> particle_stats() const;
+    // The statistics of the oldest retired frame not taken yet (SimulationOptions::frame_stats;
+    // always empty without). Frames retire as advance() and take_image() wait for them, or at
+    // finish(); take them as they come, since they are kept until taken.
+    std::optional<FrameStats> take_frame_stats();
     const DeviceInfo& device() const;
     std::size_t device_bytes() const;
     std::size_t validation_messages() const;

@@ -1,6 +1,7 @@
 #pragma once
 // Raw simulation state copied to the host (--dump, tests).
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace slosh {
@@ -15,7 +16,9 @@ struct GridSnapshot {
 // Live particles: one row per particle, columns x, y, vx, vy, mass, fluid, density, pressure.
 struct ParticleSnapshot {
     std::size_t count = 0;
-    std::vector<float> rows;   // count * 8
+    std::vector<float> rows;               // count * 8
+    std::vector<std::uint32_t> ids;        // count: each particle's stable id (slosh/exchange.hpp)
+    std::vector<float> acceleration;       // count * 2: ax, ay
 };
 
 }  // namespace slosh
