@@ -7,7 +7,14 @@ add_executable(slosh_tests ${TEST_SOURCES})
 # Shared helpers are included as "support/<name>.hpp" (tests/README.md).
 target_include_directories(slosh_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${STB_INCLUDE_DIR})
 target_link_libraries(slosh_tests PRIVATE slosh_engine slosh_engine_internal slosh_reference slosh_baselines Catch2::Catch2 nlohmann_json::nlohmann_json)
-target_compile_definitions(slosh_tests PRIVATE SLOSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SLOSH_CLI="$<TARGET_FILE:slosh>")
+# The VTK round trip reads files back with Debian's python3-meshio (tools/install-deps), which
+# is installed for the system's python3.
+find_program(SLOSH_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT SLOSH_PYTHON)
+  set(SLOSH_PYTHON python3)
+endif()
+target_compile_definitions(slosh_tests PRIVATE SLOSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SLOSH_CLI="$<TARGET_FILE:slosh>"
+  SLOSH_PROJECT_VERSION="${PROJECT_VERSION}" SLOSH_PYTHON="${SLOSH_PYTHON}")
 add_dependencies(slosh_tests slosh slosh-bench slosh_game_loop)
 # GCC 12 reports a false -Wrestrict inside libstdc++'s std::string operator+ at -O3 (GCC bug
 # 105329); the tests build strings that way a lot.

@@ -25,110 +25,12 @@
 #include <string>
 #include <vector>
 
+#include "support/cli.hpp"
+
 namespace fs = std::filesystem;
+using namespace slosh::test;
 
 namespace {
-
-// A fresh folder under the system temp folder, unique per test, removed at the end.
-class TempDir {
-public:
-    TempDir() {
-        static std::atomic<int> counter{0};
-        std::random_device rd;
-        for (int attempt = 0;; ++attempt) {
-            const fs::path p = fs::temp_directory_path() /
-                               ("slosh_cli_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + "_" +
-                                std::to_string(rd() % 1000000u));
-            std::error_code ec;
-            if (fs::create_directory(p, ec)) {
-                path_ = p;
-                return;
-            }
-            if (attempt > 100) FAIL("cannot create a temporary folder: " << p << " (" << ec.message() << ")");
-        }
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-    const fs::path& path() const { return path_; }
-    fs::path operator/(const std::string& name) const { return path_ / name; }
-
-private:
-    fs::path path_;
-};
-
-std::string shell_quote(const std::string& s) {
-    std::string q = "'";
-    for (char c : s) {
-        if (c == '\'')
-            q += "'\\''";
-        else
-            q += c;
-    }
-    q += '\'';
-    return q;
-}
-
-std::string read_text(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-std::vector<std::uint8_t> read_bytes(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-void write_text(const fs::path& p, const std::string& text) {
-    std::ofstream out(p, std::ios::binary);
-    out << text;
-    REQUIRE(out.good());
-}
-
-struct Outcome {
-    int rc = -1;
-    std::string out, err;
-    std::string command;
-};
-
-// Runs `program` with `args` (each one shell-quoted) in `dir` with validation on;
-// stdout and stderr go to files in `dir` (never inside an --out folder under test).
-Outcome run_program(const std::string& program, const std::vector<std::string>& args, const TempDir& dir) {
-    static int n = 0;
-    const int id = n++;
-    const fs::path out_file = dir / ("stdout_" + std::to_string(id) + ".txt");
-    const fs::path err_file = dir / ("stderr_" + std::to_string(id) + ".txt");
-    std::string cmd = "cd ";
-    cmd += shell_quote(dir.path().string());
-    cmd += " && SLOSH_VALIDATION=1 ";
-    cmd += shell_quote(program);
-    for (const std::string& a : args) {
-        cmd += ' ';
-        cmd += shell_quote(a);
-    }
-    cmd += " >";
-    cmd += shell_quote(out_file.string());
-    cmd += " 2>";
-    cmd += shell_quote(err_file.string());
-    cmd += " </dev/null";
-    Outcome o;
-    o.command = cmd;
-    const int status = std::system(cmd.c_str());
-    o.rc = status == -1 ? -1 : (WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status));
-    o.out = read_text(out_file);
-    o.err = read_text(err_file);
-    std::error_code ec;
-    fs::remove(out_file, ec);
-    fs::remove(err_file, ec);
-    return o;
-}
-
-Outcome slosh(const std::vector<std::string>& args, const TempDir& dir) { return run_program(SLOSH_CLI, args, dir); }
-
-#define REPORT(o) INFO("command: " << (o).command << "\nexit status: " << (o).rc << "\nstdout:\n" << (o).out << "\nstderr:\n" << (o).err)
 
 // A small scene that exercises every pass: viscosity, a diffusing and a non-diffusing layer,
 // an emitter with a force and a splat with velocity. 48 x 32 cells (1.5 m x 1 m).
@@ -162,37 +64,6 @@ fs::path write_small_scene(const TempDir& dir, const std::string& name = "small.
     return p;
 }
 
-std::uint32_t be32(const std::vector<std::uint8_t>& b, std::size_t at) {
-    return std::uint32_t(b[at]) << 24 | std::uint32_t(b[at + 1]) << 16 | std::uint32_t(b[at + 2]) << 8 |
-           std::uint32_t(b[at + 3]);
-}
-
-// A PNG with the 8-byte signature and an IHDR chunk of the given size.
-void check_png(const fs::path& p, int width, int height) {
-    INFO("PNG " << p);
-    REQUIRE(fs::is_regular_file(p));
-    const std::vector<std::uint8_t> b = read_bytes(p);
-    REQUIRE(b.size() >= 33);   // signature + IHDR chunk (8 + 13 + 4 CRC)
-    const std::uint8_t signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-    CHECK(std::memcmp(b.data(), signature, 8) == 0);
-    CHECK(be32(b, 8) == 13);
-    CHECK(std::memcmp(b.data() + 12, "IHDR", 4) == 0);
-    CHECK(be32(b, 16) == std::uint32_t(width));
-    CHECK(be32(b, 20) == std::uint32_t(height));
-}
-
-std::string frame_name(int f, const std::string& suffix = ".png") {
-    char name[64];
-    std::snprintf(name, sizeof(name), "frame_%05d%s", f, suffix.c_str());
-    return name;
-}
-
-std::set<std::string> file_names(const fs::path& dir) {
-    std::set<std::string> names;
-    for (const fs::directory_entry& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
-    return names;
-}
-
 std::vector<fs::path> example_scenes() {
     std::vector<fs::path> scenes;
     for (const fs::directory_entry& e : fs::directory_iterator(fs::path(SLOSH_SOURCE_DIR) / "scenes"))
@@ -217,21 +88,22 @@ TEST_CASE("cli: run writes one PNG of the requested size per frame", "[cli]") {
     const fs::path scene = write_small_scene(dir);
     const fs::path out = dir / "frames";
     // --frames (3) overrides the scene's time.frames (4); --size overrides render.size.
-    const Outcome o = slosh({"run", scene.string(), "--frames", "3", "--size", "64x40", "--out", out.string()}, dir);
+    const Outcome o = run_cli({"run", scene.string(), "--frames", "3", "--size", "64x40", "--out", out.string()}, dir);
     REPORT(o);
     REQUIRE(o.rc == 0);
     CHECK(o.err.find("frames written") != std::string::npos);
     CHECK(o.err.find("3 frames written") != std::string::npos);
-    // Exactly frame_00000.png .. frame_00002.png: no extra frame, no leftover temporary file.
-    CHECK(file_names(out) == std::set<std::string>{frame_name(0), frame_name(1), frame_name(2)});
+    // Exactly frame_00000.png .. frame_00002.png and the run's log: no extra frame, no leftover
+    // temporary file.
+    CHECK(file_names(out) == std::set<std::string>{frame_name(0), frame_name(1), frame_name(2), "run.csv", "run.json"});
     for (int f = 0; f < 3; ++f) check_png(out / frame_name(f), 64, 40);
 }
 
 TEST_CASE("cli: two runs of the same scene give byte-identical frames", "[cli]") {
     TempDir dir;
     const fs::path scene = write_small_scene(dir);
-    const Outcome a = slosh({"run", scene.string(), "--frames", "4", "--size", "64x64", "--out", "a"}, dir);
-    const Outcome b = slosh({"run", scene.string(), "--frames", "4", "--size", "64x64", "--out", "b"}, dir);
+    const Outcome a = run_cli({"run", scene.string(), "--frames", "4", "--size", "64x64", "--out", "a"}, dir);
+    const Outcome b = run_cli({"run", scene.string(), "--frames", "4", "--size", "64x64", "--out", "b"}, dir);
     {
         REPORT(a);
         REQUIRE(a.rc == 0);
@@ -241,7 +113,7 @@ TEST_CASE("cli: two runs of the same scene give byte-identical frames", "[cli]")
         REQUIRE(b.rc == 0);
     }
     REQUIRE(file_names(dir / "a") == file_names(dir / "b"));
-    REQUIRE(file_names(dir / "a").size() == 4);
+    REQUIRE(file_names(dir / "a").size() == 6);   // 4 frames, run.csv, run.json
     for (int f = 0; f < 4; ++f) {
         INFO("frame " << f);
         const auto fa = read_bytes(dir / "a" / frame_name(f));
@@ -260,7 +132,7 @@ TEST_CASE("cli: run refuses to overwrite frames unless --overwrite", "[cli]") {
     const fs::path out = dir / "frames";
     const std::vector<std::string> args{"run", scene.string(), "--frames", "2", "--size", "64x64", "--out", out.string()};
     {
-        const Outcome first = slosh(args, dir);
+        const Outcome first = run_cli(args, dir);
         REPORT(first);
         REQUIRE(first.rc == 0);
     }
@@ -274,13 +146,13 @@ TEST_CASE("cli: run refuses to overwrite frames unless --overwrite", "[cli]") {
         before[name] = read_bytes(out / name);
         before_time[name] = fs::last_write_time(out / name);
     }
-    REQUIRE(before.size() == 3);
+    REQUIRE(before.size() == 5);   // 2 frames, run.csv, run.json, notes.txt
 
     SECTION("without --overwrite it fails and leaves the folder as it was") {
         // A shorter run (1 frame) so that even a partial rewrite would show.
         std::vector<std::string> again = args;
         again[3] = "1";
-        const Outcome o = slosh(again, dir);
+        const Outcome o = run_cli(again, dir);
         REPORT(o);
         CHECK(o.rc != 0);
         CHECK(o.err.find(out.string()) != std::string::npos);
@@ -297,7 +169,7 @@ TEST_CASE("cli: run refuses to overwrite frames unless --overwrite", "[cli]") {
         const fs::path dump = dir / "dump";
         fs::create_directories(dump);
         write_text(dump / "frame_00000_u.npy", "old");
-        const Outcome o = slosh({"run", scene.string(), "--frames", "1", "--size", "64x64", "--out", "other",
+        const Outcome o = run_cli({"run", scene.string(), "--frames", "1", "--size", "64x64", "--out", "other",
                                  "--dump", dump.string()},
                                 dir);
         REPORT(o);
@@ -310,12 +182,12 @@ TEST_CASE("cli: run refuses to overwrite frames unless --overwrite", "[cli]") {
         std::vector<std::string> again = args;
         again[3] = "1";
         again.push_back("--overwrite");
-        const Outcome o = slosh(again, dir);
+        const Outcome o = run_cli(again, dir);
         REPORT(o);
         CHECK(o.rc == 0);
         CHECK(o.err.find("1 frames written") != std::string::npos);
-        // The old frame_00001.png is removed; the file that is not a frame is kept.
-        CHECK(file_names(out) == std::set<std::string>{frame_name(0), "notes.txt"});
+        // The old frame_00001.png is removed (the log rewritten); the file that is not an output is kept.
+        CHECK(file_names(out) == std::set<std::string>{frame_name(0), "notes.txt", "run.csv", "run.json"});
         check_png(out / frame_name(0), 64, 64);
         CHECK(fs::last_write_time(out / frame_name(0)) != before_time[frame_name(0)]);
         CHECK(read_text(out / "notes.txt") == "not a frame");
@@ -365,7 +237,7 @@ TEST_CASE("cli: bad input fails with a message and writes nothing", "[cli]") {
             args.push_back(out.string());
             args.push_back("--dump");
             args.push_back(dump.string());
-            const Outcome o = slosh(args, dir);
+            const Outcome o = run_cli(args, dir);
             REPORT(o);
             CHECK(o.rc != 0);
             CHECK(o.rc < 128);   // an error, not a crash
@@ -388,7 +260,7 @@ TEST_CASE("cli: validate accepts every example scene and rejects a bad one", "[c
     REQUIRE(!scenes.empty());
     SECTION("each example alone") {
         for (const fs::path& s : scenes) {
-            const Outcome o = slosh({"validate", s.string()}, dir);
+            const Outcome o = run_cli({"validate", s.string()}, dir);
             REPORT(o);
             CHECK(o.rc == 0);
             CHECK(o.out == s.string() + ": ok\n");
@@ -397,7 +269,7 @@ TEST_CASE("cli: validate accepts every example scene and rejects a bad one", "[c
     SECTION("all examples at once: one ok line each") {
         std::vector<std::string> args{"validate"};
         for (const fs::path& s : scenes) args.push_back(s.string());
-        const Outcome o = slosh(args, dir);
+        const Outcome o = run_cli(args, dir);
         REPORT(o);
         CHECK(o.rc == 0);
         std::string expected;
@@ -407,7 +279,7 @@ TEST_CASE("cli: validate accepts every example scene and rejects a bad one", "[c
     SECTION("a bad file fails, naming the file and the key; the good ones are still reported") {
         const fs::path bad = dir / "bad.json";
         write_text(bad, R"({ "grid": { "size": [32, 32], "layers": [ { "name": "a", "diffusion": -1 } ] } })");
-        const Outcome o = slosh({"validate", scenes.front().string(), bad.string()}, dir);
+        const Outcome o = run_cli({"validate", scenes.front().string(), bad.string()}, dir);
         REPORT(o);
         CHECK(o.rc != 0);
         CHECK(o.out == scenes.front().string() + ": ok\n");
@@ -415,7 +287,7 @@ TEST_CASE("cli: validate accepts every example scene and rejects a bad one", "[c
         CHECK(o.err.find("grid.layers[0].diffusion") != std::string::npos);
     }
     SECTION("a missing file fails") {
-        const Outcome o = slosh({"validate", (dir / "nope.json").string()}, dir);
+        const Outcome o = run_cli({"validate", (dir / "nope.json").string()}, dir);
         REPORT(o);
         CHECK(o.rc != 0);
         CHECK(o.out.find(": ok") == std::string::npos);
@@ -425,7 +297,7 @@ TEST_CASE("cli: validate accepts every example scene and rejects a bad one", "[c
 
 TEST_CASE("cli: devices lists at least device [0]", "[cli]") {
     TempDir dir;
-    const Outcome o = slosh({"devices"}, dir);
+    const Outcome o = run_cli({"devices"}, dir);
     REPORT(o);
     CHECK(o.rc == 0);
     const std::vector<std::string> zero = lines_starting(o.out, "[0] ");
@@ -437,7 +309,7 @@ TEST_CASE("cli: --dump writes NumPy 1.0 float32 arrays of every field per frame"
     TempDir dir;
     const fs::path scene = write_small_scene(dir);
     const int frames = 2;
-    const Outcome o = slosh({"run", scene.string(), "--frames", std::to_string(frames), "--size", "64x64", "--out",
+    const Outcome o = run_cli({"run", scene.string(), "--frames", std::to_string(frames), "--size", "64x64", "--out",
                              "frames", "--dump", "raw"},
                             dir);
     REPORT(o);
@@ -446,7 +318,9 @@ TEST_CASE("cli: --dump writes NumPy 1.0 float32 arrays of every field per frame"
     std::set<std::string> expected;
     for (int f = 0; f < frames; ++f)
         for (const std::string& field : fields) expected.insert(frame_name(f, "_" + field + ".npy"));
-    CHECK(file_names(dir / "raw") == expected);   // nothing else (no .tmp left behind)
+    std::set<std::string> listed = file_names(dir / "raw");
+    CHECK(listed.erase("run.csv") == 1);          // the frames' times, steps and amounts (run.csv)
+    CHECK(listed == expected);                    // nothing else (no .tmp left behind)
 
     const std::size_t rows = kSmallH + 2, cols = kSmallW + 2;
     // NumPy itself writes "(34, 50)"; any spacing inside the tuple is valid Python and loads.
@@ -495,7 +369,7 @@ TEST_CASE("cli: --profile prints the passes one step records", "[cli]") {
     TempDir dir;
     SECTION("a scene with everything on") {
         const fs::path scene = write_small_scene(dir);
-        const Outcome o = slosh({"run", scene.string(), "--frames", "2", "--size", "64x64", "--out", "frames", "--profile"}, dir);
+        const Outcome o = run_cli({"run", scene.string(), "--frames", "2", "--size", "64x64", "--out", "frames", "--profile"}, dir);
         REPORT(o);
         REQUIRE(o.rc == 0);
         const std::vector<std::string> lines = lines_starting(o.out, "passes per step: ");
@@ -521,7 +395,7 @@ TEST_CASE("cli: --profile prints the passes one step records", "[cli]") {
     "splats": [ { "position": [0.5, 0.5], "radius": 0.1, "layer": "a", "amount": 1.0 } ]
   }
 })");
-        const Outcome o = slosh({"run", scene.string(), "--frames", "2", "--size", "64x64", "--out", "frames", "--profile"}, dir);
+        const Outcome o = run_cli({"run", scene.string(), "--frames", "2", "--size", "64x64", "--out", "frames", "--profile"}, dir);
         REPORT(o);
         REQUIRE(o.rc == 0);
         const std::vector<std::string> lines = lines_starting(o.out, "passes per step: ");
@@ -537,12 +411,12 @@ TEST_CASE("cli: every example scene runs with validation on", "[cli]") {
     for (const fs::path& s : scenes) {
         INFO(s);
         const fs::path out = dir / s.stem();
-        const Outcome o = slosh({"run", s.string(), "--frames", "2", "--size", "64x64", "--out", out.string()}, dir);
+        const Outcome o = run_cli({"run", s.string(), "--frames", "2", "--size", "64x64", "--out", out.string()}, dir);
         REPORT(o);
         CHECK(o.rc == 0);
         CHECK(o.err.find("2 frames written") != std::string::npos);
         if (o.rc == 0) {
-            CHECK(file_names(out) == std::set<std::string>{frame_name(0), frame_name(1)});
+            CHECK(file_names(out) == std::set<std::string>{frame_name(0), frame_name(1), "run.csv", "run.json"});
             for (int f = 0; f < 2; ++f) check_png(out / frame_name(f), 64, 64);
         }
     }
@@ -576,7 +450,7 @@ TEST_CASE("cli: a numerical blow-up fails the run and names the pass and step", 
                   "velocity": [3e38, -3e38] } ]
   }
 })");
-    const Outcome o = slosh({"run", scene.string(), "--out", "frames"}, dir);
+    const Outcome o = run_cli({"run", scene.string(), "--out", "frames"}, dir);
     REPORT(o);
     CHECK(o.rc != 0);
     CHECK(o.rc < 128);   // reported, not a crash
@@ -589,7 +463,7 @@ TEST_CASE("cli: a numerical blow-up fails the run and names the pass and step", 
     if (fs::exists(dir / "frames"))
         for (const std::string& name : file_names(dir / "frames")) {
             INFO(name);
-            CHECK((name == frame_name(0) || name == frame_name(1)));
+            CHECK((name == frame_name(0) || name == frame_name(1) || name == "run.csv" || name == "run.json"));
         }
 }
 
@@ -601,7 +475,7 @@ TEST_CASE("cli: a run refused for its --dump folder does not create --out", "[cl
     const fs::path dump = dir / "dump";
     fs::create_directories(dump);
     write_text(dump / "frame_00000_u.npy", "old");
-    const Outcome o = slosh({"run", scene.string(), "--frames", "1", "--out", "new_out", "--dump", dump.string()}, dir);
+    const Outcome o = run_cli({"run", scene.string(), "--frames", "1", "--out", "new_out", "--dump", dump.string()}, dir);
     REPORT(o);
     CHECK(o.rc != 0);
     CHECK(o.err.find("--overwrite") != std::string::npos);
@@ -616,7 +490,7 @@ TEST_CASE("cli: --dump writes the particles of a particle scene as an (N, 8) arr
         "particles": {"domain": [0.4, 0.4], "h": 0.04, "capacity": 100,
           "fluids": [{"name": "water", "stiffness": 400, "viscosity": 4}],
           "blocks": [{"min": [0.1, 0.1], "max": [0.3, 0.22], "fluid": "water"}]}})");
-    const Outcome o = slosh({"run", scene.string(), "--out", "frames", "--dump", "raw"}, dir);
+    const Outcome o = run_cli({"run", scene.string(), "--out", "frames", "--dump", "raw"}, dir);
     REPORT(o);
     REQUIRE(o.rc == 0);
     CHECK(o.err.find("60 particles alive") != std::string::npos);
@@ -666,7 +540,7 @@ TEST_CASE("cli: with no Vulkan driver, one sentence says what to install", "[cli
 TEST_CASE("cli: --device picks a device by index or by part of its name", "[cli]") {
     TempDir dir;
     const fs::path scene = write_small_scene(dir);
-    const Outcome listed = slosh({"devices"}, dir);
+    const Outcome listed = run_cli({"devices"}, dir);
     REQUIRE(listed.rc == 0);
     // "[0] llvmpipe (LLVM 15.0.6, 256 bits) (cpu, ...": the name is up to the first " (".
     const std::string line = listed.out.substr(0, listed.out.find('\n'));
@@ -674,7 +548,7 @@ TEST_CASE("cli: --device picks a device by index or by part of its name", "[cli]
     REQUIRE_FALSE(name.empty());
     for (const std::string& pick : {std::string("0"), name.substr(0, 4)}) {
         INFO("--device " << pick);
-        const Outcome o = slosh({"run", scene.string(), "--frames", "1", "--out", "out_" + pick, "--device", pick}, dir);
+        const Outcome o = run_cli({"run", scene.string(), "--frames", "1", "--out", "out_" + pick, "--device", pick}, dir);
         REPORT(o);
         CHECK(o.rc == 0);
         CHECK(o.err.find(" on " + name) != std::string::npos);   // the run names the device it chose
