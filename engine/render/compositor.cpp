@@ -6,9 +6,12 @@ namespace slosh::render {
 
 void composite(gpu::Recorder& rec, const std::vector<frame::System*>& systems, const gpu::Buffer& image, int width,
                int height, std::uint32_t packed_background, std::uint32_t style) {
+    // The obstacle layer (kObstaclesOnly) is drawn by the solvers, which own the obstacles;
+    // the player and the HUD are not obstacles.
+    const bool obstacles_only = (style & kObstaclesOnly) != 0;
     std::vector<const frame::System*> order;
     for (const frame::System* s : systems)
-        if (s->draws()) order.push_back(s);
+        if (s->draws() && (!obstacles_only || s->layer() == Layer::Dye || s->layer() == Layer::Liquid)) order.push_back(s);
     std::stable_sort(order.begin(), order.end(),
                      [](const frame::System* a, const frame::System* b) { return a->layer() < b->layer(); });
     Target target{image.address(), width, height, /*clear=*/true, style};
