@@ -1,7 +1,7 @@
 # The apps use only the public engine (engine/include/slosh); the bench is its own target
 # (bench/), since it times single passes through the internals. The CLI writes its logs and
 # sidecars (run.json, bake sidecars) with nlohmann-json.
-add_executable(slosh slosh/main.cpp slosh/common.cpp slosh/run.cpp slosh/bake.cpp)
+add_executable(slosh slosh/main.cpp slosh/common.cpp slosh/run.cpp slosh/bake.cpp slosh/sweep.cpp)
 target_link_libraries(slosh PRIVATE slosh::engine CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_executable(slosh_game_loop examples/game_loop.cpp)
 target_link_libraries(slosh_game_loop PRIVATE slosh::engine)

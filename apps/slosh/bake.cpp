@@ -3,7 +3,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <regex>
 #include <string>
 #include <vector>
@@ -51,7 +50,7 @@ int bake(const BakeOptions& o) {
     const fs::path folder = out.has_parent_path() ? out.parent_path() : fs::path(".");
     if (auto r = check_output_dir(folder, true); !r) return fail(r.error());
 
-    Result<SceneConfig> scene = load(o.scene);
+    Result<SceneConfig> scene = load(o.scene, o.overrides);
     if (!scene) return fail(scene.error());
     if (o.motion && o.motion_source == "grid" && !scene->grid)
         return fail("--motion-source: grid, but the scene has no grid; allowed: particles or auto");
@@ -168,14 +167,10 @@ int bake(const BakeOptions& o) {
                        {"scale", scale},
                        {"max_displacement", largest}};
     }
-    std::string scene_text;
-    if (!o.scene.empty()) {
-        std::ifstream in(o.scene, std::ios::binary);
-        scene_text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    }
     j["scene"] = {{"name", scene->name},
                   {"source", source_name(o.scene)},
-                  {"definition", scene_text.empty() ? nlohmann::json(nullptr) : nlohmann::json::parse(scene_text, nullptr, false)}};
+                  {"overrides", o.overrides},
+                  {"definition", nlohmann::json::parse(to_json(*scene), nullptr, false)}};
     j["slosh"] = {{"version", std::string(version())}, {"git", std::string(git_describe())}};
     j["device"] = s.device().name;
     {

@@ -18,8 +18,9 @@ int fail(const std::string& message);
 int check_validation(const Simulation& sim);
 // "WxH" with 1 <= W, H <= 8192, for the option named `option`.
 Result<std::pair<int, int>> parse_size(const std::string& option, const std::string& text);
-// The scene file, or the built-in scene when `file` is empty; warnings printed.
-Result<SceneConfig> load(const std::string& file);
+// The scene file, or the built-in scene when `file` is empty, with `overrides` ("KEY=VALUE",
+// --set) applied and checked like the file; warnings printed.
+Result<SceneConfig> load(const std::string& file, const std::vector<std::string>& overrides = {});
 // "scenes/x.json", or "(built-in default scene)".
 std::string source_name(const std::string& file);
 
@@ -52,8 +53,20 @@ struct RunOptions {
     bool transparent = false;
     bool no_obstacles = false;
     bool obstacle_layer = false;
+    std::vector<std::string> overrides;   // --set KEY=VALUE, in order
 };
 int run(const RunOptions& o);
+// The run of a scene already loaded (with o.overrides applied): run() and each sweep variant.
+int run_scene(const SceneConfig& scene, const RunOptions& o);
+
+// slosh sweep SCENE SWEEP.json --out DIR: every variant as an independent run into
+// DIR/<variant>/, or (--print) the command lines that do the same, one per line.
+struct SweepOptions {
+    std::string scene, sweep, out;
+    bool print = false;
+    RunOptions run;   // frames, size, device, transparent, obstacles, profile, overwrite
+};
+int sweep(const SweepOptions& o, const std::string& program);
 
 struct BakeOptions {
     std::string scene;
@@ -70,6 +83,7 @@ struct BakeOptions {
     float motion_scale = 0;   // 0: automatic
     std::string device;
     bool overwrite = false;
+    std::vector<std::string> overrides;   // --set KEY=VALUE
 };
 int bake(const BakeOptions& o);
 

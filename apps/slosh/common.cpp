@@ -41,8 +41,10 @@ Result<std::pair<int, int>> parse_size(const std::string& option, const std::str
     return std::make_pair(std::stoi(m[1]), std::stoi(m[2]));
 }
 
-Result<SceneConfig> load(const std::string& file) {
-    Result<SceneConfig> scene = file.empty() ? Result<SceneConfig>(default_scene()) : load_scene(file);
+Result<SceneConfig> load(const std::string& file, const std::vector<std::string>& overrides) {
+    Result<SceneConfig> scene = !file.empty()       ? load_scene(file, overrides)
+                                : overrides.empty() ? Result<SceneConfig>(default_scene())
+                                                    : apply_overrides(default_scene(), overrides);
     if (scene)
         for (const std::string& w : scene_warnings(*scene)) std::fprintf(stderr, "slosh: warning: %s\n", w.c_str());
     return scene;

@@ -106,8 +106,13 @@ bool same_folder(const fs::path& a, const fs::path& b) {
 
 int run(const RunOptions& o) {
     // Everything that can be wrong with the input is checked before anything is written.
-    Result<SceneConfig> scene = load(o.scene);
+    Result<SceneConfig> scene = load(o.scene, o.overrides);
     if (!scene) return fail(scene.error());
+    return run_scene(*scene, o);
+}
+
+int run_scene(const SceneConfig& loaded, const RunOptions& o) {
+    const SceneConfig* scene = &loaded;
     SimulationOptions so;
     so.device = o.device;
     so.profile = o.profile;
@@ -210,7 +215,11 @@ int run(const RunOptions& o) {
     if (written && *written > 0) {
         nlohmann::json j;
         j["slosh"] = {{"version", std::string(version())}, {"git", std::string(git_describe())}};
-        j["scene"] = {{"name", scene->name}, {"source", source_name(o.scene)}, {"seed", scene->seed}};
+        j["scene"] = {{"name", scene->name},
+                      {"source", source_name(o.scene)},
+                      {"seed", scene->seed},
+                      {"overrides", o.overrides},
+                      {"definition", nlohmann::json::parse(to_json(*scene), nullptr, false)}};
         const DeviceInfo& d = s.device();
         j["device"] = {{"name", d.name}, {"type", d.type}, {"driver", d.driver}, {"api_version", d.api_version}};
         j["options"] = {{"frames", frames},
