@@ -1,5 +1,6 @@
 // slosh bake: a flipbook atlas of a scene for a game engine, with a JSON sidecar (layout, fps,
 // frame range, loop, the scene) and optionally a motion-vector atlas for frame blending.
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -73,13 +74,15 @@ int bake(const BakeOptions& o) {
         return fail("--atlas: " + o.atlas + " tiles of " + std::to_string(tile_w) + "x" + std::to_string(tile_h) +
                     " make a " + std::to_string(tile_w * columns) + "x" + std::to_string(tile_h * rows) +
                     " atlas; allowed: at most 16384 pixels a side (set a smaller --tile)");
+    // Tile k shows frame start + k·every; a loop renders `loop` more after the last.
+    const int rendered = tiles + o.loop;
+    const std::int64_t simulated = o.start + std::int64_t(rendered - 1) * o.every + 1;
+    if (auto r = check_run_length("--start, --every, --atlas and --loop", simulated, *scene); !r) return fail(r.error());
+    const int last = int(simulated - 1);
     auto sim = Simulation::create(*scene, so);
     if (!sim) return fail(sim.error());
     Simulation& s = **sim;
 
-    // Tile k shows frame start + k·every; a loop renders `loop` more after the last.
-    const int rendered = tiles + o.loop;
-    const int last = o.start + (rendered - 1) * o.every;
     const bool want_grid_motion = o.motion && scene->grid && o.motion_source != "particles";
     const bool want_particle_motion = o.motion && scene->particles && o.motion_source != "grid";
     const double seconds = double(o.every) * scene->time.steps_per_frame * scene->time.dt;

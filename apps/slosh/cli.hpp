@@ -1,5 +1,6 @@
 #pragma once
 // The slosh command line: what the subcommands share.
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,6 +24,9 @@ Result<std::pair<int, int>> parse_size(const std::string& option, const std::str
 Result<SceneConfig> load(const std::string& file, const std::vector<std::string>& overrides = {});
 // "scenes/x.json", or "(built-in default scene)".
 std::string source_name(const std::string& file);
+// `frames` frames of the scene's time.steps_per_frame steps each within kMaxStepsPerRun, the
+// rule a file's time.frames obeys; `option` (--frames) names who asked for them.
+Result<bool> check_run_length(const std::string& option, std::int64_t frames, const SceneConfig& scene);
 
 // Progress on stderr: a bar on a terminal; otherwise a line every 10 % of the frames and at
 // least every 10 s, so a CI or batch log shows the run advancing.

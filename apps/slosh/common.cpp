@@ -52,6 +52,17 @@ Result<SceneConfig> load(const std::string& file, const std::vector<std::string>
 
 std::string source_name(const std::string& file) { return file.empty() ? "(built-in default scene)" : file; }
 
+Result<bool> check_run_length(const std::string& option, std::int64_t frames, const SceneConfig& scene) {
+    const std::int64_t steps = frames * scene.time.steps_per_frame;
+    if (steps <= kMaxStepsPerRun) return true;
+    return Result<bool>::failure(ErrorKind::BadArgument,
+                                 option + ": " + std::to_string(frames) + " frames x " +
+                                     std::to_string(scene.time.steps_per_frame) + " steps_per_frame of " +
+                                     scene_label(scene) + " = " + std::to_string(steps) +
+                                     " steps; allowed: at most " + std::to_string(kMaxStepsPerRun) +
+                                     " steps per run (frames x steps_per_frame)");
+}
+
 Progress::Progress(int total) : total_(total), tty_(isatty(2) != 0), start_(now_s()), last_line_(start_) {}
 
 void Progress::update(int done) {

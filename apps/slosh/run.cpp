@@ -129,6 +129,7 @@ int run_scene(const SceneConfig& loaded, const RunOptions& o) {
         so.render_height = size->second;
     }
     const int frames = o.frames > 0 ? o.frames : scene->time.frames;
+    if (auto r = check_run_length("--frames", frames, *scene); !r) return fail(r.error());
     auto sim = Simulation::create(*scene, so);
     if (!sim) return fail(sim.error());
     // Every output folder is checked before any work; each is created (and its old outputs

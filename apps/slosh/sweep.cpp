@@ -52,6 +52,11 @@ int sweep(const SweepOptions& o, const std::string& program) {
     if (!runs) return fail(runs.error());
     if (o.run.size.size())
         if (auto size = parse_size("--size", o.run.size); !size) return fail(size.error());
+    if (o.run.frames > 0)
+        for (std::size_t k = 0; k < runs->size(); ++k)
+            if (auto ok = check_run_length("--frames", o.run.frames, (*runs)[k].scene); !ok)
+                return fail(o.sweep + ": variants[" + std::to_string(k) + "] (" + (*runs)[k].variant.name +
+                            "): " + ok.error());
     if (o.print) {
         for (const SweepRun& r : *runs) std::printf("%s\n", command(program, o, r).c_str());
         return 0;

@@ -182,3 +182,45 @@ TEST_CASE("cli: sweep runs every variant into its own folder; --print gives comm
     CHECK(refused.err.find("particles.h") != std::string::npos);
     CHECK(!fs::exists(dir / "refused"));
 }
+
+TEST_CASE("cli: --frames, a bake's frame range and a sweep obey the scene's limit of steps per run", "[cli][scene]") {
+    TempDir dir;
+    const fs::path base = dir / "base.json";
+    write_text(base, kBase);
+    // 1001 frames of 1000 steps: 1,001,000 steps, one frame more than kMaxStepsPerRun allows
+    // (the same rule the file's time.frames obeys).
+    const std::string spf = "time.steps_per_frame=1000";
+    const std::string allowed = "allowed: at most 1000000 steps per run (frames x steps_per_frame)";
+    const Outcome run = run_cli({"run", base.string(), "--set", spf, "--frames", "1001", "--out", "out"}, dir);
+    REPORT(run);
+    CHECK(run.rc != 0);
+    CHECK(run.err.find("--frames: 1001 frames x 1000 steps_per_frame") != std::string::npos);
+    CHECK(run.err.find("= 1001000 steps; " + allowed) != std::string::npos);
+    CHECK(!fs::exists(dir / "out"));
+
+    // Tiles 0, 1000 (every 1000): frames 0..1000 are simulated.
+    const Outcome bake = run_cli({"bake", base.string(), "--set", spf, "--atlas", "2x1", "--every", "1000", "--out",
+                                  "fx.png"},
+                                 dir);
+    REPORT(bake);
+    CHECK(bake.rc != 0);
+    CHECK(bake.err.find("1001 frames x 1000 steps_per_frame") != std::string::npos);
+    CHECK(bake.err.find(allowed) != std::string::npos);
+    CHECK(!fs::exists(dir / "fx.png"));
+    CHECK(!fs::exists(dir / "fx.json"));
+
+    // A sweep is refused whole, before any variant runs or is printed.
+    const fs::path sweep = dir / "sweep.json";
+    write_text(sweep, R"({"variants": [{"name": "ok", "set": []}, {"name": "long", "set": ["time.steps_per_frame=1000"]}]})");
+    for (const bool print : {false, true}) {
+        std::vector<std::string> args{"sweep", base.string(), sweep.string(), "--out", "runs", "--frames", "1001"};
+        if (print) args.push_back("--print");
+        const Outcome o = run_cli(args, dir);
+        REPORT(o);
+        CHECK(o.rc != 0);
+        CHECK(o.out.empty());
+        CHECK(o.err.find("variants[1] (long): --frames: 1001 frames x 1000 steps_per_frame") != std::string::npos);
+        CHECK(o.err.find(allowed) != std::string::npos);
+        CHECK(!fs::exists(dir / "runs"));
+    }
+}
