@@ -117,6 +117,8 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const SceneConfig& scene,
     }
     if (particle_cfg) {
         auto p = std::make_unique<sph::ParticleFluid>(c, *particle_cfg, domain, scene.render);
+        // The sponge draws itself (PlayerSystem): not as an obstacle, nor in the obstacle layer.
+        if (scene.player) p->set_drawn_obstacles(sponge_obstacle);
         impl->particles = p.get();
         impl->systems.push_back(std::move(p));
     }

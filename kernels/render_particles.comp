@@ -20,6 +20,8 @@ layout(push_constant) uniform Push {
     int out_h;
     uint clear;
     uint style;   // STYLE_* (render.glsl)
+    uint drawn_solids;   // the first solids are drawn; the rest draw themselves (the sponge)
+    uint pad0;
 } pc;
 #include "sph.glsl"
 
@@ -65,12 +67,14 @@ void main() {
         vec3 n = normalize(vec3(-grad * pc.sys.h * 0.35, 1.0));
         float light = 0.78 + 0.3 * max(dot(n, normalize(vec3(-0.4, 0.6, 0.7))), 0.0);
         float rim = 1.0 - smoothstep(0.45, 0.9, phi);
-        vec3 liquid = base * light + 0.18 * rim * vec3(1.0);
+        // Clamped to 1 before it is blended, as a straight-alpha frame must store it: so a
+        // transparent frame over the background gives the opaque frame.
+        vec3 liquid = min(base * light + 0.18 * rim * vec3(1.0), vec3(1.0));
         rgb = mix(rgb, liquid, coverage);
         over(premultiplied, alpha, liquid, coverage);
     }
     float pixel = pc.sys.domain.x / float(pc.out_w);
-    for (uint k = 0u; obstacles && k < pc.sys.n_solids; ++k) {
+    for (uint k = 0u; obstacles && k < pc.drawn_solids; ++k) {
         float dist = solid_distance(pc.sys.solids.s[k], x);
         float solid = 1.0 - smoothstep(-0.5 * pixel, 0.5 * pixel, dist);
         rgb = mix(rgb, pc.params.obstacle.rgb, solid);

@@ -35,6 +35,7 @@ layout(push_constant) uniform Push {
     int out_w;
     int out_h;
     uint clear;
+    uint style;   // STYLE_* (render.glsl): transparent frames composite with straight alpha
 } pc;
 
 // --- a tiny 5x7 font: digits, '%' -------------------------------------------------------
@@ -173,15 +174,22 @@ void main() {
     vec4 under = pc.clear != 0u ? vec4(0.0) : unpackUnorm4x8(pc.image.v[index]);
     vec3 rgb = decode_gamma(under.rgb);
     float alpha = under.a;
+    // Transparent frames: premultiplied over the image so far, written back as straight alpha
+    // (opaque frames keep alpha 1 and the mix below).
+    bool transparent = (pc.style & STYLE_TRANSPARENT) != 0u;
+    vec3 premultiplied = rgb * under.a;
     vec2 x = vec2((float(px.x) + 0.5) / float(pc.out_w), (float(pc.out_h - px.y) - 0.5) / float(pc.out_h)) * pc.draw.domain;
     float pixel = pc.draw.domain.x / float(pc.out_w);
     vec4 s = sponge(x, pixel);
     rgb = mix(rgb, s.rgb, s.a);
+    float covered = alpha;
+    over(premultiplied, covered, s.rgb, s.a);
     alpha = max(alpha, s.a);
     if (pc.draw.hud != 0u) {
         vec4 h = hud(px);
         rgb = mix(rgb, h.rgb, h.a);
+        over(premultiplied, covered, h.rgb, h.a);
         alpha = max(alpha, h.a);
     }
-    pc.image.v[index] = packUnorm4x8(vec4(encode_gamma(rgb), alpha));
+    pc.image.v[index] = transparent ? pack_straight(premultiplied, covered) : packUnorm4x8(vec4(encode_gamma(rgb), alpha));
 }

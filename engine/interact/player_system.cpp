@@ -29,7 +29,7 @@ static_assert(sizeof(PlayerDraw) == 48 + 128 + 8 + 16 + 16 + 8);
 struct PlayerPush {
     VkDeviceAddress image, draw;
     std::int32_t out_w, out_h;
-    std::uint32_t clear, pad;
+    std::uint32_t clear, style;   // render::Style
 };
 static_assert(sizeof(PlayerPush) == 32);
 
@@ -243,7 +243,7 @@ void PlayerSystem::record_frame_end(frame::FrameContext& frame) {
 }
 
 void PlayerSystem::record_render(gpu::Recorder& rec, const render::Target& target) const {
-    const PlayerPush p{target.image, draw_.address(), target.width, target.height, target.clear ? 1u : 0u, 0};
+    const PlayerPush p{target.image, draw_.address(), target.width, target.height, target.clear ? 1u : 0u, target.style};
     rec.dispatch(*render_, std::uint32_t(target.width), std::uint32_t(target.height), p);
 }
 

@@ -34,8 +34,9 @@ struct RenderPush {
     VkDeviceAddress image, params;
     std::int32_t out_w, out_h;
     std::uint32_t clear, style;   // render::Style
+    std::uint32_t drawn_solids, pad;
 };
-static_assert(sizeof(RenderPush) == 72);
+static_assert(sizeof(RenderPush) == 80);
 
 SolidBlock solid_block(const Obstacle& o, glm::vec2 velocity) {
     return o.shape == Obstacle::Shape::Box ? SolidBlock{{o.min.x, o.min.y, o.max.x, o.max.y}, 0, 0, {velocity.x, velocity.y}}
@@ -537,7 +538,8 @@ void ParticleFluid::record_integrate(gpu::Recorder& rec, float dt) {
 
 void ParticleFluid::record_render(gpu::Recorder& rec, const render::Target& target) const {
     RenderPush p{push(rec), target.image, render_params_.address(), target.width, target.height,
-                 target.clear ? 1u : 0u, target.style};
+                 target.clear ? 1u : 0u, target.style,
+                 std::uint32_t(std::min(drawn_obstacles_, solids_host_.size())), 0};
     rec.dispatch(*render_, std::uint32_t(target.width), std::uint32_t(target.height), p);
 }
 

@@ -4,6 +4,7 @@
 // passes of a substep, imports new particles written by the host, renders the liquid.
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <span>
 #include <memory>
@@ -82,6 +83,9 @@ public:
     // its velocity into account); false when there is no such obstacle or the shape differs.
     bool move_obstacle(std::size_t index, const Obstacle& where, glm::vec2 velocity);
     std::size_t obstacle_count() const { return solids_host_.size(); }
+    // Only the first `n` obstacles are drawn (all by default): the ones after them collide
+    // but draw themselves (the player's sponge).
+    void set_drawn_obstacles(std::size_t n) { drawn_obstacles_ = n; }
     // The owner's edits the GPU rejected, from harvested frames, oldest first; taken once.
     std::vector<Rejection> take_rejections(std::uint32_t owner = 0);
 
@@ -161,6 +165,7 @@ private:
     };
     std::vector<Impulse> queued_impulses_;
     std::vector<SolidBlock> solids_host_;
+    std::size_t drawn_obstacles_ = std::numeric_limits<std::size_t>::max();
     bool solids_moved_ = false;
     std::map<std::uint32_t, ExportRequest> export_requests_;
     // What a recorded frame will hand back when it retires.

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <glm/common.hpp>
+#include <glm/exponential.hpp>
 #include <glm/geometric.hpp>
 
 #include "geometry/solid_mask.hpp"
@@ -181,4 +182,57 @@ TEST_CASE("transparent frames: the liquid is opaque inside, alpha 0 beyond h of 
     CHECK(far > kPx * kPx / 2);
     CHECK(inside > 50);
     CHECK(in_circle > 50);
+}
+
+TEST_CASE("transparent frames with the player: over the background they give the opaque frame; the sponge is no "
+          "obstacle of the obstacle layer",
+          "[render][gpu][sph][player]") {
+    ParticleConfig pc;
+    pc.domain = {1.0f, 1.0f};
+    pc.h = 0.05f;
+    pc.capacity = 512;
+    pc.fluids = {fluid("water", 1000, 400, 2.0f)};
+    pc.blocks = {{{0.0f, 0.0f}, {0.4f, 0.3f}, 0, {0, 0}}};
+    Obstacle circle;
+    circle.shape = Obstacle::Shape::Circle;
+    circle.center = {0.7f, 0.6f};
+    circle.radius = 0.15f;
+    pc.obstacles = {circle};
+    SceneConfig without = scene_of(pc);
+    SceneConfig with = without;
+    with.player = PlayerScene{};
+    with.player->config.start = {0.7, 0.0};   // on the floor, right of the water, under the circle
+
+    const Frame opaque = one_frame(with, false, ObstacleDrawing::Draw);
+    const Frame clear = one_frame(with, true, ObstacleDrawing::Draw);
+    const Frame bare = one_frame(without, false, ObstacleDrawing::Draw);
+    // Straight alpha over the background in linear light, as a compositor would, gives the
+    // opaque frame to within the 8-bit rounding of both frames (pow(2.2) stretches it near 0).
+    const glm::vec3 bg = glm::pow(glm::vec3(without.render.background), glm::vec3(2.2f));
+    int drawn = 0, edge = 0;
+    for (int y = 0; y < kPx; ++y)
+        for (int x = 0; x < kPx; ++x) {
+            INFO("pixel " << x << ", " << y);
+            const std::size_t at = std::size_t(x + kPx * y) * 4;
+            const double a = clear.image.rgba[at + 3] / 255.0;
+            bool differs = false;
+            for (int c = 0; c < 3; ++c) {
+                const double lin = std::pow(clear.image.rgba[at + c] / 255.0, 2.2);
+                const double over = std::pow(a * lin + (1.0 - a) * bg[c], 1.0 / 2.2) * 255.0;
+                CHECK(std::abs(over - opaque.image.rgba[at + c]) <= 3.0);
+                differs = differs || std::abs(int(opaque.image.rgba[at + c]) - int(bare.image.rgba[at + c])) > 8;
+            }
+            // Where the sponge or the HUD changed the opaque frame, the transparent one is not empty.
+            if (differs) {
+                CHECK(a > 0.0);
+                ++drawn;
+                edge += a > 0.05 && a < 0.95;
+            }
+        }
+    CHECK(drawn > 40);   // the sponge (about 6 x 8 pixels) and the HUD bar were drawn
+    INFO("partly covered pixels: " << edge);
+
+    const Frame layered = one_frame(with, true, ObstacleDrawing::Layer);
+    const Frame layered_bare = one_frame(without, true, ObstacleDrawing::Layer);
+    CHECK(layered.image.obstacles == layered_bare.image.obstacles);
 }
