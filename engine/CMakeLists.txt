@@ -50,3 +50,13 @@ if(SLOSH_INSTALL)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sloshConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/sloshConfigVersion.cmake
     DESTINATION ${SLOSH_CMAKE_DIR})
 endif()
+
+# scenes/default.json is the built-in scene: embedded as a string literal, re-read when it
+# changes (engine/scene/default_scene.cpp).
+set(SLOSH_DEFAULT_SCENE ${PROJECT_SOURCE_DIR}/scenes/default.json)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SLOSH_DEFAULT_SCENE})
+file(READ ${SLOSH_DEFAULT_SCENE} SLOSH_DEFAULT_SCENE_JSON)
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/slosh_scenes/default_scene_json.hpp
+     CONTENT "#pragma once\n// Generated from scenes/default.json by engine/CMakeLists.txt.\nnamespace slosh {\ninline constexpr const char* kDefaultSceneJson = R\"slosh_scene(@SLOSH_DEFAULT_SCENE_JSON@)slosh_scene\";\n}\n"
+     @ONLY)
+# (generated/ is on slosh_engine's private include path, above.)

@@ -15,7 +15,7 @@ if(NOT SLOSH_PYTHON)
 endif()
 target_compile_definitions(slosh_tests PRIVATE SLOSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SLOSH_CLI="$<TARGET_FILE:slosh>"
   SLOSH_PROJECT_VERSION="${PROJECT_VERSION}" SLOSH_PYTHON="${SLOSH_PYTHON}")
-add_dependencies(slosh_tests slosh slosh-bench slosh_game_loop)
+add_dependencies(slosh_tests slosh slosh-bench slosh_game_loop slosh_gameplay)
 # GCC 12 reports a false -Wrestrict inside libstdc++'s std::string operator+ at -O3 (GCC bug
 # 105329); the tests build strings that way a lot.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)

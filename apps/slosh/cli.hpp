@@ -58,6 +58,7 @@ struct RunOptions {
     bool no_obstacles = false;
     bool obstacle_layer = false;
     std::vector<std::string> overrides;   // --set KEY=VALUE, in order
+    std::string inputs;                   // --inputs FILE: the player's input timeline
 };
 int run(const RunOptions& o);
 // The run of a scene already loaded (with o.overrides applied): run() and each sweep variant.

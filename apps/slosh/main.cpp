@@ -61,13 +61,15 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", "slosh " + slosh::version_string(), "print the version and exit");
 
     RunOptions ro;
-    auto* run_cmd = app.add_subcommand("run", "run a scene and write PNG frames, run.csv and run.json");
+    auto* run_cmd = app.add_subcommand("run", "run a scene and write PNG frames, run.csv and run.json (and player.csv)");
     run_cmd->add_option("scene", ro.scene, "scene JSON file (default: the built-in scene)");
     run_cmd->add_option("--out", ro.out, "folder for frame_NNNNN.png, run.csv (per frame) and run.json")->capture_default_str();
     run_cmd->add_option("--set", ro.overrides, "KEY=VALUE: set a scene key by its dotted path, checked like the file "
                                                "(repeatable; docs/scenes.md)")
         ->allow_extra_args(false);
     frame_options(run_cmd, ro);
+    run_cmd->add_option("--inputs", ro.inputs,
+                        "replay this input timeline ({\"inputs\": [...]}) instead of the scene's player.inputs");
     run_cmd->add_option("--dump", ro.dump, "also write each frame's raw fields as .npy (and a copy of run.csv) into this folder");
     run_cmd->add_option("--vtk", ro.vtk, "also write each frame's grid and particles as VTK XML with .pvd series into this folder");
     run_cmd->add_option("--vtk-format", ro.vtk_format, "xml: .vti (grid) and .vtp (particles); vtu: .vtu for both (meshio)")

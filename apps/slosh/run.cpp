@@ -1,11 +1,14 @@
 // slosh run: frames as PNG, the run's log (run.csv per frame, run.json at the end), and the raw
 // state (--dump .npy, --vtk VTK XML).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <span>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -97,6 +100,23 @@ private:
     int rows_ = 0;
 };
 
+// <out>/player.csv: one row per frame written (docs/player.md), through a temporary file so a
+// reader never sees half of it.
+Result<bool> write_player_csv_file(const fs::path& dir, const Simulation& sim, std::span<const PlayerRecord> records) {
+    const fs::path path = dir / "player.csv", tmp = dir / ".player.csv.tmp";
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        out << sim.player_csv_header();
+        for (const PlayerRecord& r : records) out << player_csv_row(r);
+        out.close();
+        if (!out) return Result<bool>::failure(ErrorKind::Io, path.string() + ": cannot be written");
+    }
+    std::error_code ec;
+    fs::rename(tmp, path, ec);
+    if (ec) return Result<bool>::failure(ErrorKind::Io, path.string() + ": cannot be written (" + ec.message() + ")");
+    return true;
+}
+
 bool same_folder(const fs::path& a, const fs::path& b) {
     std::error_code ec;
     return fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
@@ -108,6 +128,14 @@ int run(const RunOptions& o) {
     // Everything that can be wrong with the input is checked before anything is written.
     Result<SceneConfig> scene = load(o.scene, o.overrides);
     if (!scene) return fail(scene.error());
+    if (!o.inputs.empty()) {
+        if (!scene->player)
+            return fail("--inputs " + o.inputs + ": the scene '" + scene->name +
+                        "' has no player to drive; allowed: a scene with a \"player\" section (docs/scenes.md)");
+        Result<InputTimeline> timeline = load_input_timeline(o.inputs);
+        if (!timeline) return fail(timeline.error());
+        scene->player->inputs = std::move(*timeline);
+    }
     return run_scene(*scene, o);
 }
 
@@ -162,8 +190,10 @@ int run_scene(const SceneConfig& loaded, const RunOptions& o) {
         while (auto st = s.take_frame_stats())
             if (auto r = csv.add(*st); !r && error.empty()) error = r.error();
     };
+    std::vector<PlayerRecord> player_records;
     for (int f = 0; f < frames && error.empty(); ++f) {
         if (!s.advance(true)) break;
+        for (PlayerRecord& r : s.take_player_records()) player_records.push_back(std::move(r));
         if (!o.dump.empty() || vtk) {
             char stem[32];
             std::snprintf(stem, sizeof(stem), "frame_%05d", f);
@@ -195,8 +225,14 @@ int run_scene(const SceneConfig& loaded, const RunOptions& o) {
     s.finish();
     drain(false);
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    for (PlayerRecord& r : s.take_player_records()) player_records.push_back(std::move(r));
     auto written = writer.close();
     if (!written && error.empty()) error = written.error();
+    // The player's rows of the frames written, and none of a blown-up frame.
+    if (scene->player && written && *written > 0) {
+        player_records.resize(std::min(player_records.size(), std::size_t(*written)));
+        if (auto r = write_player_csv_file(o.out, s, player_records); !r && error.empty()) error = r.error();
+    }
 
     const int steps = done * scene->time.steps_per_frame;
     if (error.empty() && !s.blowup()) {

@@ -27,7 +27,7 @@ bool is_output_file(const fs::path& p) {
     return (starts("frame_") && (ext == ".png" || ext == ".npy")) || (starts("obstacles_") && ext == ".png") ||
            (starts("grid_") && (ext == ".vti" || ext == ".vtu")) ||
            (starts("particles_") && (ext == ".vtp" || ext == ".vtu")) || name == "grid.pvd" || name == "particles.pvd" ||
-           name == "run.csv" || name == "run.json";
+           name == "run.csv" || name == "run.json" || name == "player.csv";
 }
 
 std::vector<fs::path> old_frames(const fs::path& dir) {
