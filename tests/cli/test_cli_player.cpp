@@ -95,7 +95,10 @@ TEST_CASE("cli: a replayed input file gives byte-identical frames and player.csv
         std::snprintf(name, sizeof name, "frame_%05d.png", f);
         expected.insert(name);
     }
-    REQUIRE(names(dir.path / "a") == expected);
+    // Beside them the run's log (run.csv, run.json: its wall time differs between runs).
+    std::set<std::string> written = expected;
+    written.insert({"run.csv", "run.json"});
+    REQUIRE(names(dir.path / "a") == written);
     for (const std::string& n : expected) {
         INFO(n);
         CHECK(read(dir.path / "a" / n) == read(dir.path / "b" / n));
