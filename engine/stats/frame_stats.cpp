@@ -51,6 +51,7 @@ FrameStatsSystem::FrameStatsSystem(gpu::Context& ctx, const grid::GridFluid* gri
     sum_k_ = std::make_unique<gpu::Kernel>(ctx, "stats_sum", sizeof(SumPush), kLocal);
     if (grid_) {
         layers_ = grid_->layers();
+        cell_area_ = double(grid_->config().h()) * double(grid_->config().h());
         grid_k_ = std::make_unique<gpu::Kernel>(ctx, "stats_grid", sizeof(GridPush), kLocal, 1,
                                                 std::vector<std::uint32_t>{std::uint32_t(layers_)});
         grid_partials_ = gpu::Buffer(ctx, std::size_t(rows_for(std::size_t(grid_->cells()))) * std::size_t(layers_ + 1) * 4);
@@ -113,7 +114,7 @@ void FrameStatsSystem::harvest(const frame::Retired& retired) {
     Pending& p = it->second;
     FrameStats& s = p.stats;
     if (p.grid) {
-        for (int k = 0; k < layers_; ++k) s.dye_total.push_back(double(word(p.grid, std::size_t(k))));
+        for (int k = 0; k < layers_; ++k) s.dye_total.push_back(double(word(p.grid, std::size_t(k))) * cell_area_);
         s.grid_max_speed = word(p.grid, std::size_t(layers_));
     }
     if (p.particles) {

@@ -51,6 +51,7 @@ private:
     const grid::GridFluid* grid_;
     const sph::ParticleFluid* particles_;
     int fluids_ = 0, layers_ = 0;
+    double cell_area_ = 0;   // h^2 of the grid: dye sums to integrals
     gpu::Buffer grid_partials_, particle_partials_;
     std::unique_ptr<gpu::Kernel> grid_k_, particles_k_, sum_k_;
     std::map<int, Pending> pending_;

@@ -128,9 +128,10 @@ TEST_CASE("frame statistics: each frame's amounts, counts and speeds match its s
         REQUIRE(s->dye_total.size() == std::size_t(layers));
         double gmax = 0;
         for (int l = 0; l < layers; ++l) {
-            double total = 0;
+            double total = 0;   // an integral: concentration x h^2 per cell (the exchange's unit)
             for (std::size_t c = 0; c < mask.size(); ++c)
                 if (!mask[c]) total += g.dye[std::size_t(l)][c];
+            total *= double(scene.grid->h()) * double(scene.grid->h());
             INFO("layer " << l << ": GPU " << s->dye_total[std::size_t(l)] << ", snapshot " << total);
             CHECK(close(s->dye_total[std::size_t(l)], total));
         }

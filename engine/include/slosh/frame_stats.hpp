@@ -20,8 +20,9 @@ struct FrameStats {
     std::vector<std::uint32_t> fluid_particles;    // per fluid: how many
     float particle_max_speed = 0;                  // m/s
     // Grid (empty / 0 without a grid):
-    std::vector<double> dye_total;   // per layer: the dye summed over the fluid cells (the amount
-                                     // take_dye / deposit_dye count in)
+    std::vector<double> dye_total;   // per layer: the dye integrated over the fluid cells,
+                                     // concentration x m^2 (sum x h^2), the amount take_dye /
+                                     // deposit_dye and the player count in
     float grid_max_speed = 0;        // m/s, max |u| over the fluid cells (0 when nothing moves it)
     // GPU time of the whole frame from timestamps (SimulationOptions::profile); < 0 without.
     double gpu_ms = -1;
