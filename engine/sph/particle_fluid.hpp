@@ -6,6 +6,7 @@
 // written by the host, watches energy and speed, renders the liquid.
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <span>
 #include <memory>
@@ -99,6 +100,9 @@ public:
     // its velocity into account); false when there is no such obstacle or the shape differs.
     bool move_obstacle(std::size_t index, const Obstacle& where, glm::vec2 velocity);
     std::size_t obstacle_count() const { return solids_host_.size(); }
+    // Only the first `n` obstacles are drawn (all by default): the ones after them collide
+    // but draw themselves (the player's sponge).
+    void set_drawn_obstacles(std::size_t n) { drawn_obstacles_ = n; }
     // The owner's edits the GPU rejected, from harvested frames, oldest first; taken once.
     std::vector<Rejection> take_rejections(std::uint32_t owner = 0);
 
@@ -150,9 +154,16 @@ public:
     double potential(glm::dvec2 x) const;
     // wcsph's speed of sound (0 for the other solvers).
     float sound_speed() const { return c0_; }
+    std::vector<std::uint32_t> download_ids() const;          // per slot: the stable id (kNoParticle: free)
     std::vector<std::uint32_t> download_sorted() const;       // the neighbour grid's index list
     std::vector<std::uint32_t> download_cell_start() const;
     std::vector<std::uint32_t> download_cell_count() const;
+
+    // The particle buffers, for observers that read them at a frame's end (frame statistics).
+    struct Columns {
+        VkDeviceAddress pos, vel, mass, fluid;
+    };
+    Columns columns() const { return {pos_.address(), vel_.address(), mass_.address(), fluid_.address()}; }
 
     const ParticleConfig& config() const { return cfg_; }
     std::uint32_t count() const { return count_; }      // slots in use or used (high-water mark)
@@ -220,6 +231,7 @@ private:
     };
     std::vector<Impulse> queued_impulses_;
     std::vector<SolidBlock> solids_host_;
+    std::size_t drawn_obstacles_ = std::numeric_limits<std::size_t>::max();
     bool solids_moved_ = false;
     std::map<std::uint32_t, ExportRequest> export_requests_;
     // What a recorded frame will hand back when it retires.
