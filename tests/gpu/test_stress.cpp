@@ -23,6 +23,7 @@ struct Case {
     const char* scene;
     std::vector<std::string> set;
     const char* why;
+    int frames = 12;
 };
 
 // The fastest anything may move without a report: three times what the fastest source and a
@@ -56,6 +57,18 @@ TEST_CASE("stress: extreme but valid scenes run bounded or report a blow-up with
         {"mixed.json", {"grid.size=[8,8]"}, "an 8 x 8 grid under the particles"},
         {"default.json", {"player.max_walk_speed=20", "player.walk_acceleration=1000", "player.absorb_rate=1e9",
                           "player.release_rate=1e9"}, "the sponge at the top of every range"},
+        // The unstable-but-finite runs issue 11 found unreported, with the speed monitor on
+        // (its default in wcsph; Müller's mode needs particles.speed_margin, docs/stability.md):
+        // now reported or bounded.
+        {"hose.json", {"particles.hoses[0].rate=448", "particles.speed_margin=3"}, "a hose 12 % over its lattice rate", 60},
+        {"beaker.json", {"particles.fluids[0].stiffness=60000", "particles.fluids[1].stiffness=60000",
+                         "particles.fluids[2].stiffness=60000", "particles.fluids[3].stiffness=60000",
+                         "particles.speed_margin=3"},
+         "the beaker at 100x stiffness", 30},
+        {"dam_break.json", {"particles.eos=linear", "particles.fluids[0].viscosity=0", "particles.speed_margin=3"},
+         "the linear law, inviscid", 30},
+        {"hose.json", {"particles.eos=tait", "particles.speed_margin=3"}, "the hose with the Tait law", 60},
+        {"dam_break_wcsph.json", {"time.frames=30"}, "the weakly compressible solver, its monitor on by default", 30},
     }));
     INFO(c.scene << ": " << c.why);
     std::vector<std::string> set = c.set;
@@ -63,7 +76,7 @@ TEST_CASE("stress: extreme but valid scenes run bounded or report a blow-up with
     auto scene = load_scene(std::filesystem::path(SLOSH_SOURCE_DIR) / "scenes" / c.scene, set);
     INFO(scene.error());
     REQUIRE(scene);   // each case is valid: extreme, not wrong
-    const int frames = std::min(scene->time.frames, 12);
+    const int frames = std::min(scene->time.frames, c.frames);
     auto created = Simulation::create(*scene, {.validation = true});
     INFO(created.error());
     REQUIRE(created);
