@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "geometry/solid_mask.hpp"
+#include "reference/grid_multigrid.hpp"
 
 namespace slosh::reference {
 
@@ -148,6 +149,14 @@ void pressure_solve(const Grid<T>& g, const Plane<T>& div, Plane<T>& p, int iter
     Plane<T> rhs(std::size_t(g.cells()), T(0));
     for (int c = 0; c < g.cells(); ++c) rhs[c] = -(g.h * g.h * div[c]);
     if (!warm || p.size() != std::size_t(g.cells())) p.assign(std::size_t(g.cells()), T(0));
+    if (solver == Solver::Multigrid) {   // `iterations` V-cycles, in double
+        Grid<double> gd(g.W, g.H, double(g.h));
+        gd.solid = g.solid;
+        Plane<double> pd(p.begin(), p.end()), dd(div.begin(), div.end());
+        MultigridReference(gd).solve(pd, dd, iterations);
+        for (std::size_t c = 0; c < p.size(); ++c) p[c] = T(pd[c]);
+        return;
+    }
     lin_solve(g, PlaneKind::Scalar, p, rhs, T(1), T(4), iterations, solver);
 }
 

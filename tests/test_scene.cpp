@@ -142,6 +142,13 @@ TEST_CASE("defaults are applied to keys the scene leaves out", "[scene]") {
         CHECK(s.render.obstacle_color == d.render.obstacle_color);
         CHECK(s.render.exposure == d.render.exposure);
     }
+    SECTION("the multigrid solver") {
+        const auto r = parse_scene(grid_scene(R"("solver": "multigrid", "pressure_iterations": 4)"), "mg.json");
+        INFO(r.error());
+        REQUIRE(r.ok());
+        CHECK(r.value().grid->solver == Solver::Multigrid);
+        CHECK(r.value().grid->pressure_iterations == 4);
+    }
     SECTION("a grid with only a size, and sources with only their required keys") {
         const auto r = parse_scene(R"({"grid": {"size": [64, 32],
             "emitters": [{"position": [0.5, 0.5], "radius": 0.1}],
@@ -240,7 +247,7 @@ TEST_CASE("bad input gives an error naming file, key path, value and allowed ran
          {"grid.viscosity: -1 is out of range", "allowed: a number >= 0"}},
         {"zero cell size", grid_scene(R"("cell_size": 0)"), {"grid.cell_size: 0 is out of range", "allowed: a number > 0"}},
         {"an unknown solver", grid_scene(R"("solver": "sor")"),
-         {"grid.solver: \"sor\" is not a known solver", "allowed: \"jacobi\" or \"rbgs\""}},
+         {"grid.solver: \"sor\" is not a known solver", "allowed: \"jacobi\", \"rbgs\" or \"multigrid\""}},
         {"zero iterations", grid_scene(R"("pressure_iterations": 0)"),
          {"grid.pressure_iterations: 0 is out of range", "allowed: an integer in [1, 10000]"}},
         {"a layer without a name", grid_scene(R"("layers": [{"diffusion": 0}])"),

@@ -247,7 +247,7 @@ TEST_CASE("validate names values JSON cannot spell and falls back to the scene's
     CHECK(validate_error(s) == "code.json: grid.splats[0].velocity[1]: inf is not a finite number; allowed: a number");
     s = grid_base();
     s.grid->solver = static_cast<Solver>(7);
-    CHECK(validate_error(s) == "code.json: grid.solver: 7 is not a known solver; allowed: \"jacobi\" or \"rbgs\"");
+    CHECK(validate_error(s) == "code.json: grid.solver: 7 is not a known solver; allowed: \"jacobi\", \"rbgs\" or \"multigrid\"");
     // Without a source, messages name the scene.
     s = particle_base();
     s.source.clear();

@@ -26,7 +26,9 @@ frame::MemoryNeed GridFluid::memory_need(const GridConfig& g) {
     std::size_t planes = 1;   // solid mask
     if (g.has_velocity()) planes += 2 * 3 + 2 + 1 + (g.pressure_warm_start ? 2 : 0);
     planes += g.layers.size() * 3;
-    return {"grid.size", std::to_string(g.width) + "x" + std::to_string(g.height), planes * cells * sizeof(float), 0.8,
+    std::size_t bytes = planes * cells * sizeof(float);
+    if (g.has_velocity() && g.solver == Solver::Multigrid) bytes += Multigrid::device_bytes(g.width, g.height);
+    return {"grid.size", std::to_string(g.width) + "x" + std::to_string(g.height), bytes, 0.8,
             "at most 80%"};
 }
 
@@ -61,7 +63,10 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
                                             std::vector<std::uint32_t>{std::uint32_t(dye_.planes)});
     if (velocity_) {
         divergence_ = std::make_unique<gpu::Kernel>(ctx, "divergence", sizeof(DivergencePush), kLocal, kLocal);
-        pressure_ = std::make_unique<gpu::Kernel>(ctx, "pressure", sizeof(PressurePush), kLocal, kLocal);
+        if (cfg.solver == Solver::Multigrid)
+            multigrid_ = std::make_unique<Multigrid>(ctx, mask_, cfg.width, cfg.height, cfg.h(), solid_);
+        else
+            pressure_ = std::make_unique<gpu::Kernel>(ctx, "pressure", sizeof(PressurePush), kLocal, kLocal);
         subtract_gradient_ =
             std::make_unique<gpu::Kernel>(ctx, "subtract_gradient", sizeof(SubtractGradientPush), kLocal, kLocal);
     }
@@ -91,6 +96,7 @@ std::size_t GridFluid::device_bytes() const {
     std::size_t total = solid_.size() + render_params_.size();
     for (const Field* f : {&velocity_, &dye_, &pressure_fields_[0], &pressure_fields_[1], &divergence_field_})
         for (const gpu::Buffer& b : f->buffers) total += b.size();
+    if (multigrid_) total += multigrid_->device_bytes();
     return total;
 }
 
@@ -364,31 +370,39 @@ void GridFluid::record_project(gpu::Recorder& rec, int step, int which) {
                  DivergencePush{header(rec), velocity_.current().address(), divergence_field_.current().address()});
 
     rec.pass("pressure", step);
-    PressurePush p{header(rec), 0, 0, divergence_field_.current().address(), kJacobi};
     const bool warm = cfg_.pressure_warm_start;
-    Field& pressure = pressure_fields_[warm ? std::size_t(which) : 0];
+    const gpu::Buffer& pressure = record_pressure_solve(rec, cfg_.pressure_iterations, !warm, warm ? which : 0);
+
+    rec.pass("subtract_gradient", step);
+    rec.dispatch(*subtract_gradient_, W, H,
+                 SubtractGradientPush{header(rec), velocity_.current().address(), pressure.address()});
+}
+
+const gpu::Buffer& GridFluid::record_pressure_solve(gpu::Recorder& rec, int iterations, bool from_zero, int which) {
+    PressurePush p{header(rec), 0, 0, divergence_field_.current().address(), kJacobi};
+    Field& pressure = pressure_fields_[std::size_t(which)];
     const gpu::Buffer* in = &pressure.buffers[std::size_t(pressure.cur)];
     const gpu::Buffer* out = &pressure.buffers[std::size_t(1 - pressure.cur)];
-    if (!warm) rec.fill(*in, 0);   // p^0 = 0, as Stam; warm: the previous solve's result
-    for (int k = 0; k < cfg_.pressure_iterations; ++k) {
-        if (cfg_.solver == Solver::Jacobi) {
+    if (from_zero) rec.fill(*in, 0);   // p^0 = 0, as Stam; warm: the previous solve's result
+    for (int k = 0; k < iterations; ++k) {
+        if (multigrid_) {
+            // V-cycles, in place.
+            multigrid_->record_vcycle(rec, header(rec), in->address(), divergence_field_.current().address());
+        } else if (cfg_.solver == Solver::Jacobi) {
             p.p_in = in->address();
             p.p_out = out->address();
-            rec.dispatch(*pressure_, W, H, p);
+            rec.dispatch(*pressure_, std::uint32_t(cfg_.width), std::uint32_t(cfg_.height), p);
             std::swap(in, out);
         } else {
             p.p_in = p.p_out = in->address();
             for (std::uint32_t parity : {0u, 1u}) {
                 p.parity = parity;
-                rec.dispatch(*pressure_, W, H, p);
+                rec.dispatch(*pressure_, std::uint32_t(cfg_.width), std::uint32_t(cfg_.height), p);
             }
         }
     }
     pressure.cur = in == &pressure.buffers[0] ? 0 : 1;
-
-    rec.pass("subtract_gradient", step);
-    rec.dispatch(*subtract_gradient_, W, H,
-                 SubtractGradientPush{header(rec), velocity_.current().address(), in->address()});
+    return *in;
 }
 
 void GridFluid::record_advect(gpu::Recorder& rec, Field& f, const Field& by) {

@@ -15,6 +15,7 @@
 #include "gpu/buffer.hpp"
 #include "gpu/kernel.hpp"
 #include "gpu/recorder.hpp"
+#include "grid/multigrid.hpp"
 #include "grid/push.hpp"
 #include "slosh/exchange.hpp"
 #include "slosh/scene.hpp"
@@ -74,6 +75,10 @@ public:
     // Projection `which` (0: after diffusion, 1: after advection); with warm start each has
     // its own pressure, the initial guess of its next solve.
     void record_project(gpu::Recorder& rec, int step, int which = 0);
+    // The pressure solve alone, on the current divergence field: `iterations` sweeps (Jacobi,
+    // red-black) or V-cycles (multigrid) on pressure field `which`, from 0 or from its contents.
+    // Returns the buffer holding the result.
+    const gpu::Buffer& record_pressure_solve(gpu::Recorder& rec, int iterations, bool from_zero, int which = 0);
     // Semi-Lagrangian advection of the dye or the velocity by the current velocity.
     void record_advect(gpu::Recorder& rec, FieldId which);
 
@@ -85,6 +90,7 @@ public:
     int cells() const { return (cfg_.width + 2) * (cfg_.height + 2); }
     bool has_velocity() const { return bool(velocity_); }
     int layers() const { return dye_.planes; }
+    const Multigrid* multigrid() const { return multigrid_.get(); }
 
 private:
     // One field (one or more planes of (W+2)*(H+2) floats) with the buffers its passes
@@ -157,6 +163,7 @@ private:
     std::vector<DyeTake> reports_;
     std::uint64_t next_ticket_ = 1;
     std::unique_ptr<gpu::Kernel> take_dye_, deposit_dye_;
+    std::unique_ptr<Multigrid> multigrid_;   // solver "multigrid" only
     std::unique_ptr<gpu::Kernel> add_source_, divergence_, pressure_, subtract_gradient_, render_;
 };
 

@@ -72,7 +72,7 @@ void grid_schema(V& v, G& g) {
                    "a grid extent (size x cell_size) of at most " + format_number(kMaxExtent) + " m a side");
     }
     v.number("viscosity", g.viscosity, at_least(0.0));
-    v.choice("solver", g.solver, {{"jacobi", Solver::Jacobi}, {"rbgs", Solver::RedBlackGaussSeidel}}, "solver");
+    v.choice("solver", g.solver, {{"jacobi", Solver::Jacobi}, {"rbgs", Solver::RedBlackGaussSeidel}, {"multigrid", Solver::Multigrid}}, "solver");
     v.integer("diffusion_iterations", g.diffusion_iterations, {1, 10000, {}});
     v.integer("pressure_iterations", g.pressure_iterations, {1, 10000, {}});
     v.boolean("pressure_warm_start", g.pressure_warm_start);

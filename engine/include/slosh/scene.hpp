@@ -51,7 +51,9 @@ inline constexpr int kMaxJsonDepth = 64;
 inline constexpr int kMaxOverrides = 256;              // --set KEY=VALUE per run or sweep variant
 inline constexpr int kMaxSweepVariants = 10000;
 
-enum class Solver { Jacobi, RedBlackGaussSeidel };
+// Linear solver of the pressure (and diffusion) solves. Multigrid: geometric V(2,2) cycles for the
+// pressure (pressure_iterations = V-cycles), red-black Gauss-Seidel for the diffusion.
+enum class Solver { Jacobi, RedBlackGaussSeidel, Multigrid };
 
 struct DyeLayer {
     std::string name;

@@ -1,0 +1,78 @@
+#pragma once
+// Geometric multigrid for the pressure Poisson equation (docs/kernels.md "Multigrid pressure";
+// /work design: V(2,2), red-black Gauss-Seidel smoother launched per colour, one boundary
+// smoothing sweep, residual fused with the restriction, bilinear prolongation through open
+// coarse faces, the levels of at most kTailCells cells in ONE one-workgroup dispatch).
+// The hierarchy (face weights, solid masks, the lists of cells near closed faces) is static:
+// built on the host from the grid's solid mask once and uploaded.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "gpu/buffer.hpp"
+#include "gpu/kernel.hpp"
+#include "gpu/recorder.hpp"
+#include "grid/push.hpp"
+
+namespace slosh::gpu { class Context; }
+
+namespace slosh::grid {
+
+// One level as the kernel reads it (kernels/multigrid.comp MgLevel, std430).
+struct MgLevelDesc {
+    VkDeviceAddress wx, wy, x, b, solid, list;
+    std::int32_t W, H;
+    float h;
+    std::uint32_t n_red, n_black, pad;
+};
+static_assert(sizeof(MgLevelDesc) == 72);
+
+struct MultigridPush {
+    GridHeader g;
+    VkDeviceAddress levels, x0, b0;
+    std::int32_t level;
+    std::uint32_t parity, mode, count;
+    std::int32_t n_levels;
+    std::uint32_t pad;
+};
+static_assert(offsetof(MultigridPush, level) == 56 && sizeof(MultigridPush) == 80);
+
+// The host's description of the hierarchy (also what the tests and the bench count).
+struct MgLevelHost {
+    int W = 0, H = 0;
+    double h = 0;
+    std::vector<float> wx, wy;            // (W+2)(H+2): east / north face weight of each cell
+    std::vector<std::uint32_t> solid;     // (W+2)(H+2), non-zero: solid
+    std::vector<std::uint32_t> red, black;   // cells within 2 (Chebyshev) of a closed face
+};
+
+// Levels W x H -> ceil(W/2) x ceil(H/2) ... until max(W, H) <= 2.
+std::vector<MgLevelHost> build_hierarchy(const std::vector<std::uint8_t>& mask, int W, int H, double h);
+
+class Multigrid {
+public:
+    static constexpr int kTailCells = 1024;   // levels with W*H <= this run in the tail dispatch
+    Multigrid(gpu::Context& ctx, const std::vector<std::uint8_t>& mask, int W, int H, float h,
+              const gpu::Buffer& solid);
+    // Extra device memory over the grid's own planes.
+    static std::size_t device_bytes(int W, int H);
+    std::size_t device_bytes() const;
+
+    // One V(2,2) cycle on x (level 0 iterate, in place) for the right-hand side b (the divergence).
+    void record_vcycle(gpu::Recorder& rec, const GridHeader& header, VkDeviceAddress x, VkDeviceAddress b) const;
+    int levels() const { return int(host_.size()); }
+    int tail_level() const { return tail_; }
+    // Dispatches one V-cycle records.
+    int dispatches_per_cycle() const;
+    const std::vector<MgLevelHost>& hierarchy() const { return host_; }
+
+private:
+    void dispatch(gpu::Recorder& rec, MultigridPush p, int mode, int level, std::uint32_t parity) const;
+    std::vector<MgLevelHost> host_;
+    int tail_ = 0;
+    std::vector<gpu::Buffer> floats_, uints_;   // per level: wx, wy[, x, b]; [solid,] list
+    gpu::Buffer descs_;
+    std::unique_ptr<gpu::Kernel> grid2d_, linear_;
+};
+
+}  // namespace slosh::grid
