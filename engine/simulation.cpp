@@ -1,15 +1,20 @@
 #include "slosh/simulation.hpp"
 
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <tuple>
 
 #include "frame/pipeline.hpp"
 #include "frame/system.hpp"
+#include "geometry/solid_mask.hpp"
 #include "gpu/context.hpp"
 #include "grid/grid_fluid.hpp"
 #include "interact/player_system.hpp"
 #include "render/params.hpp"
 #include "sph/particle_fluid.hpp"
 #include "sph/time_step.hpp"
+#include "slosh/output.hpp"
 
 namespace slosh {
 
@@ -61,6 +66,35 @@ struct Simulation::Impl {
 Simulation::Simulation(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Simulation::~Simulation() = default;
 
+namespace {
+
+// Why `values` cannot be grid plane `what`, or nothing (sizes and finiteness; the field itself
+// is the caller's).
+std::optional<std::string> plane_problem(const GridConfig& g, std::span<const float> values) {
+    const std::size_t cells = std::size_t(g.width + 2) * std::size_t(g.height + 2);
+    if (values.size() != cells)
+        return std::to_string(values.size()) + " values; allowed: (W+2)*(H+2) = " + std::to_string(cells) +
+               " (size [" + std::to_string(g.width) + ", " + std::to_string(g.height) + "] plus the border ring)";
+    for (std::size_t k = 0; k < values.size(); ++k)
+        if (!std::isfinite(values[k]))
+            return "a non-finite value at row " + std::to_string(k / std::size_t(g.width + 2)) + ", column " +
+                   std::to_string(k % std::size_t(g.width + 2)) + "; allowed: finite values";
+    return std::nullopt;
+}
+
+// Writes one plane of the grid (solid cells 0); the caller checked `values`.
+void write_plane(grid::GridFluid& g, GridField field, int layer, std::span<const float> values,
+                 const std::vector<std::uint8_t>& mask) {
+    const grid::FieldId id = field == GridField::Dye ? grid::FieldId::Dye : grid::FieldId::Velocity;
+    const int plane = field == GridField::Dye ? layer : field == GridField::V ? 1 : 0;
+    std::vector<float> all = g.download(id);
+    const std::size_t n = std::size_t(g.cells());
+    for (std::size_t k = 0; k < n; ++k) all[std::size_t(plane) * n + k] = mask[k] ? 0.0f : values[k];
+    g.upload(id, all);
+}
+
+}  // namespace
+
 Result<std::unique_ptr<Simulation>> Simulation::create(const SceneConfig& scene, const SimulationOptions& options) {
     using R = Result<std::unique_ptr<Simulation>>;
     auto ctx = gpu::Context::create({options.device, options.validation});
@@ -110,6 +144,34 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const SceneConfig& scene,
 
     if (grid_cfg) {
         auto g = std::make_unique<grid::GridFluid>(c, *grid_cfg, scene.time.dt, scene.render);
+        // Initial planes from .npy files (docs/scenes.md "Initial fields").
+        std::vector<std::tuple<std::string, std::string, GridField, int>> initial;
+        if (!grid_cfg->initial_u.empty()) initial.emplace_back("grid.initial_u", grid_cfg->initial_u, GridField::U, 0);
+        if (!grid_cfg->initial_v.empty()) initial.emplace_back("grid.initial_v", grid_cfg->initial_v, GridField::V, 0);
+        for (std::size_t l = 0; l < grid_cfg->layers.size(); ++l)
+            if (!grid_cfg->layers[l].initial.empty())
+                initial.emplace_back("grid.layers[" + std::to_string(l) + "].initial", grid_cfg->layers[l].initial,
+                                     GridField::Dye, int(l));
+        const std::vector<std::uint8_t> mask = geometry::solid_mask(*grid_cfg);
+        for (const auto& [key, file, field, layer] : initial) {
+            std::filesystem::path path(file);
+            if (path.is_relative() && !scene.source.empty()) path = std::filesystem::path(scene.source).parent_path() / path;
+            auto array = read_npy(path);
+            if (!array) return R::failure(ErrorKind::BadScene, label + ": " + key + ": " + array.error());
+            const std::vector<std::size_t> want{std::size_t(grid_cfg->height + 2), std::size_t(grid_cfg->width + 2)};
+            if (array.value().shape != want) {
+                std::string got;
+                for (std::size_t d : array.value().shape) got += (got.empty() ? "" : ", ") + std::to_string(d);
+                return R::failure(ErrorKind::BadScene,
+                                  label + ": " + key + ": " + path.string() + ": shape (" + got + "); allowed: (H+2, W+2) = (" +
+                                      std::to_string(want[0]) + ", " + std::to_string(want[1]) + ") (size [" +
+                                      std::to_string(grid_cfg->width) + ", " + std::to_string(grid_cfg->height) +
+                                      "] plus the border ring, as --dump writes it)");
+            }
+            if (auto problem = plane_problem(*grid_cfg, array.value().data))
+                return R::failure(ErrorKind::BadScene, label + ": " + key + ": " + path.string() + ": " + *problem);
+            write_plane(*g, field, layer, array.value().data, mask);
+        }
         impl->grid = g.get();
         impl->systems.push_back(std::move(g));
     }
@@ -170,6 +232,38 @@ GridSnapshot Simulation::snapshot() {
     for (int l = 0; l < g.layers(); ++l)
         s.dye.emplace_back(dye.begin() + std::ptrdiff_t(n * std::size_t(l)), dye.begin() + std::ptrdiff_t(n * std::size_t(l + 1)));
     return s;
+}
+
+std::vector<float> Simulation::grid_field(GridField field, int layer) {
+    grid::GridFluid* g = impl_->grid;
+    if (!g) return {};
+    if (field == GridField::Dye ? (layer < 0 || layer >= g->layers()) : !g->has_velocity()) return {};
+    finish();
+    const std::vector<float> all = g->download(field == GridField::Dye ? grid::FieldId::Dye : grid::FieldId::Velocity);
+    const std::size_t n = std::size_t(g->cells());
+    const std::size_t plane = field == GridField::Dye ? std::size_t(layer) : field == GridField::V ? 1 : 0;
+    return {all.begin() + std::ptrdiff_t(plane * n), all.begin() + std::ptrdiff_t((plane + 1) * n)};
+}
+
+Result<bool> Simulation::set_grid_field(GridField field, int layer, std::span<const float> values) {
+    using R = Result<bool>;
+    const char* name = field == GridField::U ? "u" : field == GridField::V ? "v" : "dye";
+    grid::GridFluid* g = impl_->grid;
+    if (!g) return R::failure(ErrorKind::BadArgument, std::string("set_grid_field: ") + name + ": the scene has no grid");
+    if (field == GridField::Dye && (layer < 0 || layer >= g->layers()))
+        return R::failure(ErrorKind::BadArgument, "set_grid_field: dye layer " + std::to_string(layer) +
+                                                      "; allowed: 0.." + std::to_string(g->layers() - 1) +
+                                                      (g->layers() == 0 ? " (the grid has no dye layers)" : ""));
+    if (field != GridField::Dye && !g->has_velocity())
+        return R::failure(ErrorKind::BadArgument,
+                          std::string("set_grid_field: ") + name +
+                              ": the grid has no velocity field; allowed: a scene whose grid can move (an emitter "
+                              "or splat with a force or velocity, or grid.initial_u / initial_v)");
+    if (auto problem = plane_problem(g->config(), values))
+        return R::failure(ErrorKind::BadArgument, std::string("set_grid_field: ") + name + ": " + *problem);
+    finish();
+    write_plane(*g, field, layer, values, geometry::solid_mask(g->config()));
+    return true;
 }
 
 ParticleSnapshot Simulation::particle_snapshot() {

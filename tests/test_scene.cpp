@@ -197,11 +197,11 @@ TEST_CASE("bad input gives an error naming file, key path, value and allowed ran
          {"time.steps_per_frame: expected an integer, got number 2.5", "allowed: an integer in [1, 1000]"}},
         {"an unknown grid key", grid_scene(R"("foo": 1)"),
          {"grid.foo: unknown key; allowed: size, cell_size, viscosity, solver, diffusion_iterations, "
-          "pressure_iterations, pressure_warm_start, layers, obstacles, emitters, splats"}},
+          "pressure_iterations, pressure_warm_start, initial_u, initial_v, layers, obstacles, emitters, splats"}},
         {"an unknown top-level key", R"({"gird": {}})",
          {"gird: unknown key; allowed: name, seed, time, render, grid"}},
         {"an unknown layer key", grid_scene(R"("layers": [{"name": "a", "colour": [1, 0, 0]}])"),
-         {"grid.layers[0].colour: unknown key; allowed: name, color, diffusion"}},
+         {"grid.layers[0].colour: unknown key; allowed: name, color, diffusion, initial"}},
         {"a non-finite number", R"({"time": {"dt": 1e999}})",
          {"time.dt: 1e999 is not a finite number", "allowed: a finite number"}},
         {"a non-finite number in an array", grid_scene(R"("obstacles": [{"type": "circle", "center": [0.1, -1e999]}])"),

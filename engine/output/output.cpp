@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
+#include <iterator>
+#include <regex>
 #include <system_error>
 
 #include <unistd.h>
@@ -155,6 +158,56 @@ Result<bool> write_npy(const fs::path& path, const float* data, const std::vecto
     fs::rename(tmp, path, ec);
     if (ec) return Result<bool>::failure(ErrorKind::Io, path.string() + ": cannot write the .npy file (" + ec.message() + ")");
     return true;
+}
+
+Result<NpyArray> read_npy(const fs::path& path) {
+    using R = Result<NpyArray>;
+    const std::string name = path.string();
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return R::failure(ErrorKind::Io, name + ": cannot open the .npy file");
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto bad = [&](const std::string& what) {
+        return R::failure(ErrorKind::Io, name + ": not a float32 .npy array: " + what +
+                                             "; allowed: NumPy format 1.x or 2.x, dtype '<f4', C order");
+    };
+    if (bytes.size() < 10 || bytes.compare(0, 6, "\x93NUMPY") != 0) return bad("no NumPy magic");
+    const int major = static_cast<unsigned char>(bytes[6]);
+    std::size_t header_len = 0, start = 0;
+    const auto byte = [&](std::size_t k) { return std::size_t(static_cast<unsigned char>(bytes[k])); };
+    if (major == 1) {
+        header_len = byte(8) | byte(9) << 8;
+        start = 10;
+    } else if (major == 2 || major == 3) {
+        if (bytes.size() < 12) return bad("a truncated header");
+        header_len = byte(8) | byte(9) << 8 | byte(10) << 16 | byte(11) << 24;
+        start = 12;
+    } else {
+        return bad("format version " + std::to_string(major));
+    }
+    if (bytes.size() < start + header_len) return bad("a truncated header");
+    const std::string header = bytes.substr(start, header_len);
+    std::smatch m;
+    if (!std::regex_search(header, m, std::regex("'descr'\\s*:\\s*'([^']*)'"))) return bad("no 'descr'");
+    if (m[1] != "<f4") return bad("dtype '" + m[1].str() + "'");
+    if (std::regex_search(header, std::regex("'fortran_order'\\s*:\\s*True"))) return bad("Fortran order");
+    if (!std::regex_search(header, m, std::regex("'shape'\\s*:\\s*\\(([^)]*)\\)"))) return bad("no 'shape'");
+    NpyArray a;
+    std::size_t count = 1;
+    const std::string dims = m[1].str();
+    const std::regex number("[0-9]+");
+    for (std::sregex_iterator it(dims.begin(), dims.end(), number), end; it != end; ++it) {
+        const std::size_t d = std::stoull(it->str());
+        if (d > (std::size_t(1) << 31)) return bad("a dimension of " + it->str());
+        a.shape.push_back(d);
+        count *= d;
+        if (count > (std::size_t(1) << 31)) return bad("more than 2^31 values");
+    }
+    const std::size_t at = start + header_len;
+    if (bytes.size() != at + count * sizeof(float))
+        return bad(std::to_string(bytes.size() - at) + " data bytes for " + std::to_string(count) + " float32 values");
+    a.data.resize(count);
+    std::memcpy(a.data.data(), bytes.data() + at, count * sizeof(float));
+    return a;
 }
 
 Result<bool> dump_grid(const fs::path& dir, const std::string& stem, const GridSnapshot& s) {

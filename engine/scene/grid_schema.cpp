@@ -6,12 +6,17 @@ namespace slosh::scene {
 
 namespace {
 
+constexpr const char* kInitialAllowed =
+    "the path of a float32 .npy file of shape (H+2, W+2) as --dump writes it (relative to the scene file)";
+
 template <class V, class L>
 void layer_schema(V& v, L& layer) {
-    v.keys({"name", "color", "diffusion"});
+    v.keys({"name", "color", "diffusion", "initial"});
     v.text("name", layer.name, "a non-empty string unique among the layers", Need::Required);
     v.color("color", layer.color);
     v.number("diffusion", layer.diffusion, at_least(0.0));
+    if (!layer.initial.empty() || v.has("initial"))
+        v.text("initial", layer.initial, kInitialAllowed);
 }
 
 RefSpec layer_refs(const GridConfig& g) { return {"layer", "grid.layers", names_of(g.layers), true}; }
@@ -59,7 +64,7 @@ void splat_schema(V& v, S& s, const GridConfig& g) {
 template <class V, class G>
 void grid_schema(V& v, G& g) {
     v.keys({"size", "cell_size", "viscosity", "solver", "diffusion_iterations", "pressure_iterations",
-            "pressure_warm_start", "layers", "obstacles", "emitters", "splats"});
+            "pressure_warm_start", "initial_u", "initial_v", "layers", "obstacles", "emitters", "splats"});
     v.size("size", g.width, g.height, {2, kMaxGridSide, {}}, "[W, H] in cells", Need::Required);
     // 0 in a config means the default 1/H; a file that gives cell_size must give one > 0.
     if (g.cell_size != 0.0f || v.has("cell_size")) v.number("cell_size", g.cell_size, above(0.0));
@@ -76,6 +81,9 @@ void grid_schema(V& v, G& g) {
     v.integer("diffusion_iterations", g.diffusion_iterations, {1, 10000, {}});
     v.integer("pressure_iterations", g.pressure_iterations, {1, 10000, {}});
     v.boolean("pressure_warm_start", g.pressure_warm_start);
+    // Initial velocity planes, loaded when the simulation is created (a --dump resumed).
+    if (!g.initial_u.empty() || v.has("initial_u")) v.text("initial_u", g.initial_u, kInitialAllowed);
+    if (!g.initial_v.empty() || v.has("initial_v")) v.text("initial_v", g.initial_v, kInitialAllowed);
     // Layers before the sources, so sources may refer to them by name.
     v.list("layers", g.layers, kMaxDyeLayers, list_of("layer objects", kMaxDyeLayers),
            [](auto& c, auto& layer, std::size_t) { layer_schema(c, layer); });

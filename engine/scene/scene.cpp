@@ -26,7 +26,8 @@ using scene::SceneError;
 
 bool GridConfig::has_velocity() const {
     const auto non_zero = [](glm::vec2 v) { return v.x != 0.0f || v.y != 0.0f; };
-    return std::any_of(emitters.begin(), emitters.end(), [&](const Emitter& e) { return non_zero(e.force); }) ||
+    return !initial_u.empty() || !initial_v.empty() ||
+           std::any_of(emitters.begin(), emitters.end(), [&](const Emitter& e) { return non_zero(e.force); }) ||
            std::any_of(splats.begin(), splats.end(), [&](const Splat& s) { return non_zero(s.velocity); });
 }
 

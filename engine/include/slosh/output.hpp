@@ -58,6 +58,16 @@ private:
 Result<bool> write_npy(const std::filesystem::path& path, const float* data,
                        const std::vector<std::size_t>& shape);
 
+// A float32 array read from a .npy file.
+struct NpyArray {
+    std::vector<std::size_t> shape;
+    std::vector<float> data;   // C order
+};
+// Reads a NumPy format 1.x/2.x file holding a little-endian float32 ('<f4') C-order array;
+// any other dtype, Fortran order, a truncated or malformed file is an error naming the file
+// (ErrorKind::Io) and what was found.
+Result<NpyArray> read_npy(const std::filesystem::path& path);
+
 // Writes every field of the snapshot as "<dir>/<stem>_<field>.npy", shape (H+2, W+2).
 Result<bool> dump_grid(const std::filesystem::path& dir, const std::string& stem, const GridSnapshot& s);
 // Writes "<dir>/<stem>_particles.npy", shape (N, 8): x, y, vx, vy, mass, fluid, density, pressure.

@@ -59,6 +59,9 @@ struct DyeLayer {
     std::string name;
     glm::vec3 color{1.0f};      // sRGB in [0,1]
     float diffusion = 0.0f;     // m^2/s, >= 0; 0 records no diffusion work for this layer
+    // A .npy file (float32, shape (H+2, W+2), the --dump layout) the layer starts from; "" = 0.
+    // Relative paths are relative to the scene file's folder.
+    std::string initial;
 };
 
 struct Obstacle {
@@ -103,6 +106,8 @@ struct GridConfig {
     // Start each pressure solve from the previous step's pressure instead of 0 (Stam's).
     // Free per step; the low modes Jacobi is slow on then converge across steps.
     bool pressure_warm_start = false;
+    // .npy files (as DyeLayer::initial) the velocity planes start from; "" = 0.
+    std::string initial_u, initial_v;
     std::vector<DyeLayer> layers;
     std::vector<Obstacle> obstacles;  // the grid's own, beside SceneConfig::obstacles
     std::vector<Emitter> emitters;

@@ -83,6 +83,15 @@ public:
     std::uint32_t dispatches_per_step() const; // measured on the last recorded frame
     Profile profile() const;
     GridSnapshot snapshot();                   // blocking
+    // One grid plane between frames (blocking: waits for the frames in flight): (W+2)*(H+2)
+    // floats, j-major, the border ring included (GridSnapshot's and --dump's layout). `layer`
+    // picks the dye layer. Empty when the scene has no such plane.
+    std::vector<float> grid_field(GridField field, int layer = 0);
+    // Replaces one plane; the next frame starts from it. Solid cells are set to 0. Refused with
+    // nothing changed (BadArgument, a message naming the field, the value and what is allowed):
+    // no grid, no velocity field (a scene that never moves fluid) or no such layer, a size other
+    // than (W+2)*(H+2), a non-finite value.
+    Result<bool> set_grid_field(GridField field, int layer, std::span<const float> values);
     ParticleSnapshot particle_snapshot();      // blocking
     std::optional<ParticleStats> particle_stats() const;
     const DeviceInfo& device() const;

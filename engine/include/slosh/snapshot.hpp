@@ -12,6 +12,10 @@ struct GridSnapshot {
     std::vector<std::vector<float>> dye;
 };
 
+// A plane of the grid (Simulation::grid_field, set_grid_field): a velocity component or a
+// dye layer.
+enum class GridField { U, V, Dye };
+
 // Live particles: one row per particle, columns x, y, vx, vy, mass, fluid, density, pressure.
 struct ParticleSnapshot {
     std::size_t count = 0;
