@@ -9,20 +9,12 @@
 
 namespace slosh {
 
-namespace {
-
-// A hose's rows may sit this much closer than the lattice spacing before it is reported
-// (float noise in rate, speed and width; a stream 1 % denser than rest is harmless).
-constexpr double kHoseGapTolerance = 0.01;
-
-}  // namespace
-
 std::vector<std::string> scene_warnings(const SceneConfig& scene) {
     std::vector<std::string> out;
     if (!scene.particles) return out;
     const std::string label = scene_label(scene);
     const ParticleConfig& p = *scene.particles;
-    for (std::size_t k = 0; k < p.fluids.size(); ++k) {
+    for (std::size_t k = 0; k < p.fluids.size() && p.solver == ParticleSolver::Muller; ++k) {
         const FluidType& f = p.fluids[k];
         const double minimum = 0.005 * double(f.rest_density) * double(p.h) * std::sqrt(double(f.stiffness));
         if (double(f.viscosity) >= minimum) continue;
@@ -35,18 +27,20 @@ std::vector<std::string> scene_warnings(const SceneConfig& scene) {
     }
     // Rows leave a hose gap = speed n / rate apart (n slots across the nozzle); closer than
     // the lattice spacing s, the stream starts compressed and sprays (docs/stability.md).
+    // Outside Müller's mode the engine emits at the rate that fits (sph::hose_rate).
     const double s = double(p.lattice());
-    for (std::size_t k = 0; k < p.hoses.size(); ++k) {
-        const Hose& h = p.hoses[k];
+    for (const HoseClamp& c : hose_clamps(p)) {
+        const Hose& h = p.hoses[c.hose];
         const double n = double(geometry::nozzle_slots(double(h.width), s));
         const double gap = double(h.speed) * n / double(h.rate);
-        if (!(gap < s * (1.0 - kHoseGapTolerance))) continue;
-        char text[400];
+        const bool wcsph = p.solver == ParticleSolver::Wcsph;
+        char text[600];
         std::snprintf(text, sizeof(text),
-                      "particles.hoses[%zu].rate: %g particles/s puts its rows %.3g m apart, closer than the lattice "
+                      "particles.hoses[%zu].rate: %g particles/s puts its rows %.3g m apart, closer than %sthe lattice "
                       "spacing %.3g m, so the stream starts compressed; at most %.4g particles/s fit "
-                      "(speed x %g across / spacing)",
-                      k, double(h.rate), gap, s, double(h.speed) * n / s, n);
+                      "(speed x %g across / spacing%s)%s",
+                      c.hose, double(h.rate), gap, wcsph ? "1.25 x " : "", s, double(c.allowed), n,
+                      wcsph ? " x 0.8 for wcsph" : "", c.clamped ? "; the engine emits at that rate" : "");
         out.push_back(label + ": " + text);
     }
     return out;
