@@ -134,6 +134,7 @@ Multigrid::Multigrid(gpu::Context& ctx, const std::vector<std::uint8_t>& mask, i
     descs_.upload(descs);
     grid2d_ = std::make_unique<gpu::Kernel>(ctx, "multigrid", sizeof(MultigridPush), kLocal, kLocal);
     linear_ = std::make_unique<gpu::Kernel>(ctx, "multigrid", sizeof(MultigridPush), 256, 1);
+    tail_kernel_ = std::make_unique<gpu::Kernel>(ctx, "multigrid_tail", sizeof(MultigridPush), 256, 1);
 }
 
 std::size_t Multigrid::device_bytes(int W, int H) {
@@ -174,7 +175,7 @@ void Multigrid::dispatch(gpu::Recorder& rec, MultigridPush p, int mode, int leve
         break;
     }
     case kProlong: rec.dispatch(*grid2d_, std::uint32_t(L.W), std::uint32_t(L.H), p); break;
-    case kTail: rec.dispatch(*linear_, 256, 1, p); break;
+    case kTail: rec.dispatch(*tail_kernel_, 256, 1, p); break;
     default: break;
     }
 }

@@ -72,7 +72,7 @@ private:
     int tail_ = 0;
     std::vector<gpu::Buffer> floats_, uints_;   // per level: wx, wy[, x, b]; [solid,] list
     gpu::Buffer descs_;
-    std::unique_ptr<gpu::Kernel> grid2d_, linear_;
+    std::unique_ptr<gpu::Kernel> grid2d_, linear_, tail_kernel_;
 };
 
 }  // namespace slosh::grid

@@ -1,0 +1,236 @@
+// Geometric multigrid for the pressure Poisson equation (docs/kernels.md "Multigrid pressure").
+// Every level l solves the graph Laplacian of its fluid cells,
+//     (A x)_c = sum_f w_f (x_n - x_c) / h_l^2 = b_c,
+// w_f = 1 on a level-0 face between two fluid cells, the mean of the two fine faces it covers on
+// a coarser level (0 when either coarse cell is solid). Level 0 is Stam's system exactly
+// (a solid neighbour contributes p_c - p_c = 0), x = the pressure, b = the divergence.
+// One shader, five passes (pc.mode):
+//   0  red-black half-sweep of colour pc.parity ((i + j) & 1) on level pc.level, only that
+//      colour launched: invocation (x, y) -> cell (2x + 1 + ((y + 2 + parity) & 1), y + 1)
+//   1  the same update over level pc.level's list of cells near a closed face, colour pc.parity
+//      (McAdams et al. 2010 boundary smoothing)
+//   2  residual of level pc.level restricted to level pc.level + 1 (mean of the 4 children's
+//      residuals), the coarse iterate zeroed
+//   3  bilinear prolongation of level pc.level + 1's iterate added to level pc.level; a coarse
+//      tap is used only through open coarse faces, the used weights renormalised
+//   4  the whole V-cycle from level pc.level down to the coarsest (pc.levels - 1) and back, in
+//      ONE workgroup of 256 invocations (barriers between the steps): the small levels
+// Included by multigrid.comp (modes 0-3) and multigrid_tail.comp (mode 4, MG_TAIL defined).
+#include "common.glsl"
+layout(local_size_x_id = 0, local_size_y_id = 1) in;
+
+// Coherent in the tail only: its invocations read what others of the group wrote. (On
+// llvmpipe coherent accesses are far slower, so the full-grid passes do without: their
+// dispatches are separated by the recorder's barriers.)
+#ifdef MG_TAIL
+layout(buffer_reference, std430, buffer_reference_align = 4) coherent buffer CFloats { float v[]; };
+#else
+layout(buffer_reference, std430, buffer_reference_align = 4) buffer CFloats { float v[]; };
+#endif
+
+struct MgLevel {       // mirrored by engine/grid/multigrid.hpp MgLevelDesc
+    CFloats wx;        // east face weight of each cell, (W+2)(H+2)
+    CFloats wy;        // north face weight
+    CFloats x;         // iterate (level 0: unused, pc.x0)
+    CFloats b;         // right-hand side (level 0: unused, pc.b0)
+    Uints solid;       // non-zero: solid (level 0: the grid's mask)
+    Uints list;        // cells near a closed face: n_red of colour 0, then n_black of colour 1
+    int W, H;
+    float h;
+    uint n_red, n_black, pad;
+};
+layout(buffer_reference, std430, buffer_reference_align = 8) readonly buffer Levels { MgLevel l[]; };
+
+layout(push_constant) uniform Push {
+    GRID_HEADER
+    Levels levels;
+    CFloats x0;        // level 0's iterate: the pressure
+    CFloats b0;        // level 0's right-hand side: the divergence
+    int level;
+    uint parity;
+    uint mode;
+    uint count;        // mode 1: cells in the list of this colour
+    int n_levels;
+    uint pad;
+} pc;
+
+const int PRE = 2, POST = 2, COARSEST_SWEEPS = 30;
+
+void check_finite(float value) {   // as grid.glsl's
+    if (isnan(value) || isinf(value)) {
+        atomicMin(pc.status.first_tag, pc.tag);
+        atomicAdd(pc.status.count, 1u);
+    }
+}
+
+CFloats X(int l) {
+    if (l == 0) return pc.x0;
+    return pc.levels.l[l].x;
+}
+CFloats B(int l) {
+    if (l == 0) return pc.b0;
+    return pc.levels.l[l].b;
+}
+
+// Gauss-Seidel update of cell c of level l with the exact diagonal sum(w).
+void relax(int l, int c) {
+    MgLevel L = pc.levels.l[l];
+    if (L.solid.v[c] != 0u) return;
+    int S = L.W + 2;
+    float we = L.wx.v[c], ww = L.wx.v[c - 1], wn = L.wy.v[c], ws = L.wy.v[c - S];
+    float d = we + ww + wn + ws;
+    if (d == 0.0) return;   // an isolated cell: nothing couples to it
+    CFloats x = X(l);
+    float value = (we * x.v[c + 1] + ww * x.v[c - 1] + wn * x.v[c + S] + ws * x.v[c - S] -
+                   L.h * L.h * B(l).v[c]) / d;
+    x.v[c] = value;
+    check_finite(value);
+}
+
+// Colour half-sweep, invocation k of ceil(W/2) * H.
+void colour_cell(int l, uint parity, uint k) {
+    MgLevel L = pc.levels.l[l];
+    int half_w = (L.W + 1) / 2;
+    int x = int(k) % half_w, y = int(k) / half_w;
+    if (y >= L.H) return;
+    int j = y + 1;
+    int i = 2 * x + 1 + int((uint(j) + 1u + parity) & 1u);
+    if (i > L.W) return;
+    relax(l, i + (L.W + 2) * j);
+}
+
+void list_cell(int l, uint parity, uint k) {
+    MgLevel L = pc.levels.l[l];
+    uint n = parity == 0u ? L.n_red : L.n_black;
+    if (k >= n) return;
+    relax(l, int(L.list.v[(parity == 0u ? 0u : L.n_red) + k]));
+}
+
+float residual(int l, int c) {
+    MgLevel L = pc.levels.l[l];
+    if (L.solid.v[c] != 0u) return 0.0;
+    int S = L.W + 2;
+    float we = L.wx.v[c], ww = L.wx.v[c - 1], wn = L.wy.v[c], ws = L.wy.v[c - S];
+    CFloats x = X(l);
+    float xc = x.v[c];
+    float ax = (we * (x.v[c + 1] - xc) + ww * (x.v[c - 1] - xc) + wn * (x.v[c + S] - xc) +
+                ws * (x.v[c - S] - xc)) / (L.h * L.h);
+    return B(l).v[c] - ax;
+}
+
+// Coarse cell k (row-major over Wc x Hc) of level l + 1.
+void restrict_cell(int l, uint k) {
+    MgLevel F = pc.levels.l[l], C = pc.levels.l[l + 1];
+    int I = int(k) % C.W + 1, J = int(k) / C.W + 1;
+    if (J > C.H) return;
+    float s = 0.0;
+    for (int dj = 0; dj < 2; ++dj)
+        for (int di = 0; di < 2; ++di) {
+            int i = 2 * I - 1 + di, j = 2 * J - 1 + dj;
+            if (i <= F.W && j <= F.H) s += residual(l, i + (F.W + 2) * j);
+        }
+    int c = I + (C.W + 2) * J;
+    C.b.v[c] = 0.25 * s;
+    C.x.v[c] = 0.0;
+}
+
+// Fine cell k (row-major over W x H) of level l.
+void prolong_cell(int l, uint k) {
+    MgLevel F = pc.levels.l[l], C = pc.levels.l[l + 1];
+    int i = int(k) % F.W + 1, j = int(k) / F.W + 1;
+    if (j > F.H) return;
+    int f = i + (F.W + 2) * j;
+    if (F.solid.v[f] != 0u) return;
+    int S = C.W + 2;
+    int I = (i + 1) / 2, J = (j + 1) / 2;
+    int dx = (i & 1) == 1 ? -1 : 1, dy = (j & 1) == 1 ? -1 : 1;
+    int c0 = I + S * J, cx = c0 + dx, cy = c0 + dy * S, cd = cx + dy * S;
+    // Open coarse face between a and a + dx (x) or a + dy S (y).
+    bool ox = (dx > 0 ? C.wx.v[c0] : C.wx.v[c0 - 1]) > 0.0;
+    bool oy = (dy > 0 ? C.wy.v[c0] : C.wy.v[c0 - S]) > 0.0;
+    bool oxy = (dy > 0 ? C.wy.v[cx] : C.wy.v[cx - S]) > 0.0;   // cx -> cd
+    bool oyx = (dx > 0 ? C.wx.v[cy] : C.wx.v[cy - 1]) > 0.0;   // cy -> cd
+    bool od = (ox && oxy) || (oy && oyx);
+    CFloats xc = C.x;
+    float e = 9.0 * xc.v[c0], w = 9.0;
+    if (ox) { e += 3.0 * xc.v[cx]; w += 3.0; }
+    if (oy) { e += 3.0 * xc.v[cy]; w += 3.0; }
+    if (od) { e += xc.v[cd]; w += 1.0; }
+    CFloats x = X(l);
+    x.v[f] += e / w;
+}
+
+void sync() {
+    memoryBarrierBuffer();
+    barrier();
+}
+
+void tail_colour(int l, uint parity) {
+    MgLevel L = pc.levels.l[l];
+    uint n = uint((L.W + 1) / 2 * L.H);
+    for (uint k = gl_LocalInvocationIndex; k < n; k += 256u) colour_cell(l, parity, k);
+    sync();
+}
+
+void tail_boundary(int l) {
+    MgLevel L = pc.levels.l[l];
+    for (uint parity = 0u; parity < 2u; ++parity) {
+        uint n = parity == 0u ? L.n_red : L.n_black;
+        for (uint k = gl_LocalInvocationIndex; k < n; k += 256u) list_cell(l, parity, k);
+        sync();
+    }
+}
+
+void tail() {
+    int last = pc.n_levels - 1;
+    for (int l = pc.level; l < last; ++l) {
+        for (int s = 0; s < PRE; ++s) {
+            tail_colour(l, 0u);
+            tail_colour(l, 1u);
+        }
+        tail_boundary(l);
+        MgLevel C = pc.levels.l[l + 1];
+        uint n = uint(C.W * C.H);
+        for (uint k = gl_LocalInvocationIndex; k < n; k += 256u) restrict_cell(l, k);
+        sync();
+    }
+    for (int s = 0; s < COARSEST_SWEEPS; ++s) {
+        tail_colour(last, 0u);
+        tail_colour(last, 1u);
+    }
+    for (int l = last - 1; l >= pc.level; --l) {
+        MgLevel F = pc.levels.l[l];
+        uint n = uint(F.W * F.H);
+        for (uint k = gl_LocalInvocationIndex; k < n; k += 256u) prolong_cell(l, k);
+        sync();
+        tail_boundary(l);
+        for (int s = 0; s < POST; ++s) {
+            tail_colour(l, 1u);
+            tail_colour(l, 0u);
+        }
+    }
+}
+
+#ifdef MG_TAIL
+void main() { tail(); }
+#else
+void main() {
+    uint k = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * gl_WorkGroupSize.x;
+    if (pc.mode == 1u) {
+        list_cell(pc.level, pc.parity, k);
+        return;
+    }
+    // 2D passes: invocation (x, y) of a W' x H' range, W' = the row length of that pass.
+    MgLevel L = pc.levels.l[pc.level];
+    uint x = gl_GlobalInvocationID.x, y = gl_GlobalInvocationID.y;
+    if (pc.mode == 0u) {
+        uint half_w = uint((L.W + 1) / 2);
+        if (x < half_w) colour_cell(pc.level, pc.parity, x + half_w * y);
+    } else if (pc.mode == 2u) {
+        MgLevel C = pc.levels.l[pc.level + 1];
+        if (x < uint(C.W)) restrict_cell(pc.level, x + uint(C.W) * y);
+    } else if (pc.mode == 3u) {
+        if (x < uint(L.W)) prolong_cell(pc.level, x + uint(L.W) * y);
+    }
+}
+#endif
