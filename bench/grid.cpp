@@ -16,6 +16,7 @@
 #include "gpu/context.hpp"
 #include "gpu/recorder.hpp"
 #include "grid/grid_fluid.hpp"
+#include "reference/grid_multigrid.hpp"
 #include "reference/grid_reference.hpp"
 #include "slosh/simulation.hpp"
 
@@ -250,6 +251,73 @@ json warm_start(const GridBenchOptions& o) {
     return out;
 }
 
+// A cold pressure solve of a low-mode divergence (test_velocity's, open box; and the same with
+// a box and a circle, where the collocated divergence is not compatible with the walls and the
+// residual is the measure): the residual left (double, on the host) after Stam's 40 Jacobi
+// iterations and after 1..5 multigrid V-cycles, with the dispatches and the median GPU time of
+// the solve alone (3 timed runs after a warm-up).
+json pressure_solve(const GridBenchOptions& o) {
+    json out = json::array();
+    auto ctx_r = gpu::Context::create({o.device, validation_from_env()});
+    if (!ctx_r) throw std::runtime_error(ctx_r.error());
+    gpu::Context& ctx = **ctx_r;
+    gpu::Buffer status(ctx, 16, gpu::Memory::Readback);
+    for (int n : o.sizes)
+        for (const bool obstacles : {false, true}) {
+            GridConfig cfg = *bench_scene(n, Solver::Jacobi).grid;
+            cfg.layers.clear();
+            cfg.viscosity = 0;
+            cfg.obstacles.clear();
+            if (obstacles) {
+                Obstacle box;
+                box.min = {0.25f, 0.20f};
+                box.max = {0.42f, 0.55f};
+                Obstacle c;
+                c.shape = Obstacle::Shape::Circle;
+                c.center = {0.68f, 0.55f};
+                c.radius = 0.17f;
+                cfg.obstacles = {box, c};
+            }
+            const reference::Grid<double> g(cfg);
+            Plane<double> u0, v0, div;
+            test_velocity(g, u0, v0);
+            reference::divergence(g, u0, v0, div);
+            const std::vector<float> divf(div.begin(), div.end());
+            const reference::MultigridReference ref(g);
+            const double r0 = ref.residual_norm(Plane<double>(div.size(), 0.0), div);
+            auto measure = [&](Solver solver, int iterations) {
+                GridConfig c = cfg;
+                c.solver = solver;
+                grid::GridFluid fluid(ctx, c, 1.0f / 60, {});
+                fluid.upload(grid::FieldId::Divergence, divf);
+                auto solve = [&](gpu::Recorder& rec) { fluid.record_pressure_solve(rec, iterations, true); };
+                timed_once(ctx, solve, status);   // pipeline compilation
+                std::vector<double> ms;
+                for (int k = 0; k < 3; ++k) ms.push_back(timed_once(ctx, solve, status));
+                std::sort(ms.begin(), ms.end());
+                const std::vector<float> p = fluid.download(grid::FieldId::Pressure);
+                gpu::Recorder dry = gpu::Recorder::dry();
+                dry.pass("pressure");
+                fluid.record_pressure_solve(dry, iterations, true);
+                json row{{"n", n},
+                         {"domain", obstacles ? "box+circle" : "open"},
+                         {"solver", solver == Solver::Jacobi ? "jacobi" : "multigrid"},
+                         {"iterations", iterations},
+                         {"dispatches", dry.dispatch_count()},
+                         {"gpu_ms", ms[1]},
+                         {"residual_left", ref.residual_norm(Plane<double>(p.begin(), p.end()), div) / r0}};
+                std::fprintf(stderr, "pressure N=%4d %-10s %-9s it=%2d: %4u dispatches, GPU %8.2f ms, residual left %.3e\n", n,
+                             obstacles ? "box+circle" : "open", row["solver"].get<std::string>().c_str(), iterations,
+                             dry.dispatch_count(), ms[1], row["residual_left"].get<double>());
+                out.push_back(row);
+            };
+            measure(Solver::Jacobi, 40);
+            for (int k = 1; k <= 5; ++k) measure(Solver::Multigrid, k);
+        }
+    if (ctx.validation_message_count()) throw std::runtime_error("Vulkan validation messages during the benchmark");
+    return out;
+}
+
 }  // namespace
 
 int run_grid_bench(const GridBenchOptions& o) {
@@ -263,9 +331,15 @@ int run_grid_bench(const GridBenchOptions& o) {
         json doc = device_stamp(o.device);
         doc["steps"] = o.steps;
         doc["config"] = "4 dye layers, viscosity, Jacobi, 20 diffusion + 40 pressure iterations, dt 1/60";
+        if (o.pressure_only) {
+            doc["pressure_solve"] = pressure_solve(o);
+            write_json(o.out, doc);
+            return 0;
+        }
         for (int n : o.sizes) doc["sizes"].push_back(bench_size(n, o));
         doc["tradeoff"] = tradeoff(o, std::min(64, *std::min_element(o.sizes.begin(), o.sizes.end())));
         doc["warm_start"] = warm_start(o);
+        doc["pressure_solve"] = pressure_solve(o);
         write_json(o.out, doc);
         return 0;
     } catch (const std::exception& e) {

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
     grid->add_option("--cpu-max-size", go.cpu_max_size, "largest N timed on the CPU")->capture_default_str();
     grid->add_flag("!--no-cpu", go.cpu, "skip the CPU baseline");
     grid->add_flag("--overwrite", go.overwrite, "replace an existing --out file");
+    grid->add_flag("--pressure-only", go.pressure_only, "only the cold pressure solves: multigrid V-cycles against Stam's 40 Jacobi iterations");
 
     SphBenchOptions so;
     auto* sph = app.add_subcommand("sph", "the particle fluid: cost per substep and pass, growth with N, error against cost");

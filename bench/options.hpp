@@ -14,6 +14,7 @@ struct GridBenchOptions {
     bool cpu = true;            // also time the single-thread CPU solver
     int cpu_max_size = 1024;    // CPU baseline above this size is skipped (time)
     bool overwrite = false;
+    bool pressure_only = false; // only the cold pressure solve table (multigrid against Jacobi)
 };
 
 struct SphBenchOptions {
