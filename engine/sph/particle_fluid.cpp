@@ -774,19 +774,25 @@ void ParticleFluid::record_substep(gpu::Recorder& rec, float dt, int step) {
     ++substeps_done_;
 }
 
+// out[i] = sum of in[0..i) over n uint32 values: per-block scans, the block sums, their add
+// (kScanBlock x kScanBlocks values at most; neighbour_cells_needed() and validate() keep n there).
+void ParticleFluid::record_exclusive_scan(gpu::Recorder& rec, VkDeviceAddress in, VkDeviceAddress out, std::uint32_t n) {
+    const std::uint32_t blocks = (n + kScanBlock - 1) / kScanBlock;
+    ScanPush scan{in, out, block_sums_.address(), n, 0};
+    rec.dispatch(*scan_blocks_, blocks * 256, 1, scan);
+    ScanPush sums = scan;
+    sums.n = blocks;
+    rec.dispatch(*scan_sums_, 1024, 1, sums);
+    rec.dispatch(*scan_add_, n, 1, scan);
+}
+
 void ParticleFluid::record_bin(gpu::Recorder& rec, int step) {
     rec.pass("bin", step);
     rec.fill(cell_count_, 0);
     rec.dispatch(*bin_, threads(), 1, push(rec));
     // Exclusive prefix sum of the counts into the cell starts.
     rec.pass("prefix_sum", step);
-    const std::uint32_t blocks = (n_cells_ + kScanBlock - 1) / kScanBlock;
-    ScanPush scan{cell_count_.address(), cell_start_.address(), block_sums_.address(), n_cells_, 0};
-    rec.dispatch(*scan_blocks_, blocks * 256, 1, scan);
-    ScanPush sums = scan;
-    sums.n = blocks;
-    rec.dispatch(*scan_sums_, 1024, 1, sums);
-    rec.dispatch(*scan_add_, n_cells_, 1, scan);
+    record_exclusive_scan(rec, cell_count_.address(), cell_start_.address(), n_cells_);
     rec.pass("scatter", step);
     rec.fill(cursor_, 0);
     rec.dispatch(*scatter_, threads(), 1, push(rec));

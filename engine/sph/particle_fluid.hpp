@@ -107,6 +107,7 @@ public:
     std::vector<Rejection> take_rejections(std::uint32_t owner = 0);
 
     // --- the passes: a substep is written in these; tests run them one by one ------------
+    void record_exclusive_scan(gpu::Recorder& rec, VkDeviceAddress in, VkDeviceAddress out, std::uint32_t n);
     void record_bin(gpu::Recorder& rec, int step = 0);   // bin, prefix_sum, scatter, sort_cells
     void record_density(gpu::Recorder& rec);
     void record_forces(gpu::Recorder& rec);

@@ -31,13 +31,7 @@ void ParticleFluid::record_bin_boundary(gpu::Recorder& rec) {
     SphPush p = push(rec, 0.0f, 1u);
     p.count = n;
     rec.dispatch(*bin_, n, 1, p);
-    const std::uint32_t blocks = (n_cells_ + kScanBlock - 1) / kScanBlock;
-    ScanPush scan{bcell_count_.address(), bcell_start_.address(), block_sums_.address(), n_cells_, 0};
-    rec.dispatch(*scan_blocks_, blocks * 256, 1, scan);
-    ScanPush sums = scan;
-    sums.n = blocks;
-    rec.dispatch(*scan_sums_, 1024, 1, sums);
-    rec.dispatch(*scan_add_, n_cells_, 1, scan);
+    record_exclusive_scan(rec, bcell_count_.address(), bcell_start_.address(), n_cells_);
     rec.fill(bcursor_, 0);
     rec.dispatch(*scatter_, n, 1, p);
     SphPush q = push(rec, 0.0f, 1u);
@@ -53,13 +47,7 @@ void ParticleFluid::record_reorder(gpu::Recorder& rec) {
     ReorderPush p{push(rec, 0.0f, 0u), reorder_targets_.address()};
     rec.dispatch(*reorder_k_, count_, 1, p);
     // rank = exclusive prefix sum of the live flags (in live_slot) over the slots in use.
-    const std::uint32_t blocks = (count_ + kScanBlock - 1) / kScanBlock;
-    ScanPush scan{live_slot_.address(), rank_.address(), block_sums_.address(), count_, 0};
-    rec.dispatch(*scan_blocks_, blocks * 256, 1, scan);
-    ScanPush sums = scan;
-    sums.n = blocks;
-    rec.dispatch(*scan_sums_, 1024, 1, sums);
-    rec.dispatch(*scan_add_, count_, 1, scan);
+    record_exclusive_scan(rec, live_slot_.address(), rank_.address(), count_);
     p.s = push(rec, 0.0f, 1u);
     rec.dispatch(*reorder_k_, count_, 1, p);
     p.s = push(rec, 0.0f, 2u);

@@ -22,6 +22,18 @@
 
 namespace slosh::test {
 
+// The two-fluid setup the absorb and release tests share: lattice spacing 0.02 m, lattice
+// masses 0.4 and 0.8 kg, 60 frames per second.
+inline constexpr double kDt = 1.0 / 60.0;
+inline constexpr double kS = 0.02;
+inline const std::vector<double> kLattice{0.4, 0.8};
+inline FluidSetup two_fluids() {
+    FluidSetup f;
+    f.spacing = kS;
+    f.lattice_mass = kLattice;
+    return f;
+}
+
 struct WorldParticle {
     glm::dvec2 x{0.0}, v{0.0};
     float mass = 0.0f;

@@ -18,16 +18,10 @@ using interact::Take;
 
 namespace {
 
-constexpr double kDt = 1.0 / 60.0;
-constexpr double kS = 0.02;
-const std::vector<double> kLattice{0.4, 0.8};
-
-FluidSetup two_fluids() {
-    FluidSetup f;
-    f.spacing = kS;
-    f.lattice_mass = kLattice;
-    return f;
-}
+using test::kDt;
+using test::kLattice;
+using test::kS;
+using test::two_fluids;
 
 Level room() {
     Level level;

@@ -15,16 +15,10 @@ using namespace slosh;
 
 namespace {
 
-constexpr double kDt = 1.0 / 60.0;
-constexpr double kS = 0.02;
-const std::vector<double> kLattice{0.4, 0.8};
-
-FluidSetup two_fluids() {
-    FluidSetup f;
-    f.spacing = kS;
-    f.lattice_mass = kLattice;
-    return f;
-}
+using test::kDt;
+using test::kLattice;
+using test::kS;
+using test::two_fluids;
 
 PlayerInputs pressing(bool absorb, bool release, double move = 0.0, bool jump = false) {
     PlayerInputs in;
