@@ -223,6 +223,12 @@ TEST_CASE("validate and the JSON path give the same message for every class of r
          "time.frames: 100000 frames x 11 steps_per_frame = 1100000 steps; allowed: at most 1000000 steps per run (frames x steps_per_frame)"},
         {"a dt that needs too many substeps", true, [](SceneConfig& s) { s.time.dt = 1.0f; s.particles->h = 0.03f; s.particles->fluids[0].stiffness = 1e6f; },
          "time.dt: 1 needs at least 83334 particle substeps per step (dt sqrt(k) / (cfl h) with k 1000000, h 0.03); allowed: at most 1000 substeps (kMaxSubsteps): lower dt or the stiffness, or raise h or cfl"},
+        {"a wcsph dt its speed of sound cannot reach", true,
+         [](SceneConfig& s) { s.time.dt = 1.0f; s.particles->solver = ParticleSolver::Wcsph; s.particles->sound_speed = 2000.0f; },
+         "time.dt: 1 needs at least 250126 particle substeps per step (wcsph's step rule allows 3.998e-06 s at rest, with c0 2000 m/s, h 0.04); allowed: at most 1000 substeps (kMaxSubsteps): lower dt or sound_speed, or raise h"},
+        {"a dfsph dt its viscosity cannot reach", true,
+         [](SceneConfig& s) { s.time.dt = 1.0f; s.particles->solver = ParticleSolver::Dfsph; s.particles->fluids[0].viscosity = 1e5f; },
+         "time.dt: 1 needs at least 1100506 particle substeps per step (dfsph's step rule allows 9.08674e-07 s at rest, h 0.04); allowed: at most 1000 substeps (kMaxSubsteps): lower dt or the viscosity, or raise h or courant"},
         {"a grid cell of 1e38 m", false, [](SceneConfig& s) { s.grid->cell_size = 1e38f; },
          "grid.cell_size: 1e+38 makes the grid inf m x inf m; allowed: a grid extent (size x cell_size) of at most 10000 m a side"},
         {"neither system", false, [](SceneConfig& s) { s.grid.reset(); },
@@ -235,6 +241,22 @@ TEST_CASE("validate and the JSON path give the same message for every class of r
         const std::string from_code = validate_error(s);
         CHECK(from_code == "code.json: " + c.expected);
         CHECK(json_error(s) == from_code);
+    }
+}
+
+TEST_CASE("each particle solver's dt check uses its own step rule", "[scene][validate]") {
+    // Müller's CFL rule dt sqrt(k) / (cfl h) would refuse this dt for a stiffness wcsph and dfsph
+    // do not use (1e6: 2500 substeps at h 0.04); their own rules need a handful.
+    for (ParticleSolver solver : {ParticleSolver::Wcsph, ParticleSolver::Dfsph}) {
+        SceneConfig s = particle_base();
+        s.particles->solver = solver;
+        for (FluidType& f : s.particles->fluids) f.stiffness = 1e6f;
+        s.time.dt = 0.1f;
+        const Result<bool> r = validate(s);
+        INFO(particle_solver_name(solver) << ": " << r.error());
+        CHECK(r.ok());
+        s.particles->solver = ParticleSolver::Muller;
+        CHECK_FALSE(validate(s).ok());
     }
 }
 

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include <glm/geometric.hpp>
+
 #include "scene/schema.hpp"
+#include "sph/time_step.hpp"
 
 namespace slosh::scene {
 
@@ -60,23 +63,53 @@ void scene_schema(V& v, S& s) {
     }
 }
 
-// With adaptive substeps, the CFL rule alone asks for dt sqrt(k_max) / (cfl h) substeps per
-// step at rest (docs/kernels.md "Time step"); faster flow, viscosity and forces only ask for
-// more. Past kMaxSubsteps the engine would cap the count and run unstable.
+// With adaptive substeps each solver's step rule at rest asks for a number of substeps per
+// step (docs/stability.md "Step rules"); faster flow and forces only ask for more. Past
+// kMaxSubsteps the engine would cap the count and run unstable, so such a dt is refused here.
+//   muller:       dt sqrt(k_max) / (cfl h)  (the CFL rule at rest, docs/kernels.md "Time step")
+//   wcsph, dfsph: dt / solver_dt(...) with lower bounds of what the engine measures when it
+//                 builds the scene: the fastest hose, burst or block as the speed, the deepest
+//                 block's own extent along gravity as the depth (and as the fill height of
+//                 wcsph's c0 = 10 sqrt(v² + 2 g H) unless sound_speed is set), no acceleration.
+// The bounds only refuse a dt the engine surely cannot reach.
 void check_particle_time(const Checker& top, const SceneConfig& s) {
     if (!s.particles || s.particles->substeps > 0) return;
     const ParticleConfig& p = *s.particles;
-    double k_max = 0.0;
-    for (const FluidType& f : p.fluids) k_max = std::max(k_max, double(f.stiffness));
-    const double need = double(s.time.dt) * std::sqrt(k_max) / (double(p.cfl) * double(p.h));
+    double need = 0;
+    std::string rule, hint;
+    if (p.solver == ParticleSolver::Muller) {
+        double k_max = 0.0;
+        for (const FluidType& f : p.fluids) k_max = std::max(k_max, double(f.stiffness));
+        need = double(s.time.dt) * std::sqrt(k_max) / (double(p.cfl) * double(p.h));
+        rule = "dt sqrt(k) / (cfl h) with k " + format_number(k_max) + ", h " + format_number(p.h);
+        hint = "lower dt or the stiffness, or raise h or cfl";
+    } else {
+        const glm::dvec2 g(p.gravity);
+        const double gl = glm::length(g);
+        const glm::dvec2 down = gl > 0 ? g / gl : glm::dvec2(0.0);
+        double speed = 0, depth = 0;
+        for (const Block& b : p.blocks) {
+            speed = std::max(speed, glm::length(glm::dvec2(b.velocity)));
+            const glm::dvec2 lo(b.min), hi(b.max);
+            depth = std::max(depth, std::abs(hi.x - lo.x) * std::abs(down.x) + std::abs(hi.y - lo.y) * std::abs(down.y));
+        }
+        for (const Hose& h : p.hoses) speed = std::max(speed, double(h.speed));
+        for (const Burst& b : p.bursts) speed = std::max(speed, double(b.speed) + glm::length(glm::dvec2(b.velocity)));
+        const double c0 = p.solver == ParticleSolver::Wcsph ? sph::wcsph_sound_speed(p, speed, depth) : 0.0;
+        const double sub = sph::solver_dt(p, speed, 0.0, depth, c0);
+        need = double(s.time.dt) / sub;
+        rule = std::string(particle_solver_name(p.solver)) + "'s step rule allows " + format_number(sub) +
+               " s at rest" + (p.solver == ParticleSolver::Wcsph ? ", with c0 " + format_number(c0) + " m/s" : "") +
+               ", h " + format_number(p.h);
+        hint = p.solver == ParticleSolver::Wcsph ? "lower dt or sound_speed, or raise h"
+                                                 : "lower dt or the viscosity, or raise h or courant";
+    }
     if (need > kMaxSubsteps) {
         const Checker time = top.child("time");
         time.fail("dt",
                   time.show("dt", s.time.dt) + " needs at least " + format_number(std::ceil(need)) +
-                      " particle substeps per step (dt sqrt(k) / (cfl h) with k " + format_number(k_max) + ", h " +
-                      format_number(p.h) + ")",
-                  "at most " + std::to_string(kMaxSubsteps) +
-                      " substeps (kMaxSubsteps): lower dt or the stiffness, or raise h or cfl");
+                      " particle substeps per step (" + rule + ")",
+                  "at most " + std::to_string(kMaxSubsteps) + " substeps (kMaxSubsteps): " + hint);
     }
 }
 
