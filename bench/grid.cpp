@@ -320,11 +320,12 @@ json pressure_solve(const GridBenchOptions& o) {
 }
 
 
-// The advection knobs (grid.advection x grid.interpolation x layers[].conserve) on Zalesak's
+// The advection knobs (grid.advection x grid.interpolation x layers[].conserve, and
+// grid.backtrace without conserve) on Zalesak's
 // slotted disc (radius 0.15 m at (0.5, 0.75), a 0.05 m slot up to y = 0.85) turned once round by
 // a rigid rotation (omega = 2 pi rad/s) on n^2 cells, at CFL 0.5 and 1 measured at r = 0.5 m:
 // the dye lost, the L1 error against the exact (initial) shape, the smeared band, the slot's
-// fill, against the dispatches and the median GPU ms of one advection (5 timed runs of 20
+// fill, the dye centroid's radial drift in cells (the back-trace's error), against the dispatches and the median GPU ms of one advection (5 timed runs of 20
 // advections after a warm-up), and that time's ratio to Stam's scheme in the same run.
 json advection(const GridBenchOptions& o, int n) {
     json out = json::array();
@@ -379,10 +380,13 @@ json advection(const GridBenchOptions& o, int n) {
         double stam_ms = 0;
         for (Advection a : {Advection::SemiLagrangian, Advection::MacCormack, Advection::Bfecc})
             for (Interpolation in : {Interpolation::Linear, Interpolation::MonotoneCubic})
-                for (bool conserve : {false, true}) {
+                for (int variant = 0; variant < 3; ++variant) {
+                    const bool conserve = variant == 1;
+                    const Backtrace bt = variant == 2 ? Backtrace::Rk2 : Backtrace::Euler;
                     GridConfig cfg = base;
                     cfg.advection = a;
                     cfg.interpolation = in;
+                    cfg.backtrace = bt;
                     cfg.layers[0].conserve = conserve;
                     grid::GridFluid fluid(ctx, cfg, float(dt), {});
                     fluid.upload(grid::FieldId::Velocity, vel);
@@ -407,14 +411,18 @@ json advection(const GridBenchOptions& o, int n) {
                     });
                     const std::vector<float> phi = fluid.download(grid::FieldId::Dye);
                     for (std::size_t k = 0; k < panels.size(); ++k)
-                        if (!conserve && panels[k].cfl == cfl && panels[k].a == a && panels[k].i == in) shown[k + 1] = phi;
-                    double m = 0, err = 0, slot = 0, disc = 0, lo = INFINITY, hi = -INFINITY;
+                        if (variant == 0 && panels[k].cfl == cfl && panels[k].a == a && panels[k].i == in) shown[k + 1] = phi;
+                    double m = 0, err = 0, slot = 0, disc = 0, lo = INFINITY, hi = -INFINITY, mx = 0, my = 0, m0x = 0, m0y = 0;
                     int band = 0, slot_cells = 0, disc_cells = 0;
                     for (int j = 1; j <= n; ++j)
                         for (int i = 1; i <= n; ++i) {
                             const auto c = std::size_t(g.idx(i, j));
                             const double x = (i - 0.5) * h, y = (j - 0.5) * h, p = double(phi[c]);
                             m += p;
+                            mx += p * x;
+                            my += p * y;
+                            m0x += phi0[c] * x;
+                            m0y += phi0[c] * y;
                             err += std::abs(p - phi0[c]);
                             band += p > 0.05 && p < 0.95;
                             lo = std::min(lo, p);
@@ -431,13 +439,17 @@ json advection(const GridBenchOptions& o, int n) {
                     // The slot's inner cells against the disc's inner cells: 0 exact, 1 filled in.
                     const double fill = (slot / std::max(1, slot_cells)) / std::max(1e-12, disc / std::max(1, disc_cells));
                     const double gpu_ms = ms[2];
-                    if (a == Advection::SemiLagrangian && in == Interpolation::Linear && !conserve) stam_ms = gpu_ms;
+                    if (a == Advection::SemiLagrangian && in == Interpolation::Linear && variant == 0) stam_ms = gpu_ms;
+                    const double drift =
+                        (std::hypot(mx / m - 0.5, my / m - 0.5) - std::hypot(m0x / m0 - 0.5, m0y / m0 - 0.5)) / h;
                     json row{{"n", n},
                              {"cfl", cfl},
                              {"steps", steps},
                              {"advection", schemes[int(a)]},
                              {"interpolation", interps[int(in)]},
                              {"conserve", conserve},
+                             {"backtrace", bt == Backtrace::Rk2 ? "rk2" : "euler"},
+                             {"radius_drift_cells", drift},
                              {"dispatches_per_step", dry.dispatch_count()},
                              {"gpu_ms_per_step", gpu_ms},
                              {"gpu_ms_vs_stam", stam_ms > 0 ? gpu_ms / stam_ms : 1.0},
@@ -449,10 +461,10 @@ json advection(const GridBenchOptions& o, int n) {
                              {"max", hi}};
                     std::fprintf(stderr,
                                  "advection N=%d CFL %.1f %-15s %-14s %-8s: %u dispatches, GPU %6.3f ms (x%.2f), loss %+7.3f%%, "
-                                 "L1 %.4f, band %4d, slot %.3f, range [%.3f, %.3f]\n",
-                                 n, cfl, schemes[int(a)], interps[int(in)], conserve ? "conserve" : "", dry.dispatch_count(),
-                                 gpu_ms, row["gpu_ms_vs_stam"].get<double>(), 100 * (m0 - m) / m0, err / m0, band,
-                                 fill, lo, hi);
+                                 "L1 %.4f, band %4d, slot %.3f, drift %+.3f cells, range [%.3f, %.3f]\n",
+                                 n, cfl, schemes[int(a)], interps[int(in)], variant == 1 ? "conserve" : variant == 2 ? "rk2" : "",
+                                 dry.dispatch_count(), gpu_ms, row["gpu_ms_vs_stam"].get<double>(), 100 * (m0 - m) / m0,
+                                 err / m0, band, fill, drift, lo, hi);
                     out.push_back(row);
                 }
     }

@@ -6,7 +6,8 @@
 //   MACCORMACK   dst = clamp(aux + (src - A^R(aux)) / 2) with aux = A(src) (Selle et al. 2008)
 //   BFECC_MID    dst = src + (src - A^R(aux)) / 2 with aux = A(src)
 //   BFECC_FINAL  dst = clamp(A(aux)) with aux the BFECC_MID field
-// A traces back from the cell centre through the velocity at the cell, A^R forward. The
+// A traces back from the cell centre through the velocity at the cell (RK2: at the midpoint
+// of the trace, sampled bilinearly over the fluid taps), A^R forward. The
 // clamp is to the four bilinear taps of src around the back trace. Near solids (a solid tap
 // in either 2x2 the stage reads) the stage falls back: to A(src) for MACCORMACK and
 // BFECC_FINAL, to src for BFECC_MID. The cubic interpolant falls back to bilinear (renormalised
@@ -16,6 +17,7 @@ layout(local_size_x_id = 0, local_size_y_id = 1) in;
 layout(constant_id = 2) const uint PLANES = 1u;
 layout(constant_id = 3) const uint CUBIC = 0u;   // 1: monotone cubic, 0: bilinear
 layout(constant_id = 4) const uint STAGE = 0u;
+layout(constant_id = 5) const uint RK2 = 0u;     // 1: midpoint back-trace, 0: Euler (Stam)
 layout(push_constant) uniform Push {
     GRID_HEADER
     Floats dst;
@@ -31,8 +33,12 @@ const uint STAGE_MACCORMACK = 1u;
 const uint STAGE_BFECC_MID = 2u;
 const uint STAGE_BFECC_FINAL = 3u;
 
+vec2 velocity_at(vec2 p, vec2 fallback);
+
 vec2 trace(ivec2 ij, int c, float dir) {
-    vec2 p = vec2(ij) + dir * (pc.dt * vec2(pc.velocity.v[c], pc.velocity.v[cells() + c]) / pc.h);
+    vec2 vel = vec2(pc.velocity.v[c], pc.velocity.v[cells() + c]);
+    if (RK2 != 0u) vel = velocity_at(clamp(vec2(ij) + dir * (0.5 * pc.dt * vel / pc.h), vec2(0.5), vec2(pc.W, pc.H) + 0.5), vel);
+    vec2 p = vec2(ij) + dir * (pc.dt * vel / pc.h);
     return clamp(p, vec2(0.5), vec2(pc.W, pc.H) + 0.5);
 }
 
@@ -92,6 +98,23 @@ float interpolate(Floats x, int base, Taps t, float fallback) {
     if (t.wsum < 1e-6) return fallback;
     int c00 = base + idx(t.i0), c01 = c00 + stride();
     return (t.w.x * x.v[c00] + t.w.y * x.v[c00 + 1] + t.w.z * x.v[c01] + t.w.w * x.v[c01 + 1]) / t.wsum;
+}
+
+// The velocity at a point: bilinear over the fluid taps, renormalised; `fallback` where no
+// tap is fluid (as the scalar interpolant falls back).
+vec2 velocity_at(vec2 p, vec2 fallback) {
+    ivec2 i0 = ivec2(floor(p));
+    vec2 f = p - vec2(i0);
+    int c00 = idx(i0), c10 = c00 + 1, c01 = c00 + stride(), c11 = c01 + 1;
+    vec4 w = vec4(is_solid(c00) ? 0.0 : (1.0 - f.x) * (1.0 - f.y), is_solid(c10) ? 0.0 : f.x * (1.0 - f.y),
+                  is_solid(c01) ? 0.0 : (1.0 - f.x) * f.y, is_solid(c11) ? 0.0 : f.x * f.y);
+    float wsum = w.x + w.y + w.z + w.w;
+    if (wsum < 1e-6) return fallback;
+    int n = cells();
+    float u = w.x * pc.velocity.v[c00] + w.y * pc.velocity.v[c10] + w.z * pc.velocity.v[c01] + w.w * pc.velocity.v[c11];
+    float v = w.x * pc.velocity.v[n + c00] + w.y * pc.velocity.v[n + c10] + w.z * pc.velocity.v[n + c01] +
+              w.w * pc.velocity.v[n + c11];
+    return vec2(u, v) / wsum;
 }
 
 vec2 tap_range(Floats x, int base, Taps t) {

@@ -150,13 +150,27 @@ T hermite(T f0, T f1, T f2, T f3, T t) {
     return (2 * t3 - 3 * t2 + 1) * f1 + (t3 - 2 * t2 + t) * m1 + (3 * t2 - 2 * t3) * f2 + (t3 - t2) * m2;
 }
 
+template <class T>
+T sample_or(const Grid<T>& g, const Plane<T>& src, std::pair<T, T> p, Interpolation interpolation, T fallback);
+
 // The point a trace from cell (i, j) reaches, in cell units, clamped as Stam's advect is:
 // sign -1 traces back (the semi-Lagrangian step), +1 forward (Selle et al.'s reverse step).
+// Euler: one step with the cell's velocity. RK2 (midpoint): the velocity sampled (bilinear
+// over the fluid taps; the cell's own where none is fluid) at the clamped half step.
 template <class T>
-std::pair<T, T> trace(const Grid<T>& g, int i, int j, const Plane<T>& u, const Plane<T>& v, T dt, T sign) {
+std::pair<T, T> trace(const Grid<T>& g, int i, int j, const Plane<T>& u, const Plane<T>& v, T dt, T sign,
+                      Backtrace backtrace) {
     const int c = g.idx(i, j);
-    return {std::clamp(T(i) + sign * dt * u[c] / g.h, T(0.5), T(g.W) + T(0.5)),
-            std::clamp(T(j) + sign * dt * v[c] / g.h, T(0.5), T(g.H) + T(0.5))};
+    auto clamped = [&](T x, T y) {
+        return std::pair<T, T>{std::clamp(x, T(0.5), T(g.W) + T(0.5)), std::clamp(y, T(0.5), T(g.H) + T(0.5))};
+    };
+    T vx = u[c], vy = v[c];
+    if (backtrace == Backtrace::Rk2) {
+        const auto mid = clamped(T(i) + sign * dt * vx / (2 * g.h), T(j) + sign * dt * vy / (2 * g.h));
+        vx = sample_or(g, u, mid, Interpolation::Linear, u[c]);
+        vy = sample_or(g, v, mid, Interpolation::Linear, v[c]);
+    }
+    return clamped(T(i) + sign * dt * vx / g.h, T(j) + sign * dt * vy / g.h);
 }
 
 // True when the four bilinear taps around (x, y) are all fluid; lo and hi get their extrema.
@@ -218,7 +232,8 @@ T sample(const Grid<T>& g, const Plane<T>& src, T x, T y, Interpolation interpol
 template <class T>
 void advect(const Grid<T>& g, Plane<T>& dst, const Plane<T>& src, const Plane<T>& u,
             const Plane<T>& v, T dt, const AdvectScheme& scheme) {
-    if (scheme.advection == Advection::SemiLagrangian && scheme.interpolation == Interpolation::Linear) {
+    if (scheme.advection == Advection::SemiLagrangian && scheme.interpolation == Interpolation::Linear &&
+        scheme.backtrace == Backtrace::Euler) {
         advect(g, dst, src, u, v, dt);
         return;
     }
@@ -229,7 +244,7 @@ void advect(const Grid<T>& g, Plane<T>& dst, const Plane<T>& src, const Plane<T>
     for (int j = 1; j <= g.H; ++j)
         for (int i = 1; i <= g.W; ++i) {
             const auto c = std::size_t(g.idx(i, j));
-            if (!g.solid[c]) ahead[c] = sample_or(g, src, trace(g, i, j, u, v, dt, T(-1)), I, src[c]);
+            if (!g.solid[c]) ahead[c] = sample_or(g, src, trace(g, i, j, u, v, dt, T(-1), scheme.backtrace), I, src[c]);
         }
     if (scheme.advection == Advection::SemiLagrangian) {
         dst = std::move(ahead);
@@ -244,7 +259,7 @@ void advect(const Grid<T>& g, Plane<T>& dst, const Plane<T>& src, const Plane<T>
             for (int i = 1; i <= g.W; ++i) {
                 const auto c = std::size_t(g.idx(i, j));
                 if (g.solid[c]) continue;
-                const auto back = trace(g, i, j, u, v, dt, T(-1)), fwd = trace(g, i, j, u, v, dt, T(1));
+                const auto back = trace(g, i, j, u, v, dt, T(-1), scheme.backtrace), fwd = trace(g, i, j, u, v, dt, T(1), scheme.backtrace);
                 if (!fluid_taps(g, src, back, lo, hi) || !fluid_taps(g, ahead, fwd, lo2, hi2)) {
                     dst[c] = ahead[c];
                     continue;
@@ -261,7 +276,7 @@ void advect(const Grid<T>& g, Plane<T>& dst, const Plane<T>& src, const Plane<T>
         for (int i = 1; i <= g.W; ++i) {
             const auto c = std::size_t(g.idx(i, j));
             if (g.solid[c]) continue;
-            const auto fwd = trace(g, i, j, u, v, dt, T(1));
+            const auto fwd = trace(g, i, j, u, v, dt, T(1), scheme.backtrace);
             mid[c] = fluid_taps(g, ahead, fwd, lo2, hi2) ? src[c] + (src[c] - sample_or(g, ahead, fwd, I, ahead[c])) / 2
                                                          : src[c];
         }
@@ -269,7 +284,7 @@ void advect(const Grid<T>& g, Plane<T>& dst, const Plane<T>& src, const Plane<T>
         for (int i = 1; i <= g.W; ++i) {
             const auto c = std::size_t(g.idx(i, j));
             if (g.solid[c]) continue;
-            const auto back = trace(g, i, j, u, v, dt, T(-1));
+            const auto back = trace(g, i, j, u, v, dt, T(-1), scheme.backtrace);
             dst[c] = fluid_taps(g, src, back, lo, hi) ? std::clamp(sample_or(g, mid, back, I, mid[c]), lo, hi) : ahead[c];
         }
 }
@@ -406,11 +421,11 @@ void GridSolver<T>::step() {
     if (moving_)
         vel_step(g_, u, v, T(cfg_.viscosity), dt_, cfg_.diffusion_iterations,
                  cfg_.pressure_iterations, cfg_.solver, cfg_.pressure_warm_start ? &pressure[0] : nullptr,
-                 cfg_.pressure_warm_start ? &pressure[1] : nullptr, AdvectScheme{cfg_.advection, cfg_.interpolation});
+                 cfg_.pressure_warm_start ? &pressure[1] : nullptr, AdvectScheme{cfg_.advection_of_velocity(), cfg_.interpolation, cfg_.backtrace});
     // 3. Density step per layer, advected by the new velocity.
     for (std::size_t l = 0; l < dye.size(); ++l)
         dens_step(g_, dye[l], u, v, T(cfg_.layers[l].diffusion), dt_, cfg_.diffusion_iterations,
-                  cfg_.solver, moving_, AdvectScheme{cfg_.advection, cfg_.interpolation}, cfg_.layers[l].conserve);
+                  cfg_.solver, moving_, AdvectScheme{cfg_.advection, cfg_.interpolation, cfg_.backtrace}, cfg_.layers[l].conserve);
     ++steps_;
     t_ = T(steps_) * dt_;
 }

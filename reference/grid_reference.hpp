@@ -48,6 +48,7 @@ void advect(const Grid<T>& g, Plane<T>& dst, const Plane<T>& src, const Plane<T>
 struct AdvectScheme {
     Advection advection = Advection::SemiLagrangian;
     Interpolation interpolation = Interpolation::Linear;
+    Backtrace backtrace = Backtrace::Euler;
 };
 
 template <class T>

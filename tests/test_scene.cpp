@@ -198,7 +198,8 @@ TEST_CASE("bad input gives an error naming file, key path, value and allowed ran
          {"time.steps_per_frame: expected an integer, got number 2.5", "allowed: an integer in [1, 1000]"}},
         {"an unknown grid key", grid_scene(R"("foo": 1)"),
          {"grid.foo: unknown key; allowed: size, cell_size, viscosity, solver, diffusion_iterations, "
-          "pressure_iterations, pressure_warm_start, advection, interpolation, initial_u, initial_v, layers, obstacles, "
+          "pressure_iterations, pressure_warm_start, advection, velocity_advection, interpolation, backtrace, initial_u, "
+          "initial_v, layers, obstacles, "
           "emitters, splats"}},
         {"an unknown top-level key", R"({"gird": {}})",
          {"gird: unknown key; allowed: name, seed, time, render, grid"}},
@@ -972,6 +973,35 @@ TEST_CASE("grid.advection, grid.interpolation and layers[].conserve: Stam's sche
     CHECK(back->grid->interpolation == Interpolation::MonotoneCubic);
     CHECK(back->grid->layers[0].conserve);
     CHECK_FALSE(back->grid->layers[1].conserve);
+}
+
+TEST_CASE("grid.velocity_advection and grid.backtrace: the dye's scheme and Euler by default", "[scene][advection]") {
+    auto d = slosh::parse_scene(R"({"grid": {"size": [8, 8], "advection": "bfecc"}})", "a.json");
+    REQUIRE(d);
+    CHECK_FALSE(d->grid->velocity_advection.has_value());
+    CHECK(d->grid->advection_of_velocity() == Advection::Bfecc);
+    CHECK(d->grid->backtrace == Backtrace::Euler);
+    CHECK(slosh::to_json(*d).find("velocity_advection") == std::string::npos);   // unset stays unset
+    auto on = slosh::parse_scene(
+        R"({"grid": {"size": [8, 8], "advection": "bfecc", "velocity_advection": "semi_lagrangian", "backtrace": "rk2"}})",
+        "a.json");
+    INFO(on.error());
+    REQUIRE(on);
+    CHECK(on->grid->advection == Advection::Bfecc);
+    CHECK(on->grid->advection_of_velocity() == Advection::SemiLagrangian);
+    CHECK(on->grid->backtrace == Backtrace::Rk2);
+    auto back = slosh::parse_scene(slosh::to_json(*on), "back.json");
+    INFO(back.error());
+    REQUIRE(back);
+    CHECK(back->grid->velocity_advection == std::optional<Advection>(Advection::SemiLagrangian));
+    CHECK(back->grid->backtrace == Backtrace::Rk2);
+    auto bad = slosh::parse_scene(R"({"grid": {"size": [8, 8], "backtrace": "rk4"}})", "t.json");
+    REQUIRE_FALSE(bad);
+    CHECK(bad.error() == "t.json: grid.backtrace: \"rk4\" is not a known back-trace; allowed: \"euler\" or \"rk2\"");
+    auto bad2 = slosh::parse_scene(R"({"grid": {"size": [8, 8], "velocity_advection": "weno"}})", "t.json");
+    REQUIRE_FALSE(bad2);
+    CHECK(bad2.error() == "t.json: grid.velocity_advection: \"weno\" is not a known advection scheme; allowed: "
+                          "\"semi_lagrangian\", \"maccormack\" or \"bfecc\"");
 }
 
 TEST_CASE("grid.pressure_warm_start is a boolean, off by default", "[scene]") {

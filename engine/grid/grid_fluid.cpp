@@ -20,9 +20,10 @@ bool any_diffusion(const GridConfig& cfg) {
     return std::any_of(cfg.layers.begin(), cfg.layers.end(), [](const DyeLayer& l) { return l.diffusion > 0; });
 }
 
-// Stam's semi-Lagrangian bilinear advect (advect.comp): the default and the reference mode.
-bool stam_advection(const GridConfig& cfg) {
-    return cfg.advection == Advection::SemiLagrangian && cfg.interpolation == Interpolation::Linear;
+// Stam's semi-Lagrangian bilinear Euler advect (advect.comp): the default and the reference mode.
+bool stam_advection(const GridConfig& cfg, Advection scheme) {
+    return scheme == Advection::SemiLagrangian && cfg.interpolation == Interpolation::Linear &&
+           cfg.backtrace == Backtrace::Euler;
 }
 
 std::uint32_t conserve_mask(const GridConfig& cfg) {
@@ -63,7 +64,7 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
     solid_.upload(mask32);
 
     if (cfg.has_velocity()) {
-        velocity_ = make_field(2, cfg.viscosity > 0, true, kU | (kV << 2));
+        velocity_ = make_field(2, cfg.viscosity > 0, true, kU | (kV << 2), 0, cfg.advection_of_velocity());
         pressure_fields_[0] = make_field(1, false, false, kScalar);
         if (cfg.pressure_warm_start) pressure_fields_[1] = make_field(1, false, false, kScalar);
         divergence_field_ = make_field(1, false, false, kScalar);
@@ -71,7 +72,7 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
     }
     if (!cfg.layers.empty())
         dye_ = make_field(int(cfg.layers.size()), any_diffusion(cfg), cfg.has_velocity(), kScalar,
-                          cfg.has_velocity() ? conserve_mask(cfg) : 0);
+                          cfg.has_velocity() ? conserve_mask(cfg) : 0, cfg.advection);
 
     std::vector<glm::vec3> colors;
     for (const DyeLayer& l : cfg.layers) colors.push_back(l.color);
@@ -100,23 +101,25 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
 GridFluid::~GridFluid() = default;
 
 GridFluid::Field GridFluid::make_field(int planes, bool diffuses, bool advects, std::uint32_t kinds,
-                                       std::uint32_t conserve) {
+                                       std::uint32_t conserve, Advection scheme) {
     Field f;
     f.planes = planes;
+    f.scheme = scheme;
     const std::vector<std::uint32_t> constants{std::uint32_t(planes), kinds};
     if (diffuses) f.diffuse = std::make_unique<gpu::Kernel>(ctx_, "diffuse", sizeof(DiffusePush), kLocal, kLocal, constants);
-    const bool stam = stam_advection(cfg_);
+    const bool stam = stam_advection(cfg_, scheme);
     if (advects && stam)
         f.advect = std::make_unique<gpu::Kernel>(ctx_, "advect", sizeof(AdvectPush), kLocal, kLocal,
                                                  std::vector<std::uint32_t>{std::uint32_t(planes)});
     if (advects && !stam) {
         const std::uint32_t cubic = cfg_.interpolation == Interpolation::MonotoneCubic ? 1u : 0u;
+        const std::uint32_t rk2 = cfg_.backtrace == Backtrace::Rk2 ? 1u : 0u;
         std::vector<AdvectStage> used{kForward};
-        if (cfg_.advection == Advection::MacCormack) used.push_back(kMacCormack);
-        if (cfg_.advection == Advection::Bfecc) used.insert(used.end(), {kBfeccMid, kBfeccFinal});
+        if (scheme == Advection::MacCormack) used.push_back(kMacCormack);
+        if (scheme == Advection::Bfecc) used.insert(used.end(), {kBfeccMid, kBfeccFinal});
         for (AdvectStage st : used)
             f.stages[st] = std::make_unique<gpu::Kernel>(ctx_, "advect_hq", sizeof(AdvectHqPush), kLocal, kLocal,
-                                                         std::vector<std::uint32_t>{std::uint32_t(planes), cubic, st});
+                                                         std::vector<std::uint32_t>{std::uint32_t(planes), cubic, st, rk2});
     }
     if (advects && conserve != 0) {
         f.conserve = conserve;
@@ -128,7 +131,7 @@ GridFluid::Field GridFluid::make_field(int planes, bool diffuses, bool advects, 
     // Jacobi diffusion needs x0 and two iterates, MacCormack and BFECC phi^n and two
     // intermediates; everything else ping-pongs between two.
     const bool three = (diffuses && cfg_.solver == Solver::Jacobi) ||
-                       (advects && cfg_.advection != Advection::SemiLagrangian);
+                       (advects && scheme != Advection::SemiLagrangian);
     const std::size_t bytes = std::size_t(planes) * std::size_t(cells()) * sizeof(float);
     for (int k = 0; k < (three ? 3 : 2); ++k) f.buffers.emplace_back(ctx_, bytes);
     ctx_.run_now([&](VkCommandBuffer cmd) {
@@ -470,15 +473,15 @@ void GridFluid::record_advect(gpu::Recorder& rec, Field& f, const Field& by) {
             rec.dispatch(*f.stages[st], W, H, p);
         };
         stage(kForward, a, src);                     // A = A(phi^n)
-        if (cfg_.advection == Advection::MacCormack) {
+        if (f.scheme == Advection::MacCormack) {
             stage(kMacCormack, b, a);                // B = limited MacCormack
             f.cur = b;
-        } else if (cfg_.advection == Advection::Bfecc) {
+        } else if (f.scheme == Advection::Bfecc) {
             stage(kBfeccMid, b, a);                  // B = phi~
             stage(kBfeccFinal, a, b);                // A = limited A(phi~)
             f.cur = a;
         } else {
-            f.cur = a;                               // semi-Lagrangian, cubic
+            f.cur = a;                               // semi-Lagrangian: cubic or RK2
         }
     }
     if (f.conserve != 0) {

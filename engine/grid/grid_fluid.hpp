@@ -108,6 +108,7 @@ private:
     // buffers[cur] holds the field; the others are scratch.
     struct Field {
         int planes = 0;
+        Advection scheme = Advection::SemiLagrangian;   // how it is advected, when it is
         std::vector<gpu::Buffer> buffers;   // 2, or 3 for Jacobi diffusion
         int cur = 0;
         std::unique_ptr<gpu::Kernel> diffuse, advect;   // null when the field never does that
@@ -155,7 +156,8 @@ private:
     void record_advect(gpu::Recorder& rec, Field& f, const Field& by);
     GridHeader header(const gpu::Recorder& rec) const;
     std::array<float, 8> dye_coefficients() const;
-    Field make_field(int planes, bool diffuses, bool advects, std::uint32_t kinds, std::uint32_t conserve = 0);
+    Field make_field(int planes, bool diffuses, bool advects, std::uint32_t kinds, std::uint32_t conserve = 0,
+                     Advection scheme = Advection::SemiLagrangian);
     template <class Self>
     static auto& field_of(Self& self, FieldId id);
     const Field& field(FieldId id) const;

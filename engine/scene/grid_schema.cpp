@@ -1,5 +1,7 @@
 // The grid fluid's schema (docs/scenes.md "grid"): size, solver settings, dye layers, the
 // grid's own obstacles, emitters and splats.
+#include <type_traits>
+
 #include "scene/schema.hpp"
 
 namespace slosh::scene {
@@ -65,7 +67,7 @@ void splat_schema(V& v, S& s, const GridConfig& g) {
 template <class V, class G>
 void grid_schema(V& v, G& g) {
     v.keys({"size", "cell_size", "viscosity", "solver", "diffusion_iterations", "pressure_iterations",
-            "pressure_warm_start", "advection", "interpolation", "initial_u", "initial_v", "layers", "obstacles", "emitters", "splats"});
+            "pressure_warm_start", "advection", "velocity_advection", "interpolation", "backtrace", "initial_u", "initial_v", "layers", "obstacles", "emitters", "splats"});
     v.size("size", g.width, g.height, {2, kMaxGridSide, {}}, "[W, H] in cells", Need::Required);
     // 0 in a config means the default 1/H; a file that gives cell_size must give one > 0.
     if (g.cell_size != 0.0f || v.has("cell_size")) v.number("cell_size", g.cell_size, above(0.0));
@@ -82,11 +84,22 @@ void grid_schema(V& v, G& g) {
     v.integer("diffusion_iterations", g.diffusion_iterations, {1, 10000, {}});
     v.integer("pressure_iterations", g.pressure_iterations, {1, 10000, {}});
     v.boolean("pressure_warm_start", g.pressure_warm_start);
-    v.choice("advection", g.advection,
-             {{"semi_lagrangian", Advection::SemiLagrangian}, {"maccormack", Advection::MacCormack}, {"bfecc", Advection::Bfecc}},
-             "advection scheme");
+    const std::initializer_list<std::pair<std::string_view, Advection>> schemes = {
+        {"semi_lagrangian", Advection::SemiLagrangian}, {"maccormack", Advection::MacCormack}, {"bfecc", Advection::Bfecc}};
+    v.choice("advection", g.advection, schemes, "advection scheme");
+    // Written and checked only when set; read into the dye's scheme, then kept.
+    if (g.velocity_advection || v.has("velocity_advection")) {
+        if constexpr (std::is_const_v<G>) {
+            v.choice("velocity_advection", *g.velocity_advection, schemes, "advection scheme");
+        } else {
+            Advection a = g.advection;
+            v.choice("velocity_advection", a, schemes, "advection scheme");
+            g.velocity_advection = a;
+        }
+    }
     v.choice("interpolation", g.interpolation,
              {{"linear", Interpolation::Linear}, {"monotone_cubic", Interpolation::MonotoneCubic}}, "interpolation");
+    v.choice("backtrace", g.backtrace, {{"euler", Backtrace::Euler}, {"rk2", Backtrace::Rk2}}, "back-trace");
     // Initial velocity planes, loaded when the simulation is created (a --dump resumed).
     if (!g.initial_u.empty() || v.has("initial_u")) v.text("initial_u", g.initial_u, kInitialAllowed);
     if (!g.initial_v.empty() || v.has("initial_v")) v.text("initial_v", g.initial_v, kInitialAllowed);

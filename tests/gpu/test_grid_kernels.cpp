@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include "support/gpu_fixture.hpp"
@@ -238,18 +239,21 @@ TEST_CASE_METHOD(test::GpuFixture, "solid cells stay exactly zero on the GPU", "
     CHECK(nonzero == 0);
 }
 
-TEST_CASE_METHOD(test::GpuFixture, "MacCormack, BFECC and the monotone cubic match the reference, through walls and obstacles",
+TEST_CASE_METHOD(test::GpuFixture, "MacCormack, BFECC, the monotone cubic and the RK2 back-trace match the reference, through walls and obstacles",
                  "[kernels][grid][advection]") {
     const Advection scheme = GENERATE(Advection::SemiLagrangian, Advection::MacCormack, Advection::Bfecc);
     const Interpolation interp = GENERATE(Interpolation::Linear, Interpolation::MonotoneCubic);
-    if (scheme == Advection::SemiLagrangian && interp == Interpolation::Linear) return;   // Stam's: the test above
-    INFO("scheme " << int(scheme) << ", interpolation " << int(interp));
+    const Backtrace trace = GENERATE(Backtrace::Euler, Backtrace::Rk2);
+    // Stam's: the test above.
+    if (scheme == Advection::SemiLagrangian && interp == Interpolation::Linear && trace == Backtrace::Euler) return;
+    INFO("scheme " << int(scheme) << ", interpolation " << int(interp) << ", back-trace " << int(trace));
     // An odd-sized grid (23x19) with the box and the circle; layer "b" keeps its total.
     Setup s(Solver::Jacobi);
     s.cfg.width = 23;
     s.cfg.height = 19;
     s.cfg.advection = scheme;
     s.cfg.interpolation = interp;
+    s.cfg.backtrace = trace;
     s.cfg.layers[1].conserve = true;
     s.g = reference::Grid<double>(s.cfg);
     grid::GridFluid fluid(*ctx, s.cfg, s.dt, {});
@@ -275,7 +279,7 @@ TEST_CASE_METHOD(test::GpuFixture, "MacCormack, BFECC and the monotone cubic mat
         return r;
     };
     const Plane<double> u0f = rounded(u0), v0f = rounded(v0);
-    const reference::AdvectScheme as{scheme, interp};
+    const reference::AdvectScheme as{scheme, interp, trace};
     for (int l = 0; l < 3; ++l) {
         const Plane<double> src = rounded(dye0[std::size_t(l)]);
         Plane<double> ref;
@@ -296,12 +300,26 @@ TEST_CASE_METHOD(test::GpuFixture, "MacCormack, BFECC and the monotone cubic mat
 
 TEST_CASE_METHOD(test::GpuFixture, "whole steps with MacCormack or BFECC and a conserved layer match the reference GridSolver",
                  "[kernels][grid][advection]") {
-    const Advection scheme = GENERATE(Advection::MacCormack, Advection::Bfecc);
-    const Interpolation interp = GENERATE(Interpolation::Linear, Interpolation::MonotoneCubic);
-    INFO("scheme " << int(scheme) << ", interpolation " << int(interp));
+    struct Case {
+        Advection dye;
+        std::optional<Advection> velocity;   // grid.velocity_advection
+        Interpolation interp;
+        Backtrace trace;
+    };
+    const Case c = GENERATE(Case{Advection::MacCormack, {}, Interpolation::Linear, Backtrace::Euler},
+                            Case{Advection::MacCormack, {}, Interpolation::MonotoneCubic, Backtrace::Euler},
+                            Case{Advection::Bfecc, {}, Interpolation::Linear, Backtrace::Euler},
+                            Case{Advection::Bfecc, {}, Interpolation::MonotoneCubic, Backtrace::Euler},
+                            // per-field schemes: sharp dye on Stam's velocity, and the reverse
+                            Case{Advection::Bfecc, Advection::SemiLagrangian, Interpolation::Linear, Backtrace::Rk2},
+                            Case{Advection::SemiLagrangian, Advection::MacCormack, Interpolation::Linear, Backtrace::Euler});
+    INFO("dye " << int(c.dye) << ", velocity " << int(c.velocity.value_or(c.dye)) << ", interpolation " << int(c.interp)
+                << ", back-trace " << int(c.trace));
     Setup s(Solver::RedBlackGaussSeidel);
-    s.cfg.advection = scheme;
-    s.cfg.interpolation = interp;
+    s.cfg.advection = c.dye;
+    s.cfg.velocity_advection = c.velocity;
+    s.cfg.interpolation = c.interp;
+    s.cfg.backtrace = c.trace;
     s.cfg.layers[2].conserve = true;
     s.cfg.emitters[0].layer = 0;
     s.cfg.emitters[0].rate = 4.0f;

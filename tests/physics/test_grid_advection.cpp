@@ -47,12 +47,16 @@ struct RotationResult {
     double slot;    // mean phi over the slot's inner cells / mean over the disc's inner cells (0 exact,
                     // 1 when the thin feature has filled in to the disc's level)
     double lo, hi;  // extrema of phi
+    double radius;  // the dye centroid's distance from the rotation centre, m
+    double radius0; // the same at the start (0.255: the slot takes mass from the inner side)
 };
 
 // One full turn (omega = 2 pi rad/s, T = 1 s) of the slotted disc on n^2 cells of a 1 m box, at
 // CFL `cfl` measured at r = 0.5 m: u = -omega (y - 0.5), v = omega (x - 0.5) at the cell centres.
-RotationResult rotate_once(test::GpuFixture& fx, int n, double cfl, Advection a, Interpolation i, bool conserve) {
+RotationResult rotate_once(test::GpuFixture& fx, int n, double cfl, Advection a, Interpolation i, bool conserve,
+                           Backtrace trace = Backtrace::Euler) {
     GridConfig cfg;
+    cfg.backtrace = trace;
     cfg.width = cfg.height = n;
     cfg.emitters = {dormant_force()};
     cfg.advection = a;
@@ -76,7 +80,7 @@ RotationResult rotate_once(test::GpuFixture& fx, int n, double cfl, Advection a,
     RotationResult r{};
     const double m0 = reference::fluid_sum(g, phi0);
     r.loss = (m0 - reference::fluid_sum(g, phi)) / m0;
-    double err = 0, slot = 0, disc = 0;
+    double err = 0, slot = 0, disc = 0, mx = 0, my = 0, m = 0;
     int slot_cells = 0, disc_cells = 0;
     r.lo = INFINITY;
     r.hi = -INFINITY;
@@ -88,6 +92,9 @@ RotationResult rotate_once(test::GpuFixture& fx, int n, double cfl, Advection a,
             r.lo = std::min(r.lo, phi[c]);
             r.hi = std::max(r.hi, phi[c]);
             const glm::dvec2 p = analytic::cell_centre(g, ii, j);
+            mx += phi[c] * p.x;
+            my += phi[c] * p.y;
+            m += phi[c];
             if (std::abs(p.x - 0.5) <= 0.025 - h && p.y >= 0.62 && p.y <= 0.85 - h) {
                 slot += phi[c];
                 ++slot_cells;
@@ -99,6 +106,17 @@ RotationResult rotate_once(test::GpuFixture& fx, int n, double cfl, Advection a,
             }
         }
     r.l1 = err / m0;
+    r.radius = std::hypot(mx / m - 0.5, my / m - 0.5);
+    mx = my = m = 0;
+    for (int j = 1; j <= n; ++j)
+        for (int ii = 1; ii <= n; ++ii) {
+            const double w = phi0[std::size_t(g.idx(ii, j))];
+            const glm::dvec2 p = analytic::cell_centre(g, ii, j);
+            mx += w * p.x;
+            my += w * p.y;
+            m += w;
+        }
+    r.radius0 = std::hypot(mx / m - 0.5, my / m - 0.5);
     r.slot = (slot / std::max(1, slot_cells)) / std::max(1e-12, disc / std::max(1, disc_cells));
     return r;
 }
@@ -138,6 +156,41 @@ TEST_CASE_METHOD(test::GpuFixture, "a slotted disc carried once round: MacCormac
     // The limiter: no value outside the initial [0, 1] (float rounding only).
     CHECK(mc.lo > -1e-6);
     CHECK(mc.hi < 1.0 + 1e-6);
+}
+
+TEST_CASE_METHOD(test::GpuFixture, "the RK2 back-trace keeps a rotating shape on its circle, where Euler's spirals it inwards",
+                 "[physics][grid][advection]") {
+    // An Euler back-trace through a rigid rotation lands at radius r sqrt(1 + (omega dt)^2): each
+    // step samples from further out, so the shape drifts inwards by r (omega dt)^2 / 2 a step,
+    // 0.0122 m (0.78 cells) over one turn on 64^2 at CFL 0.5 (403 steps). The midpoint rule's
+    // radius is r sqrt(1 + (omega dt)^4 / 4): no drift to this order (docs/kernels.md "Back-trace").
+    // ~3 s on lavapipe.
+    const int n = 64;
+    const double h = 1.0 / n;
+    const RotationResult euler = rotate_once(*this, n, 0.5, Advection::SemiLagrangian, Interpolation::Linear, false);
+    const RotationResult rk2 =
+        rotate_once(*this, n, 0.5, Advection::SemiLagrangian, Interpolation::Linear, false, Backtrace::Rk2);
+    const RotationResult bfecc = rotate_once(*this, n, 0.5, Advection::Bfecc, Interpolation::Linear, true);
+    const RotationResult bfecc_rk2 =
+        rotate_once(*this, n, 0.5, Advection::Bfecc, Interpolation::Linear, true, Backtrace::Rk2);
+    INFO("centroid radius (start " << euler.radius0 << "): Euler " << euler.radius << ", RK2 " << rk2.radius
+                                   << ", BFECC " << bfecc.radius << ", BFECC+RK2 " << bfecc_rk2.radius << "; L1 Euler "
+                                   << euler.l1 << ", RK2 " << rk2.l1 << ", BFECC " << bfecc.l1 << ", BFECC+RK2 "
+                                   << bfecc_rk2.l1 << "; loss Euler " << euler.loss << ", RK2 " << rk2.loss);
+    const double predicted = euler.radius0 * (1 - std::exp(-403 * 0.5 * std::pow(2 * std::numbers::pi / 403, 2)));
+    // Euler's inward drift is the trace's (0.62 cells measured against 0.78 predicted: the
+    // smearing spreads the mass both ways); the midpoint rule leaves < 0.1 cells (0.03 measured).
+    CHECK(euler.radius0 - euler.radius > 0.6 * predicted);
+    CHECK(euler.radius0 - euler.radius < 1.2 * predicted);
+    CHECK(std::abs(rk2.radius - rk2.radius0) < 0.1 * h);
+    // BFECC's forward-backward error estimate corrects the Euler map's own error too (drift 0.05
+    // cells measured), so RK2 changes little there; both stay within 0.1 cells.
+    CHECK(std::abs(bfecc.radius - bfecc.radius0) < 0.1 * h);
+    CHECK(std::abs(bfecc_rk2.radius - bfecc_rk2.radius0) < 0.1 * h);
+    // The trace map's area change: Euler's det 1 + (omega dt)^2 loses mass each step (6.5 %
+    // measured), the midpoint's 1 + (omega dt)^4 / 4 none: what is left is the bilinear
+    // interpolant's own error (+2.3 % measured).
+    CHECK(std::abs(rk2.loss) < 0.5 * euler.loss);
 }
 
 TEST_CASE_METHOD(test::GpuFixture, "the limiter keeps every value within its back trace's neighbourhood", "[physics][grid][advection]") {

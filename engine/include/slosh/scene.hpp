@@ -63,6 +63,10 @@ enum class Advection { SemiLagrangian, MacCormack, Bfecc };
 // The interpolant of every trace: bilinear (Stam), or a tensor-product monotone cubic
 // Hermite (Fritsch & Carlson 1980; Fedkiw et al. 2001) that falls back to bilinear near solids.
 enum class Interpolation { Linear, MonotoneCubic };
+// How a trace follows the velocity over dt: one Euler step from the cell (Stam), or the
+// midpoint rule (RK2: the velocity sampled half a step back), which keeps a rotation's
+// back-trace on its circle to O(dt^3) instead of O(dt^2) (docs/kernels.md "Back-trace").
+enum class Backtrace { Euler, Rk2 };
 
 struct DyeLayer {
     std::string name;
@@ -118,8 +122,13 @@ struct GridConfig {
     // Start each pressure solve from the previous step's pressure instead of 0 (Stam's).
     // Free per step; the low modes Jacobi is slow on then converge across steps.
     bool pressure_warm_start = false;
-    Advection advection = Advection::SemiLagrangian;   // of the velocity and every dye layer
-    Interpolation interpolation = Interpolation::Linear;
+    Advection advection = Advection::SemiLagrangian;   // of every dye layer, and of the velocity
+    // The velocity's own scheme where it differs from the dye's (e.g. cheap Stam velocity
+    // under sharp BFECC dye); unset = `advection`.
+    std::optional<Advection> velocity_advection;
+    Interpolation interpolation = Interpolation::Linear;   // every field's
+    Backtrace backtrace = Backtrace::Euler;                // every field's
+    Advection advection_of_velocity() const { return velocity_advection.value_or(advection); }
     // .npy files (as DyeLayer::initial) the velocity planes start from; "" = 0.
     std::string initial_u, initial_v;
     std::vector<DyeLayer> layers;
