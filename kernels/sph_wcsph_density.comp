@@ -1,13 +1,18 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
-// WCSPH ("compute_density"): the rest-volume density
-//   theta_i = V0_i W(0) + sum_j V0_j W_ij + sum_b V_b W_ib
+// WCSPH ("compute_density"): theta_i = rho_i / rho0_i from the density sum the scene chose
+// (particles.density_sum, docs/kernels.md "Multi-fluid interfaces"), V0 = m / rho0:
+//   0 rest volume:    theta_i = V0_i W(0) + sum_j V0_j W_ij + sum_b V_b W_ib
+//   1 number density: theta_i = V0_i (W(0) + sum_j W_ij) + sum_b V_b W_ib  (Solenthaler &
+//                     Pajarola 2008: delta_i = sum_j W_ij, rho_i = m_i delta_i)
+//   2 mass density:   theta_i = (m_i W(0) + sum_j m_j W_ij) / rho0_i + sum_b V_b W_ib
 // and Tait's equation of state with the speed of sound c0 (Monaghan 1994; Becker & Teschner
 // 2007), clamped at 0: p = max(B (theta^7 - 1), 0), B = rho0 c0^2 / 7; kappa = p / theta^2.
 #include "common.glsl"
 #include "sph_types.glsl"
 layout(local_size_x_id = 0) in;
+layout(constant_id = 2) const uint DENSITY_SUM = 0u;
 layout(push_constant) uniform Push { SPH_HEADER } pc;
 #include "sph.glsl"
 #include "sph_solver.glsl"
@@ -16,10 +21,25 @@ void main() {
     uint i = gl_GlobalInvocationID.x;
     if (i >= pc.count || pc.sys.mass.v[i] <= 0.0) return;
     vec2 xi = pc.sys.pos.v[i];
-    float theta = pc.sys.volume.v[i] * W_k(0.0);
-    FLUID_BEGIN(i, j, k)
-        theta += pc.sys.volume.v[j] * W_k(length(xi - pc.sys.pos.v[j]));
-    FLUID_END
+    float theta;
+    if (DENSITY_SUM == 0u) {
+        theta = pc.sys.volume.v[i] * W_k(0.0);
+        FLUID_BEGIN(i, j, k)
+            theta += pc.sys.volume.v[j] * W_k(length(xi - pc.sys.pos.v[j]));
+        FLUID_END
+    } else if (DENSITY_SUM == 1u) {
+        float delta = W_k(0.0);
+        FLUID_BEGIN(i, j, k)
+            delta += W_k(length(xi - pc.sys.pos.v[j]));
+        FLUID_END
+        theta = pc.sys.volume.v[i] * delta;
+    } else {
+        float rho = pc.sys.mass.v[i] * W_k(0.0);
+        FLUID_BEGIN(i, j, k)
+            rho += pc.sys.mass.v[j] * W_k(length(xi - pc.sys.pos.v[j]));
+        FLUID_END
+        theta = rho / rest_density(i);
+    }
     BOUNDARY_BEGIN(i, b, k)
         theta += pc.sys.bvol.v[b] * W_k(length(xi - pc.sys.bpos.v[b]));
     BOUNDARY_END

@@ -1,9 +1,14 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
-// WCSPH ("compute_forces"): gravity, the consistent symmetric pressure force on the
-// rest-volume density (kappa = p / theta^2, wall factor gamma, Akinci 2012)
-//   a^p_i = -(1/rho0_i) [ sum_j V0_j (kappa_i + kappa_j) gradW_ij + gamma kappa_i sum_b V_b gradW_ib ],
+// WCSPH ("compute_forces"): gravity, the consistent symmetric pressure force of the scene's
+// density sum (kappa = p / theta^2, wall factor gamma, Akinci 2012; docs/kernels.md
+// "Multi-fluid interfaces"), the fluid part
+//   0 rest volume:    a^p_i = -(1/rho0_i) sum_j V0_j (kappa_i + kappa_j) gradW_ij
+//   1 number density: a^p_i = -(1/m_i) sum_j (V0_i^2 kappa_i + V0_j^2 kappa_j) gradW_ij
+//                     (= -(1/m_i) sum_j (p_i/delta_i^2 + p_j/delta_j^2) gradW_ij, S&P 2008)
+//   2 mass density:   a^p_i = -sum_j m_j (kappa_i/rho0_i^2 + kappa_j/rho0_j^2) gradW_ij
+// and in every form the wall part -(gamma kappa_i / rho0_i) sum_b V_b gradW_ib,
 // Monaghan's artificial viscosity for approaching pairs (v_ij.x_ij < 0; alpha, beta = 0,
 // smoothing length hs = h/2):
 //   mu_ij = hs v_ij.x_ij / (r^2 + 0.01 hs^2),  Pi_ij = -alpha c0 mu_ij / rho_bar_ij,
@@ -13,6 +18,7 @@
 #include "sph_types.glsl"
 layout(local_size_x_id = 0) in;
 layout(constant_id = 2) const bool VISCOSITY = false;
+layout(constant_id = 3) const uint DENSITY_SUM = 0u;   // as sph_wcsph_density.comp
 layout(push_constant) uniform Push { SPH_HEADER } pc;
 #include "sph.glsl"
 #include "sph_solver.glsl"
@@ -25,13 +31,23 @@ void main() {
     float rho_i = rho0_i * pc.sys.theta.v[i];
     float mu_i = VISCOSITY ? pc.sys.fluids.f[pc.sys.fluid.v[i]].viscosity : 0.0;
     float hs = 0.5 * pc.sys.h;
+    float vi2 = pc.sys.volume.v[i] * pc.sys.volume.v[i];   // number density: V0_i^2
+    float ki_m = ki / (rho0_i * rho0_i);                    // mass density: p_i / rho_i^2
     vec2 ap = vec2(0.0), a = pc.sys.gravity;
     FLUID_BEGIN(i, j, k)
         vec2 d = xi - pc.sys.pos.v[j];
         float r = length(d);
         if (r > 0.0) {
             vec2 g = (dW_k(r) / r) * d;
-            ap += pc.sys.volume.v[j] * (ki + pc.sys.kappa.v[j]) * g;
+            if (DENSITY_SUM == 0u) {
+                ap += pc.sys.volume.v[j] * (ki + pc.sys.kappa.v[j]) * g;
+            } else if (DENSITY_SUM == 1u) {
+                float vj = pc.sys.volume.v[j];
+                ap += (vi2 * ki + vj * vj * pc.sys.kappa.v[j]) * g;
+            } else {
+                float r0j = rest_density(j);
+                ap += (pc.sys.mass.v[j] * (ki_m + pc.sys.kappa.v[j] / (r0j * r0j))) * g;
+            }
             vec2 vij = vi - pc.sys.vel.v[j];
             float vx = dot(vij, d);
             float rho_j = rest_density(j) * pc.sys.theta.v[j];
@@ -56,7 +72,9 @@ void main() {
             work += m_i * pc.dt * dot(ab, pc.sys.bvel.v[b]);
         BOUNDARY_END
     }
-    a += aw - ap / rho0_i;
+    if (DENSITY_SUM == 0u) ap /= rho0_i;
+    else if (DENSITY_SUM == 1u) ap /= pc.sys.mass.v[i];
+    a += aw - ap;
     pc.sys.acc.v[i] = a;
     pc.sys.dv_wall.v[i] = pc.dt * aw;
     pc.sys.work.v[i] += work;

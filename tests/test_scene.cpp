@@ -648,13 +648,23 @@ TEST_CASE("bad particle input gives an error naming file, key path, value and al
         {"an unknown particle key", sph_scene(R"("viscosity": 1)"),
          {"particles.viscosity: unknown key; allowed: domain, h, spacing, capacity, "
           "solver, eos, gravity, interface_tension, restitution, friction, substeps, cfl, sound_speed, "
-          "artificial_viscosity, iterations, courant, xsph, energy_margin, speed_margin, fluids, obstacles, blocks, "
+          "artificial_viscosity, density_sum, iterations, courant, xsph, energy_margin, speed_margin, fluids, obstacles, blocks, "
           "hoses, bursts, kill_zones"}},
         {"an unknown particle solver", sph_scene(R"("solver": "sph")"),
          {"particles.solver: \"sph\" is not a known particle solver",
           "allowed: \"muller\", \"wcsph\" or \"dfsph\""}},
         {"pbf is not selectable yet", sph_scene(R"("solver": "pbf")"),
          {"particles.solver: \"pbf\" is not a known particle solver"}},
+        {"an unknown density sum", sph_scene(R"("solver": "wcsph", "density_sum": "volume")"),
+         {"particles.density_sum: \"volume\" is not a known density sum",
+          "allowed: \"rest_volume\", \"number_density\" or \"mass_density\""}},
+        {"a density sum of the wrong type", sph_scene(R"("solver": "wcsph", "density_sum": 1)"),
+         {"particles.density_sum: expected a string, got number 1", "allowed: \"rest_volume\""}},
+        {"a density sum for muller", sph_scene(R"("density_sum": "number_density")"),
+         {"particles.density_sum: \"number_density\" is read by the wcsph solver only (solver is \"muller\")",
+          "allowed: \"rest_volume\" (the default) with this solver, or solver \"wcsph\""}},
+        {"a density sum for dfsph", sph_scene(R"("solver": "dfsph", "density_sum": "mass_density")"),
+         {"particles.density_sum: \"mass_density\" is read by the wcsph solver only (solver is \"dfsph\")"}},
         {"dfsph iterations zero", sph_scene(R"("solver": "dfsph", "iterations": 0)"),
          {"particles.iterations: 0 is out of range", "allowed: an integer in [1, 64]"}},
         {"dfsph iterations too many", sph_scene(R"("solver": "dfsph", "iterations": 65)"),
@@ -1088,6 +1098,14 @@ TEST_CASE("particles.solver wcsph defaults to free slip and inviscid fluids, mul
     CHECK(w.particles->fluids[0].viscosity == 0.0f);
     CHECK(w.particles->sound_speed == 30.0f);
     CHECK(w.particles->artificial_viscosity == 0.1f);
+    CHECK(w.particles->density_sum == DensitySum::RestVolume);
+    // density_sum: read, and written back for wcsph scenes.
+    const SceneConfig nd = parse_ok(sph_scene(R"("solver": "wcsph", "density_sum": "number_density")"));
+    CHECK(nd.particles->density_sum == DensitySum::NumberDensity);
+    CHECK(parse_ok(slosh::to_json(nd)).particles->density_sum == DensitySum::NumberDensity);
+    CHECK(parse_ok(sph_scene(R"("solver": "wcsph", "density_sum": "mass_density")")).particles->density_sum ==
+          DensitySum::MassDensity);
+    CHECK(parse_ok(sph_scene(R"("density_sum": "rest_volume")")).particles->density_sum == DensitySum::RestVolume);
     // Given values win over the solver's defaults.
     const std::string given = R"({"particles": {"domain": [1, 0.5], "solver": "wcsph", "friction": 0.3,
         "fluids": [{"name": "honey", "viscosity": 2}]}})";

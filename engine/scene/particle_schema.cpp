@@ -160,7 +160,7 @@ void check_bursts(const Checker& v, const ParticleConfig& p) {
 template <class V, class P>
 void particles_schema(V& v, P& p, const SceneConfig& scene) {
     v.keys({"domain", "h", "spacing", "capacity", "solver", "eos", "gravity", "interface_tension", "restitution",
-            "friction", "substeps", "cfl", "sound_speed", "artificial_viscosity", "iterations", "courant", "xsph",
+            "friction", "substeps", "cfl", "sound_speed", "artificial_viscosity", "density_sum", "iterations", "courant", "xsph",
             "energy_margin", "speed_margin", "fluids", "obstacles", "blocks", "hoses", "bursts", "kill_zones"});
     // The solver first: it sets the defaults of friction and of the fluids' viscosity. pbf is
     // in the engine but not yet checked against a reference: not selectable.
@@ -210,6 +210,22 @@ void particles_schema(V& v, P& p, const SceneConfig& scene) {
     v.number("cfl", p.cfl, Bounds{0.0, 2.0, true, false});
     v.number("sound_speed", p.sound_speed, Bounds{0.0, 10000.0});
     v.number("artificial_viscosity", p.artificial_viscosity, kUnit);
+    // wcsph's density sum (docs/kernels.md "Multi-fluid interfaces"): written for wcsph, read
+    // wherever a file gives it, refused for the other solvers (they have one form each).
+    if (p.solver == ParticleSolver::Wcsph || p.density_sum != DensitySum::RestVolume || v.has("density_sum")) {
+        v.choice("density_sum", p.density_sum,
+                 {{"rest_volume", DensitySum::RestVolume},
+                  {"number_density", DensitySum::NumberDensity},
+                  {"mass_density", DensitySum::MassDensity}},
+                 "density sum");
+        if constexpr (V::kChecking) {
+            if (p.solver != ParticleSolver::Wcsph && p.density_sum != DensitySum::RestVolume)
+                v.fail("density_sum",
+                       v.show("density_sum", std::string(density_sum_name(p.density_sum))) + " is read by the wcsph solver only (solver is \"" +
+                           particle_solver_name(p.solver) + "\")",
+                       "\"rest_volume\" (the default) with this solver, or solver \"wcsph\"");
+        }
+    }
     // The large-step solver's knobs (dfsph): written for it, read wherever a file gives them.
     const bool large_step = p.solver == ParticleSolver::Dfsph || p.solver == ParticleSolver::Pbf;
     if (large_step || v.has("iterations"))

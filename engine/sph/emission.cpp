@@ -143,4 +143,13 @@ const char* particle_solver_name(ParticleSolver s) {
     return "?";
 }
 
+const char* density_sum_name(DensitySum d) {
+    switch (d) {
+        case DensitySum::RestVolume: return "rest_volume";
+        case DensitySum::NumberDensity: return "number_density";
+        case DensitySum::MassDensity: return "mass_density";
+    }
+    return "?";
+}
+
 }  // namespace slosh

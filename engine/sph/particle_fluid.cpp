@@ -318,8 +318,9 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
             pbf_correct_ = kernel("sph_pbf_correct", sizeof(PositionsPush));
             pbf_update_ = kernel("sph_pbf_update", sizeof(PositionsPush));
         } else {
-            wcsph_density_ = kernel("sph_wcsph_density", sizeof(SphPush));
-            wcsph_forces_ = kernel("sph_wcsph_forces", sizeof(SphPush), {viscous ? 1u : 0u});
+            const auto sum = std::uint32_t(cfg.density_sum);   // 0 rest volume, 1 number, 2 mass density
+            wcsph_density_ = kernel("sph_wcsph_density", sizeof(SphPush), {sum});
+            wcsph_forces_ = kernel("sph_wcsph_forces", sizeof(SphPush), {viscous ? 1u : 0u, sum});
         }
     }
     scratch_stats_ = device(status_bytes());

@@ -1,9 +1,10 @@
 // The weakly compressible solver's passes (particles.solver "wcsph", docs/kernels.md "Weakly
 // compressible SPH") on the GPU against an independent double-precision CPU reference written
-// here (brute-force neighbours, its own cubic spline), particle by particle: the rest-volume
-// density with boundary particles, Tait's pressure, the symmetric pressure force, Monaghan's
-// artificial viscosity, Morris's physical viscosity and the symplectic Euler step with
-// Coulomb wall friction.
+// here (brute-force neighbours, its own cubic spline), particle by particle: the density with
+// boundary particles in each of the three density sums (rest volume, number density after
+// Solenthaler & Pajarola 2008, mass density), Tait's pressure, the symmetric pressure force
+// of each sum, Monaghan's artificial viscosity, Morris's physical viscosity and the
+// symplectic Euler step with Coulomb wall friction.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -100,9 +101,11 @@ TEST_CASE_METHOD(test::GpuFixture, "wcsph density, pressure, forces and step mat
                  "[kernels][sph][wcsph]") {
     const bool viscous = GENERATE(false, true);
     const float mu_f = GENERATE(0.0f, 0.4f);   // free slip; Coulomb friction at the walls
+    const DensitySum sum = GENERATE(DensitySum::RestVolume, DensitySum::NumberDensity, DensitySum::MassDensity);
     std::mt19937 rng(viscous ? 7 : 5);
     ParticleConfig cfg = wcsph_config(viscous);
     cfg.friction = mu_f;
+    cfg.density_sum = sum;
     sph::ParticleFluid fluid(*ctx, cfg, kDomain, {});
     const std::vector<sph::NewParticle> in = particles(cfg, rng);
     fluid.import_now(fluid.allocate(in, 0));
@@ -132,16 +135,21 @@ TEST_CASE_METHOD(test::GpuFixture, "wcsph density, pressure, forces and step mat
         rho0[i] = cfg.fluids[std::size_t(in[i].fluid)].rest_density;
         V[i] = in[i].m / rho0[i];
     }
+    // theta_i = rho_i / rho0_i: rest volume sum_j V_j W_ij; number density V_i sum_j W_ij
+    // (rho_i = m_i delta_i); mass density sum_j m_j W_ij / rho0_i; j includes i. Then the
+    // boundary particles' volumes in every sum (Akinci 2012).
     for (std::size_t i = 0; i < n; ++i) {
-        double t = V[i] * K.W(0);
-        for (std::size_t j = 0; j < n; ++j)
-            if (j != i) t += V[j] * K.W(glm::length(in[i].x - in[j].x));
+        double t = 0;
+        for (std::size_t j = 0; j < n; ++j) {
+            const double w = K.W(glm::length(in[i].x - in[j].x));
+            t += (sum == DensitySum::RestVolume ? V[j] : sum == DensitySum::NumberDensity ? V[i] : in[j].m / rho0[i]) * w;
+        }
         for (std::size_t b = 0; b < B.size(); ++b) t += double(B.V[b]) * K.W(glm::length(in[i].x - glm::dvec2(B.x[b])));
         theta[i] = t;
         p[i] = std::max(rho0[i] * c0 * c0 / 7.0 * (std::pow(t, 7) - 1.0), 0.0);
         kappa[i] = p[i] / (t * t);
     }
-    double worst_theta = 0, worst_p = 0, worst_a = 0, worst_x = 0, worst_v = 0, a_scale = 0, p_max = 0;
+    double worst_theta = 0, worst_p = 0, worst_a = 0, worst_x = 0, worst_v = 0, a_scale = 0, p_max = 0, theta_max = 0;
     std::vector<glm::dvec2> acc(n), wall(n);
     for (std::size_t i = 0; i < n; ++i) {
         const double rho_i = rho0[i] * theta[i];
@@ -152,8 +160,17 @@ TEST_CASE_METHOD(test::GpuFixture, "wcsph density, pressure, forces and step mat
             const double r = glm::length(dx);
             if (j == i || r >= cfg.h || r == 0) continue;
             const glm::dvec2 g = K.grad(dx);
-            // m_j (p_i / rho_i^2 + p_j / rho_j^2) grad W, written on rest volumes.
-            a -= V[j] * (kappa[i] + kappa[j]) / rho0[i] * g;
+            // The symmetric pressure force of each sum, from its own definitions: rest volume
+            // m_i a_i = -sum_j V_i V_j (kappa_i + kappa_j) grad W; number density (S&P 2008
+            // with volumes 1 / delta = V theta^-1) m_i a_i = -sum_j (p_i / delta_i^2 + p_j /
+            // delta_j^2) grad W; mass density a_i = -sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2) grad W.
+            const double delta_i = theta[i] / V[i], delta_j = theta[j] / V[j];
+            if (sum == DensitySum::RestVolume)
+                a -= V[i] * V[j] * (kappa[i] + kappa[j]) / in[i].m * g;
+            else if (sum == DensitySum::NumberDensity)
+                a -= (p[i] / (delta_i * delta_i) + p[j] / (delta_j * delta_j)) / in[i].m * g;
+            else
+                a -= in[j].m * (p[i] / std::pow(rho0[i] * theta[i], 2) + p[j] / std::pow(rho0[j] * theta[j], 2)) * g;
             const glm::dvec2 vij = in[i].v - in[j].v;
             const double vx = glm::dot(vij, dx), rho_j = rho0[j] * theta[j];
             if (vx < 0) {
@@ -176,7 +193,8 @@ TEST_CASE_METHOD(test::GpuFixture, "wcsph density, pressure, forces and step mat
     int compressed = 0, slowed = 0;
     for (std::size_t i = 0; i < n; ++i) {
         compressed += p[i] > 0;
-        worst_theta = std::max(worst_theta, std::abs(double(d.theta[i]) - theta[i]));
+        worst_theta = std::max(worst_theta, std::abs(double(d.theta[i]) - theta[i]) / theta[i]);
+        theta_max = std::max(theta_max, theta[i]);
         worst_p = std::max(worst_p, std::abs(double(d.p[i]) - p[i]) / p_max);
         worst_a = std::max(worst_a, glm::length(glm::dvec2(d.a[i]) - acc[i]) / a_scale);
         // The step: v += dt a; Coulomb: the tangential velocity (to the wall's normal impulse
@@ -194,20 +212,71 @@ TEST_CASE_METHOD(test::GpuFixture, "wcsph density, pressure, forces and step mat
         worst_v = std::max(worst_v, glm::length(glm::dvec2(after.v[i]) - v1));
         worst_x = std::max(worst_x, glm::length(glm::dvec2(after.x[i]) - x1));
     }
+    INFO("density sum " << density_sum_name(sum));
     INFO(n << " particles, " << B.size() << " boundary particles, " << compressed << " compressed, c0 " << c0
             << " m/s, mu_f " << mu_f << ", " << slowed << " slowed by friction, max p " << p_max << " Pa, max |a| " << a_scale << " m/s^2");
-    INFO("worst: theta " << worst_theta << ", p " << worst_p << " of max p, a " << worst_a << " of max |a|, v " << worst_v
+    INFO("max theta " << theta_max << ", worst: theta " << worst_theta << " relative, p " << worst_p << " of max p, a " << worst_a << " of max |a|, v " << worst_v
                          << " m/s, x " << worst_x << " m");
     CHECK(compressed > int(n) / 2);   // the pressure term is exercised
     if (mu_f > 0) CHECK(slowed > 20);   // friction changes the step of the wall rows by > 1e-4 m/s
-    // theta: a sum of ~12 float terms near 1: a few ulps. p = B (theta^7 - 1) amplifies
-    // theta's rounding 7x; the force sums ~20 terms of size p/rho h against their total.
-    CHECK(worst_theta < 2e-6);
+    // theta: a sum of ~12 float terms from float inputs (positions, masses) the reference
+    // holds in double, near 1 (up to 2.1 in the mass density, where a water particle sums its
+    // heavy neighbours' masses): measured 1.6e-6 relative (rest volume, number density), 2.3e-6
+    // (mass density). p = B (theta^7 - 1) amplifies theta's rounding 7x; the force sums ~20
+    // terms of size p/rho h against their total.
+    CHECK(worst_theta < 3e-6);
     CHECK(worst_p < 1e-4);
     CHECK(worst_a < 1e-4);
     // One step of 2e-4 s: |dv| = dt |a| error ~1e-4 dt max|a|, plus float rounding of v and x.
     CHECK(worst_v < 1e-4 * double(dt) * a_scale + 1e-6);
     CHECK(worst_x < 1e-6);
+}
+
+// One fluid of one rest volume (as blocks and hoses make it): the number density of
+// Solenthaler & Pajarola is the rest-volume sum written another way (V0 sum_j W_ij = sum_j V0
+// W_ij; V0^2 (kappa_i + kappa_j) / m = V0 (kappa_i + kappa_j) / rho0), so the two differ only
+// in float rounding: theta within 2e-6 (a few ulps of ~1), the acceleration within 1e-5 of
+// the largest. The mass density of uniform masses is the same sum again.
+TEST_CASE_METHOD(test::GpuFixture, "wcsph's density sums agree for one fluid of uniform mass",
+                 "[kernels][sph][wcsph]") {
+    std::mt19937 rng(11);
+    ParticleConfig cfg = wcsph_config(false);
+    cfg.fluids.resize(1);
+    std::vector<sph::NewParticle> in = particles(cfg, rng);
+    const double m = double(cfg.fluids[0].rest_density) * cfg.lattice() * cfg.lattice();
+    for (sph::NewParticle& q : in) {
+        q.fluid = 0;
+        q.m = m;
+    }
+    auto run_with = [&](DensitySum sum) {
+        ParticleConfig c = cfg;
+        c.density_sum = sum;
+        sph::ParticleFluid fluid(*ctx, c, kDomain, {});
+        fluid.import_now(fluid.allocate(in, 0));
+        run([&](gpu::Recorder& rec) {
+            fluid.record_bin(rec);
+            fluid.record_find_neighbours(rec);
+            fluid.record_wcsph_density(rec);
+            fluid.record_wcsph_forces(rec, 2e-4f);
+        });
+        CHECK(first_bad_tag() == gpu::kNoTag);
+        return fluid.download_solver();
+    };
+    const sph::ParticleData base = run_with(DensitySum::RestVolume);
+    for (DensitySum sum : {DensitySum::NumberDensity, DensitySum::MassDensity}) {
+        const sph::ParticleData d = run_with(sum);
+        REQUIRE(d.theta.size() == base.theta.size());
+        double worst_theta = 0, worst_a = 0, a_scale = 0;
+        for (std::size_t i = 0; i < d.theta.size(); ++i) {
+            worst_theta = std::max(worst_theta, std::abs(double(d.theta[i]) - double(base.theta[i])));
+            worst_a = std::max(worst_a, double(glm::length(d.a[i] - base.a[i])));
+            a_scale = std::max(a_scale, double(glm::length(base.a[i])));
+        }
+        INFO(density_sum_name(sum) << " against rest_volume, " << d.theta.size() << " particles: theta " << worst_theta
+                                   << ", a " << worst_a / a_scale << " of max |a| " << a_scale);
+        CHECK(worst_theta < 2e-6);
+        CHECK(worst_a < 1e-5 * a_scale);
+    }
 }
 
 // c0 = 10 sqrt(v_src^2 + 2 g H): H the highest initial fluid, or with none (a scene the game

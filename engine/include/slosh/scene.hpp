@@ -151,6 +151,15 @@ enum class ParticleKernel {
     Wendland,   // Wendland C2 (pays off only with h >= 3 spacings)
 };
 
+// How wcsph sums a particle's density (docs/kernels.md "Multi-fluid interfaces"), with
+// theta_i = rho_i / rho0_i and V0 = m / rho0 the rest volume:
+enum class DensitySum {
+    RestVolume,      // theta_i = sum_j V0_j W_ij: the default (equal to NumberDensity when all
+                     // particles have one rest volume, as blocks and hoses make them)
+    NumberDensity,   // Solenthaler & Pajarola 2008: delta_i = sum_j W_ij, rho_i = m_i delta_i
+    MassDensity,     // rho_i = sum_j m_j W_ij (Müller 2003): a gap at density contrasts
+};
+
 enum class EquationOfState {
     Linear,    // p = k (rho - rho0), as the papers
     Clamped,   // p = max(k (rho - rho0), 0): no tension in the bulk (default; see docs/kernels.md)
@@ -238,6 +247,7 @@ struct ParticleConfig {
     float xsph = 0.01f;              // dfsph, pbf: XSPH velocity filter c, [0, 0.5]
     float sound_speed = 0.0f;        // wcsph: c0, m/s; 0 = 10 x the expected peak speed
     float artificial_viscosity = 0.05f;   // wcsph: Monaghan's alpha, [0, 1]
+    DensitySum density_sum = DensitySum::RestVolume;   // wcsph only
     // Reorder the particles by neighbour cell every this many substeps (memory locality; ids
     // and the index -> slot map follow); 0 = never. dfsph, pbf, wcsph.
     int reorder_every = 0;
@@ -271,6 +281,7 @@ struct ParticleConfig {
 };
 
 const char* particle_solver_name(ParticleSolver s);   // "dfsph", "pbf", "wcsph", "muller"
+const char* density_sum_name(DensitySum d);           // "rest_volume", "number_density", "mass_density"
 
 // A hose whose rate its lattice cannot hold (rows closer than the lattice spacing, which
 // explodes the jet) is clamped to the rate that fits: speed x (particles across) / spacing
