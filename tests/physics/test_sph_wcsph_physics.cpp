@@ -1,12 +1,16 @@
 // The weakly compressible solver (particles.solver "wcsph") against physics through the public
 // Simulation: a pool at rest stays at rest and at its rest density with no physical viscosity,
-// and a dam break runs against the published front (docs/accuracy.md). Small systems: lavapipe
+// a dam break runs against the published front, and two fluids of different rest density
+// meet without a spurious gap in the number-density sum (docs/accuracy.md). Small systems: lavapipe
 // runs ~60 us per dispatch and wcsph takes ~40-90 substeps per frame (c0 = 10 v_max).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
+#include <ostream>
+#include <vector>
 
 #include <glm/geometric.hpp>
 
@@ -32,6 +36,127 @@ ParticleConfig wcsph_pool() {
     pc.fluids = {water};
     pc.blocks = {{{0.0f, 0.0f}, {0.4f, 0.24f}, 0, {0, 0}}};   // 20 x 12 = 240 particles, 0.24 m deep
     return pc;
+}
+
+// Two fluids in a 0.4 m x 0.5 m tank, h = 0.04, spacing 0.02 m: 0.16 m of one (8 rows of 20)
+// under 0.16 m of the other, rest densities 1000 (heavy) and 1000 / ratio (light), inviscid
+// (Monaghan's alpha only), free slip. With `seed` the interface has a 2-row step at
+// mid-width (the Rayleigh-Taylor seed of the Müller-mode buoyancy test in
+// test_sph_physics.cpp), else it is flat. `watchdog` false turns the energy and speed
+// monitor off, to measure what the mass density does instead of stopping at its blow-up.
+struct Layers {
+    double kick = 0;       // peak speed in the first 0.1 s, m/s
+    double gap = 0;        // at 0.1 s: mean distance from each interface particle to the nearest particle of the other fluid, in spacings (1 at the start)
+    double rho_err = 0;    // after the first frame: max |rho/rho0 - 1| over the interface particles
+    double crossed = -1;   // when the heavy centroid first lies below the light one, s
+    double separation = 0; // at the end: light minus heavy centroid height, m
+    double peak = 0;       // peak speed over the run, m/s
+    double final_speed = 0;  // peak speed at the end, m/s
+    double drift = 0;      // at the end: the largest distance an interface particle moved from its start, in spacings
+    int interface = 0;     // interface particles: the nearest particle of the other fluid within 1.01 spacings at the start
+    bool blowup = false;
+};
+
+struct LayerCase {
+    DensitySum sum = DensitySum::NumberDensity;
+    double ratio = 2;
+    bool heavy_on_top = true;
+    bool seed = false;
+    bool watchdog = true;
+    int frames = 6;
+};
+
+Layers layers(const LayerCase& c) {
+    ParticleConfig pc;
+    pc.solver = ParticleSolver::Wcsph;
+    pc.density_sum = c.sum;
+    pc.domain = {0.4f, 0.5f};
+    pc.h = 0.04f;
+    pc.capacity = 512;
+    pc.friction = 0.0f;
+    if (!c.watchdog) {
+        pc.energy_margin = 0.0f;
+        pc.speed_margin = 0.0f;
+    }
+    FluidType heavy, light;
+    heavy.name = "heavy";
+    heavy.viscosity = 0.0f;
+    light.name = "light";
+    light.rest_density = float(1000.0 / c.ratio);
+    light.viscosity = 0.0f;
+    pc.fluids = {heavy, light};
+    const int top = c.heavy_on_top ? 0 : 1, bottom = 1 - top;
+    if (c.seed)
+        pc.blocks = {{{0.0f, 0.0f}, {0.4f, 0.14f}, bottom, {0, 0}},
+                     {{0.0f, 0.14f}, {0.2f, 0.18f}, bottom, {0, 0}},
+                     {{0.2f, 0.14f}, {0.4f, 0.18f}, top, {0, 0}},
+                     {{0.0f, 0.18f}, {0.4f, 0.32f}, top, {0, 0}}};
+    else
+        pc.blocks = {{{0.0f, 0.0f}, {0.4f, 0.16f}, bottom, {0, 0}}, {{0.0f, 0.16f}, {0.4f, 0.32f}, top, {0, 0}}};
+    auto sim = start(scene_of(pc));
+    const double s = pc.lattice();
+    auto nearest_other = [](const std::vector<P>& ps, std::size_t i) {
+        double best = std::numeric_limits<double>::infinity();
+        for (const P& q : ps)
+            if (q.fluid != ps[i].fluid) best = std::min(best, glm::length(q.x - ps[i].x));
+        return best;
+    };
+    auto centroid_y = [](const std::vector<P>& v, int f) {
+        double m = 0, y = 0;
+        for (const P& p : v)
+            if (p.fluid == f) {
+                m += p.m;
+                y += p.m * p.x.y;
+            }
+        return y / m;
+    };
+    std::vector<P> ps = particles(*sim);
+    REQUIRE(ps.size() == 320);
+    const std::vector<P> start_ps = ps;
+    // The interface particles by slot (no kill zones and no reorder: slots keep their particles).
+    std::vector<std::size_t> at;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+        if (nearest_other(ps, i) < 1.01 * s) at.push_back(i);
+    Layers out;
+    out.interface = int(at.size());
+    for (int f = 0; f < c.frames; ++f) {
+        if (!sim->advance(false)) {
+            out.blowup = true;
+            break;
+        }
+        if (f >= 6 && f % 5 != 4 && f != c.frames - 1) continue;
+        ps = particles(*sim);
+        REQUIRE(ps.size() == 320);
+        const double v = max_speed(ps);
+        out.peak = std::max(out.peak, v);
+        if (f < 6) out.kick = std::max(out.kick, v);
+        if (f == 0)
+            for (std::size_t i : at) {
+                const double r0 = double(pc.fluids[std::size_t(ps[i].fluid)].rest_density);
+                out.rho_err = std::max(out.rho_err, std::abs(ps[i].rho / r0 - 1.0));
+            }
+        if (f == 5) {
+            double g = 0;
+            for (std::size_t i : at) g += nearest_other(ps, i);
+            out.gap = g / double(at.size()) / s;
+        }
+        const double hy = centroid_y(ps, 0), ly = centroid_y(ps, 1);
+        if (out.crossed < 0 && hy < ly) out.crossed = (f + 1) / 60.0;
+        out.separation = ly - hy;
+        out.final_speed = v;
+        out.drift = 0;
+        for (std::size_t i : at) out.drift = std::max(out.drift, glm::length(ps[i].x - start_ps[i].x) / s);
+    }
+    sim->finish();
+    if (!out.blowup) check_validation(*sim);
+    return out;
+}
+
+std::ostream& operator<<(std::ostream& o, const Layers& l) {
+    return o << "first 0.1 s peak " << l.kick << " m/s, gap " << l.gap << " spacings, interface |rho/rho0 - 1| " << l.rho_err
+             << ", crossed at " << l.crossed << " s, separation " << l.separation << " m, peak " << l.peak
+             << " m/s, final speed " << l.final_speed << " m/s, interface drift " << l.drift << " spacings"
+             << (l.blowup ? ", BLEW UP" : "");
 }
 
 }  // namespace
@@ -131,4 +256,98 @@ TEST_CASE("a wcsph scene runs byte-identically twice", "[sph][wcsph]") {
     REQUIRE(a.count == b.count);
     REQUIRE(a.rows.size() == b.rows.size());
     CHECK(std::memcmp(a.rows.data(), b.rows.data(), a.rows.size() * sizeof(a.rows[0])) == 0);
+}
+
+// Solenthaler & Pajarola 2008 (docs/kernels.md "Multi-fluid interfaces"): with the mass-density
+// sum rho_i = sum_j m_j W_ij a light particle beside heavy ones sums too much mass (and a heavy
+// one too little), so the interface pushes itself apart before anything moves; the number
+// density delta_i = sum_j W_ij (rho_i = m_i delta_i) sees no contrast. A flat interface, heavy
+// over light (unstable, but nothing seeds the instability within 0.1 s), the first 0.1 s,
+// watchdog off, against the same tank of one density (ratio 1: the lattice settling under
+// gravity from theta = 1, p = 0). Measured (docs/accuracy.md "Multi-fluid interfaces"):
+//                     ratio 1   ratio 2: number / mass     ratio 10: number / mass
+//   peak, 0.1 s       0.43      0.46 / 2.90 m/s             1.34 / 397 m/s (blew up)
+//   gap, spacings     0.989     0.998 / 1.368               1.034 / -
+//   |rho/rho0 - 1|    0.4 %     0.26 % / 12.7 %             0.19 % / 1399 %
+// The number density's larger kick at ratio 10 is the settling itself: one c0 for both fluids
+// makes the light layer a softer spring under a heavier load (Tait stiffness rho0_l c0^2), and a
+// mass M = rho_h D on a spring rho_l c0^2 / D rings at g D / c0 sqrt(rho_h / rho_l): sqrt(ratio)
+// x the one-density kick (1.37 at ratio 10 against 1.34 measured). Bounds: the number density's
+// kick within 1.25 sqrt(ratio) x the one-density kick, its gap within 5 % of a spacing and its
+// interface density within 1 %; the mass density shows the gap (> 1.2 spacings, or it blows up)
+// and the density error (> 10 %), so the measure can see what it is meant to; the rest-volume
+// sum, the default, is the number density for these particles (one rest volume V0_lat for both
+// fluids): within 1e-3 relative.
+TEST_CASE("wcsph: the number density has no spurious gap at a density contrast", "[sph][physics][wcsph]") {
+    const double ratio = GENERATE(2.0, 10.0);
+    LayerCase c;
+    c.watchdog = false;
+    c.ratio = 1.0;
+    static const Layers base = layers(c);   // once for both sections
+    c.ratio = ratio;
+    const Layers num = layers(c);
+    c.sum = DensitySum::MassDensity;
+    const Layers mass = layers(c);
+    c.sum = DensitySum::RestVolume;
+    const Layers vol = ratio > 5 ? layers(c) : num;   // the largest contrast only (test time)
+    INFO("ratio " << ratio << ", " << num.interface << " interface particles");
+    INFO("one density:    " << base);
+    INFO("number density: " << num);
+    INFO("rest volume:    " << vol);
+    INFO("mass density:   " << mass);
+    REQUIRE(num.interface == 40);   // two full rows of 20
+    CHECK_FALSE(num.blowup);
+    CHECK(num.kick < 1.25 * std::sqrt(ratio) * base.kick);
+    CHECK(std::abs(num.gap - 1.0) < 0.05);
+    CHECK(num.rho_err < 0.01);
+    CHECK((mass.blowup || mass.gap > 1.2));
+    CHECK(mass.rho_err > 0.1);
+    CHECK(mass.kick > 5 * base.kick);
+    CHECK(std::abs(vol.kick - num.kick) < 1e-3 * num.kick);
+    CHECK(std::abs(vol.gap - num.gap) < 1e-3);
+}
+
+// The sinking itself, seeded by the step, in the number density (watchdog on). Measured:
+// ratio 2 crosses at 1.0 s (the Müller mode's test with interface tension and viscosity 2:
+// 1.33 s), ratio 10 at 0.58 s. Bounds: crossed within 1.1 s (ratio 2) and 0.7 s (ratio 10):
+// linear Rayleigh-Taylor growth sqrt(A g k), A = (r - 1)/(r + 1), k = 2 pi / 0.8 m, is 5.1 /s and
+// 7.9 /s, so the times should shrink about as 1/sqrt(A) (1.57x; measured 1.7x); the heavy centroid
+// ends below the light one by more than 0.03 m (measured 0.047 m at 1.17 s, 0.106 m at 0.75 s); the peak speed stays
+// below 5 m/s (measured 1.1, 3.0: heavy particles fall up to 0.32 m, sqrt(2 g 0.32) = 2.5 m/s,
+// and a light particle in the heavy fluid is buoyed at up to (r - 1) g); no watchdog report.
+TEST_CASE("wcsph: a heavy fluid sinks through a light one in the number density", "[sph][physics][wcsph][slow]") {
+    const double ratio = GENERATE(2.0, 10.0);
+    LayerCase c;
+    c.ratio = ratio;
+    c.seed = true;
+    c.frames = ratio > 5 ? 45 : 70;
+    const Layers num = layers(c);
+    INFO("ratio " << ratio << ": " << num);
+    CHECK_FALSE(num.blowup);
+    CHECK(num.crossed > 0);
+    CHECK(num.crossed <= (ratio > 5 ? 0.7 : 1.1));
+    CHECK(num.separation > 0.03);
+    CHECK(num.peak < 5.0);
+}
+
+// The stable way up, light on top, flat, number density, 0.75 s. Measured (ratio 2 / 10):
+// peak speed 0.34 / 0.40 m/s in the first frames (the lattice settling from p = 0), 0.046 /
+// 0.082 m/s at the end (the one-fluid pool: 0.032 m/s after 2 s), the centroids 0.1582 /
+// 0.1590 m apart (0.16 at the start: the column settles), the gap 0.999 / 1.014 spacings,
+// interface drift 1.09 / 0.90 spacings. Bounds: the pool's calm, final speed < 0.15 m/s; separation within 4 mm of
+// 0.16 m; gap within 5 % of a spacing; no interface particle moves more than 2 spacings (no
+// mixing; the lattice shifts ~1 spacing as it settles).
+TEST_CASE("wcsph: two fluids stacked light on top stay at rest in the number density", "[sph][physics][wcsph][slow]") {
+    const double ratio = GENERATE(2.0, 10.0);
+    LayerCase c;
+    c.ratio = ratio;
+    c.heavy_on_top = false;
+    c.frames = 45;
+    const Layers num = layers(c);
+    INFO("ratio " << ratio << ": " << num);
+    CHECK_FALSE(num.blowup);
+    CHECK(num.final_speed < 0.15);
+    CHECK(std::abs(num.separation - 0.16) < 0.004);
+    CHECK(std::abs(num.gap - 1.0) < 0.05);
+    CHECK(num.drift < 2.0);
 }
