@@ -36,6 +36,7 @@ SceneConfig bench_scene(int n, Solver solver) {
     SceneConfig s;
     s.name = "bench-grid-" + std::to_string(n);
     GridConfig g;
+    apply_grid_preset(g, GridPreset::Stam2003);   // Stam's step, whatever the engine's defaults
     g.width = g.height = n;
     g.viscosity = 1e-4f;
     g.solver = solver;

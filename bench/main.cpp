@@ -24,6 +24,20 @@ int main(int argc, char** argv) {
     grid->add_option("--advection-png", go.advection_png,
                      "also write the disc after the turn as a PNG strip: exact, then five schemes (docs/accuracy.md)");
 
+    AccuracyBenchOptions ao;
+    auto* accuracy = app.add_subcommand(
+        "accuracy", "the grid's knobs (pressure solver, iterations, warm start, diffusion, advection) on cases with known "
+                    "answers: error against GPU ms per step, the Pareto front; the default scene's cost, Stam's against the defaults");
+    accuracy->add_option("--n", ao.n, "the velocity cases' grid side N (the disc runs on 2N)")->capture_default_str();
+    accuracy->add_option("--steps", ao.steps, "velocity steps per run")->check(CLI::Range(10, 100000))->capture_default_str();
+    accuracy->add_option("--cases", ao.cases, "some of: vortex, obstacle, disc, scene (default: all)")->delimiter(',');
+    accuracy->add_flag("--quick", ao.quick, "a few knob values only (a smoke run)");
+    accuracy->add_option("--rounds", ao.rounds, "default scene: interleaved rounds")->check(CLI::Range(1, 100))->capture_default_str();
+    accuracy->add_option("--frames", ao.frames, "default scene: frames per round")->check(CLI::Range(5, 100000))->capture_default_str();
+    accuracy->add_option("--out", ao.out, "JSON output file")->capture_default_str();
+    accuracy->add_option("--device", ao.device, "device index or part of its name");
+    accuracy->add_flag("--overwrite", ao.overwrite, "replace an existing --out file");
+
     SphBenchOptions so;
     auto* sph = app.add_subcommand("sph", "the particle fluid: cost per substep and pass, growth with N, error against cost");
     sph->add_option("--particles", so.particles, "approximate particle counts")->delimiter(',')->capture_default_str();
@@ -49,6 +63,7 @@ int main(int argc, char** argv) {
         return app.exit(e);
     }
     if (*grid) return run_grid_bench(go);
+    if (*accuracy) return run_accuracy_bench(ao);
     if (*sph) return run_sph_bench(so);
     if (*exchange) return run_exchange_bench(xo);
     return 1;

@@ -38,7 +38,21 @@ struct ExchangeBenchOptions {
     bool overwrite = false;
 };
 
+// `slosh-bench accuracy` (bench/accuracy.cpp): every grid knob's error against GPU cost.
+struct AccuracyBenchOptions {
+    int n = 64;                 // the velocity cases' N (N x N); the disc runs on 2N
+    int steps = 100;            // velocity steps per run (dt 1/60)
+    std::vector<std::string> cases;   // vortex, obstacle, disc, scene; empty = all
+    bool quick = false;         // a few knob values only (a smoke run)
+    int rounds = 3;             // the default scene's cost: interleaved rounds
+    int frames = 40;            // the default scene's cost: frames per round
+    std::string out = "bench-accuracy.json";
+    std::string device;
+    bool overwrite = false;
+};
+
 int run_grid_bench(const GridBenchOptions& options);   // bench/grid.cpp
+int run_accuracy_bench(const AccuracyBenchOptions& options);   // bench/accuracy.cpp
 int run_sph_bench(const SphBenchOptions& options);     // bench/sph.cpp
 int run_exchange_bench(const ExchangeBenchOptions& options);   // bench/exchange.cpp
 

@@ -199,7 +199,7 @@ TEST_CASE("bad input gives an error naming file, key path, value and allowed ran
         {"an unknown grid key", grid_scene(R"("foo": 1)"),
          {"grid.foo: unknown key; allowed: size, cell_size, viscosity, solver, diffusion_iterations, "
           "pressure_iterations, pressure_warm_start, advection, interpolation, initial_u, initial_v, layers, obstacles, "
-          "emitters, splats"}},
+          "emitters, splats, preset"}},
         {"an unknown top-level key", R"({"gird": {}})",
          {"gird: unknown key; allowed: name, seed, time, render, grid"}},
         {"an unknown layer key", grid_scene(R"("layers": [{"name": "a", "colour": [1, 0, 0]}])"),
@@ -947,10 +947,10 @@ TEST_CASE("scene warnings name a particle viscosity too low to damp the pressure
     }
 }
 
-TEST_CASE("grid.advection, grid.interpolation and layers[].conserve: Stam's scheme by default", "[scene][advection]") {
+TEST_CASE("grid.advection, grid.interpolation and layers[].conserve: MacCormack, bilinear, not conserved by default", "[scene][advection]") {
     auto d = slosh::parse_scene(R"({"grid": {"size": [8, 8], "layers": [{"name": "a"}]}})", "a.json");
     REQUIRE(d);
-    CHECK(d->grid->advection == Advection::SemiLagrangian);
+    CHECK(d->grid->advection == Advection::MacCormack);
     CHECK(d->grid->interpolation == Interpolation::Linear);
     CHECK_FALSE(d->grid->layers[0].conserve);
     auto on = slosh::parse_scene(R"({"grid": {"size": [8, 8], "advection": "bfecc", "interpolation": "monotone_cubic",
@@ -974,17 +974,49 @@ TEST_CASE("grid.advection, grid.interpolation and layers[].conserve: Stam's sche
     CHECK_FALSE(back->grid->layers[1].conserve);
 }
 
-TEST_CASE("grid.pressure_warm_start is a boolean, off by default", "[scene]") {
-    auto off = slosh::parse_scene(R"({"grid": {"size": [8, 8]}})", "w.json");
-    REQUIRE(off);
-    CHECK_FALSE(off->grid->pressure_warm_start);
-    auto on = slosh::parse_scene(R"({"grid": {"size": [8, 8], "pressure_warm_start": true}})", "w.json");
+TEST_CASE("grid.pressure_warm_start is a boolean, on by default", "[scene]") {
+    auto on = slosh::parse_scene(R"({"grid": {"size": [8, 8]}})", "w.json");
     REQUIRE(on);
     CHECK(on->grid->pressure_warm_start);
+    CHECK(on->grid->pressure_iterations == 30);
+    auto off = slosh::parse_scene(R"({"grid": {"size": [8, 8], "pressure_warm_start": false}})", "w.json");
+    REQUIRE(off);
+    CHECK_FALSE(off->grid->pressure_warm_start);
     auto bad = slosh::parse_scene(R"({"grid": {"size": [8, 8], "pressure_warm_start": 1}})", "w.json");
     REQUIRE_FALSE(bad);
     CHECK_THAT(bad.error(), Catch::Contains("w.json: grid.pressure_warm_start: expected true or false, got"));
     CHECK_THAT(bad.error(), Catch::Contains("allowed: true or false"));
+}
+
+TEST_CASE("grid.preset \"stam2003\" sets Stam's solver knobs and the keys beside it win", "[scene]") {
+    auto stam = slosh::parse_scene(R"({"grid": {"size": [8, 8], "preset": "stam2003"}})", "p.json");
+    INFO(stam.error());
+    REQUIRE(stam);
+    CHECK(stam->grid->solver == Solver::Jacobi);
+    CHECK(stam->grid->pressure_iterations == 40);
+    CHECK_FALSE(stam->grid->pressure_warm_start);
+    CHECK(stam->grid->diffusion_iterations == 20);
+    CHECK(stam->grid->advection == Advection::SemiLagrangian);
+    CHECK(stam->grid->interpolation == Interpolation::Linear);
+    // A key beside the preset wins, wherever it stands in the object.
+    auto more = slosh::parse_scene(R"({"grid": {"pressure_iterations": 80, "size": [8, 8], "preset": "stam2003"}})", "p.json");
+    REQUIRE(more);
+    CHECK(more->grid->pressure_iterations == 80);
+    CHECK_FALSE(more->grid->pressure_warm_start);
+    // "default" is the engine's defaults; a written scene spells the knobs out and reads back.
+    auto d = slosh::parse_scene(R"({"grid": {"size": [8, 8], "preset": "default"}})", "p.json");
+    REQUIRE(d);
+    const GridConfig defaults;
+    CHECK(d->grid->pressure_warm_start == defaults.pressure_warm_start);
+    CHECK(d->grid->advection == defaults.advection);
+    auto back = slosh::parse_scene(slosh::to_json(*stam), "back.json");
+    REQUIRE(back);
+    CHECK_FALSE(back->grid->pressure_warm_start);
+    CHECK(back->grid->advection == Advection::SemiLagrangian);
+    auto bad = slosh::parse_scene(R"({"grid": {"size": [8, 8], "preset": "stam"}})", "p.json");
+    REQUIRE_FALSE(bad);
+    CHECK_THAT(bad.error(), Catch::Contains("p.json: grid.preset: \"stam\" is not a known grid preset"));
+    CHECK_THAT(bad.error(), Catch::Contains("allowed: \"default\" or \"stam2003\""));
 }
 
 TEST_CASE("the energy monitor's margins are scene keys, and Müller's mode checks speed only, at 6", "[scene][sph]") {

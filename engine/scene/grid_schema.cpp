@@ -65,7 +65,7 @@ void splat_schema(V& v, S& s, const GridConfig& g) {
 template <class V, class G>
 void grid_schema(V& v, G& g) {
     v.keys({"size", "cell_size", "viscosity", "solver", "diffusion_iterations", "pressure_iterations",
-            "pressure_warm_start", "advection", "interpolation", "initial_u", "initial_v", "layers", "obstacles", "emitters", "splats"});
+            "pressure_warm_start", "advection", "interpolation", "initial_u", "initial_v", "layers", "obstacles", "emitters", "splats", "preset"});
     v.size("size", g.width, g.height, {2, kMaxGridSide, {}}, "[W, H] in cells", Need::Required);
     // 0 in a config means the default 1/H; a file that gives cell_size must give one > 0.
     if (g.cell_size != 0.0f || v.has("cell_size")) v.number("cell_size", g.cell_size, above(0.0));
@@ -78,6 +78,15 @@ void grid_schema(V& v, G& g) {
                    "a grid extent (size x cell_size) of at most " + format_number(kMaxExtent) + " m a side");
     }
     v.number("viscosity", g.viscosity, at_least(0.0));
+    // A preset sets the solver knobs below; the keys the file gives beside it then win. Only
+    // read: a written scene spells every knob out.
+    if constexpr (V::kReading) {
+        GridPreset preset = GridPreset::Default;
+        if (v.has("preset")) {
+            v.choice("preset", preset, {{"default", GridPreset::Default}, {"stam2003", GridPreset::Stam2003}}, "grid preset");
+            apply_grid_preset(g, preset);
+        }
+    }
     v.choice("solver", g.solver, {{"jacobi", Solver::Jacobi}, {"rbgs", Solver::RedBlackGaussSeidel}, {"multigrid", Solver::Multigrid}}, "solver");
     v.integer("diffusion_iterations", g.diffusion_iterations, {1, 10000, {}});
     v.integer("pressure_iterations", g.pressure_iterations, {1, 10000, {}});

@@ -32,6 +32,24 @@ bool GridConfig::has_velocity() const {
            std::any_of(splats.begin(), splats.end(), [&](const Splat& s) { return non_zero(s.velocity); });
 }
 
+void apply_grid_preset(GridConfig& g, GridPreset preset) {
+    GridConfig knobs;   // GridPreset::Default: the struct's own defaults
+    if (preset == GridPreset::Stam2003) {
+        knobs.solver = Solver::Jacobi;
+        knobs.pressure_iterations = 40;
+        knobs.pressure_warm_start = false;
+        knobs.diffusion_iterations = 20;
+        knobs.advection = Advection::SemiLagrangian;
+        knobs.interpolation = Interpolation::Linear;
+    }
+    g.solver = knobs.solver;
+    g.pressure_iterations = knobs.pressure_iterations;
+    g.pressure_warm_start = knobs.pressure_warm_start;
+    g.diffusion_iterations = knobs.diffusion_iterations;
+    g.advection = knobs.advection;
+    g.interpolation = knobs.interpolation;
+}
+
 glm::vec2 particle_domain(const SceneConfig& scene) {
     // With a grid both systems share its domain (a given domain must equal it, validate).
     if (scene.grid) return scene.grid->extent();

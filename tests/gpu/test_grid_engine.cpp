@@ -80,6 +80,7 @@ TEST_CASE("a scene records only the passes it needs", "[passes][grid]") {
 TEST_CASE("memory is allocated only for what the scene names", "[passes][grid]") {
     SceneConfig scene;
     GridConfig cfg;
+    apply_grid_preset(cfg, GridPreset::Stam2003);   // the plane counts below are Stam's layout
     cfg.width = cfg.height = 64;
     cfg.layers = {{"a", {1, 1, 1}, 0.0f}};
     scene.grid = cfg;
@@ -97,6 +98,16 @@ TEST_CASE("memory is allocated only for what the scene names", "[passes][grid]")
     // + velocity (2 planes x 2 buffers, no viscosity), pressure x 2, divergence x 1,
     //   dye 2 planes x 3 buffers (Jacobi diffusion).
     CHECK((*moving)->device_bytes() == cells + 2 * 2 * cells + 2 * cells + cells + 2 * 3 * cells + 176);
+
+    // The defaults add: a third buffer per advected field (MacCormack: velocity 2 planes, the
+    // dye's third buffer exists already for its diffusion) and a second pressure field (warm
+    // start: 2 planes).
+    cfg.pressure_warm_start = true;
+    cfg.advection = Advection::MacCormack;
+    scene.grid = cfg;
+    auto defaults = Simulation::create(scene, {.validation = true});
+    REQUIRE(defaults);
+    CHECK((*defaults)->device_bytes() == cells + 2 * 3 * cells + 2 * 2 * cells + cells + 2 * 3 * cells + 176);
 }
 
 TEST_CASE("the same scene gives identical frames", "[determinism][grid]") {

@@ -40,7 +40,9 @@ private:
 };
 
 // 40 x 24 with a circle, two dye layers, a force that never starts (so the velocity exists).
-const char* kScene = R"({"name": "initial", "grid": {"size": [40, 24], "viscosity": 1e-4,
+// Cold pressure solves (Stam's): a dump holds no pressure, so only then does a resumed run go
+// on bit for bit (below).
+const char* kScene = R"({"name": "initial", "grid": {"size": [40, 24], "viscosity": 1e-4, "pressure_warm_start": false,
     "layers": [{"name": "smoke", "diffusion": 1e-5}, {"name": "ink"}],
     "obstacles": [{"type": "circle", "center": [0.8, 0.5], "radius": 0.2}],
     "emitters": [{"position": [0.5, 0.5], "radius": 0.1, "force": [1, 0], "start": 1000}]},

@@ -23,6 +23,7 @@ namespace {
 // the velocity field exists; two dye layers with different rates.
 GridConfig small_config(Solver solver) {
     GridConfig g;
+    apply_grid_preset(g, GridPreset::Stam2003);   // Stam's kernels; a test sets other knobs itself
     g.width = 24;
     g.height = 20;
     g.solver = solver;

@@ -26,6 +26,7 @@ namespace {
 // report's domains, /work/proto/grid/REPORT.md §1.5).
 GridConfig domain(int W, int H, const std::string& kind, Solver solver = Solver::Multigrid) {
     GridConfig g;
+    apply_grid_preset(g, GridPreset::Stam2003);   // cold solves from p = 0, as the tests below read them
     g.width = W;
     g.height = H;
     g.cell_size = 1.0f / float(std::max(W, H));

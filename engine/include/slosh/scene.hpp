@@ -112,13 +112,17 @@ struct GridConfig {
     int width = 128, height = 128;  // interior cells
     float cell_size = 0.0f;         // m; 0 means 1/height (domain is 1 m tall)
     float viscosity = 0.0f;         // m^2/s, >= 0
+    // The solver knobs' defaults are chosen from `slosh-bench accuracy`'s error-against-cost
+    // front (docs/accuracy.md "Choosing the grid knobs"): at less GPU time per step than Stam's
+    // settings (GridPreset::Stam2003: Jacobi 40 cold, semi-Lagrangian), about 10x less velocity
+    // error on a decaying vortex.
     Solver solver = Solver::Jacobi;
     int diffusion_iterations = 20;
-    int pressure_iterations = 40;
+    int pressure_iterations = 30;
     // Start each pressure solve from the previous step's pressure instead of 0 (Stam's).
     // Free per step; the low modes Jacobi is slow on then converge across steps.
-    bool pressure_warm_start = false;
-    Advection advection = Advection::SemiLagrangian;   // of the velocity and every dye layer
+    bool pressure_warm_start = true;
+    Advection advection = Advection::MacCormack;   // of the velocity and every dye layer
     Interpolation interpolation = Interpolation::Linear;
     // .npy files (as DyeLayer::initial) the velocity planes start from; "" = 0.
     std::string initial_u, initial_v;
@@ -134,6 +138,16 @@ struct GridConfig {
     // velocity step and dye advection are skipped and their memory never allocated.
     bool has_velocity() const;
 };
+
+// Named sets of the grid's solver knobs (`grid.preset` in a scene file; the keys a file gives
+// beside it win). Stam2003 is Stam's "Real-Time Fluid Dynamics for Games" (GDC 2003) as the
+// engine first shipped it: Jacobi, 40 pressure iterations from p = 0 each solve, 20 diffusion
+// iterations, semi-Lagrangian advection with bilinear interpolation (docs/accuracy.md
+// "Choosing the grid knobs"). Default is GridConfig's own defaults.
+enum class GridPreset { Default, Stam2003 };
+// Sets solver, pressure_iterations, pressure_warm_start, diffusion_iterations, advection and
+// interpolation to the preset's values; leaves every other field (size, layers, ...) alone.
+void apply_grid_preset(GridConfig& g, GridPreset preset);
 
 // --- particle fluid (SPH; docs/kernels.md "Particle fluid") -----------------------------
 

@@ -1,0 +1,96 @@
+// The grid's default knobs against Stam's (GridPreset::Stam2003): the headline of
+// docs/accuracy.md "Choosing the grid knobs" — at no more dispatches per step, several times
+// less error on a decaying vortex with a known answer. The full error-against-cost sweep is
+// `slosh-bench accuracy` (bench/accuracy.cpp), not a test.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "support/analytic.hpp"
+#include "support/gpu_fixture.hpp"
+#include "support/grid.hpp"
+#include "grid/grid_fluid.hpp"
+#include "reference/grid_reference.hpp"
+
+using namespace slosh;
+using reference::Plane;
+using test::dormant_force;
+using test::plane_of;
+using test::to_float;
+
+namespace {
+
+struct VortexRun {
+    double error = 0;              // relative L2 of (u, v) against the analytic decay
+    std::uint32_t dispatches = 0;  // per step, exact
+};
+
+// A viscous Taylor-Green vortex (one cell on the unit box, U 0.5 m/s, nu 1e-3 m^2/s) on n^2
+// stepped `steps` times at dt 1/60 with the knobs of `cfg` (size and viscosity set here).
+VortexRun taylor_green(gpu::Context& ctx, const gpu::Buffer& status, GridConfig cfg, int n, int steps) {
+    cfg.width = cfg.height = n;
+    cfg.viscosity = 1e-3f;
+    cfg.emitters = {dormant_force()};
+    const double dt = 1.0 / 60;
+    const analytic::TaylorGreen tg{0.5, 1.0, double(cfg.viscosity)};
+    const reference::Grid<double> g(cfg);
+    const Plane<double> u0 = analytic::sample(g, [&](glm::dvec2 p) { return tg.u(p, 0); });
+    const Plane<double> v0 = analytic::sample(g, [&](glm::dvec2 p) { return tg.v(p, 0); });
+    grid::GridFluid fluid(ctx, cfg, float(dt), {});
+    fluid.upload(grid::FieldId::Velocity, to_float({&u0, &v0}));
+    VortexRun r;
+    ctx.run_now([&](VkCommandBuffer cmd) {
+        gpu::Recorder rec(cmd, status.address());
+        rec.pass("test");
+        for (int k = 0; k < steps; ++k) fluid.record_step(rec, k * dt, k);
+        r.dispatches = rec.dispatch_count() / std::uint32_t(steps);
+        rec.to_host();
+    });
+    const double T = steps * dt;
+    const std::vector<float> vel = fluid.download(grid::FieldId::Velocity);
+    const Plane<double> u = plane_of(vel, 0, g.cells()), v = plane_of(vel, 1, g.cells());
+    const double eu = analytic::l2_error(g, u, [&](glm::dvec2 p) { return tg.u(p, T); });
+    const double ev = analytic::l2_error(g, v, [&](glm::dvec2 p) { return tg.v(p, T); });
+    const double nu = analytic::l2_error(g, Plane<double>(u.size(), 0.0), [&](glm::dvec2 p) { return tg.u(p, T); });
+    const double nv = analytic::l2_error(g, Plane<double>(v.size(), 0.0), [&](glm::dvec2 p) { return tg.v(p, T); });
+    r.error = std::sqrt((eu * eu + ev * ev) / (nu * nu + nv * nv));
+    return r;
+}
+
+}  // namespace
+
+TEST_CASE_METHOD(test::GpuFixture, "the grid defaults beat Stam's settings on a decaying vortex at no more dispatches",
+                 "[physics][grid][defaults]") {
+    GridConfig stam;
+    apply_grid_preset(stam, GridPreset::Stam2003);
+    const GridConfig defaults;
+    // 64^2, 100 steps (CFL 0.53): Stam's cold Jacobi leaves the low-mode pressure unsolved
+    // (error 0.189); the warm start solves it across steps and MacCormack halves what the
+    // semi-Lagrangian smoothing adds (0.0188). Measured 10.0x on lavapipe; 22x at 128^2
+    // (slosh-bench accuracy). Bound: kRatio = 9.
+    constexpr double kRatio = 9.0;
+    const int n = 64, steps = 100;
+    const VortexRun s = taylor_green(*ctx, status, stam, n, steps);
+    const VortexRun d = taylor_green(*ctx, status, defaults, n, steps);
+    INFO("Stam: error " << s.error << ", " << s.dispatches << " dispatches/step; defaults: error " << d.error << ", "
+                        << d.dispatches << " dispatches/step; ratio " << s.error / d.error);
+    CHECK(d.dispatches <= s.dispatches);
+    CHECK(d.error * kRatio <= s.error);
+}
+
+TEST_CASE_METHOD(test::GpuFixture, "grid preset stam2003 reproduces the old defaults' step exactly", "[physics][grid][defaults]") {
+    // Stam's knobs set one by one and through the preset give the same field, bit for bit.
+    GridConfig by_hand;
+    by_hand.solver = Solver::Jacobi;
+    by_hand.pressure_iterations = 40;
+    by_hand.pressure_warm_start = false;
+    by_hand.diffusion_iterations = 20;
+    by_hand.advection = Advection::SemiLagrangian;
+    by_hand.interpolation = Interpolation::Linear;
+    GridConfig preset;
+    apply_grid_preset(preset, GridPreset::Stam2003);
+    const VortexRun a = taylor_green(*ctx, status, by_hand, 16, 5);
+    const VortexRun b = taylor_green(*ctx, status, preset, 16, 5);
+    CHECK(a.error == b.error);
+    CHECK(a.dispatches == b.dispatches);
+}
