@@ -453,7 +453,7 @@ int run_accuracy_bench(const AccuracyBenchOptions& o) {
     try {
         json doc = device_stamp(o.device);
         doc["kind"] = "accuracy";
-        doc["timing"] = "GPU timestamps (first to last of a submission of 10 steps), median chunk, ms per step";
+        doc["timing"] = "GPU timestamps, first to last of one submission of 10 steps (the disc: a tenth of its steps), the median submission, ms per step";
         doc["stam2003"] = knobs_json(stam_knobs());
         doc["defaults"] = knobs_json(default_knobs());
         auto ctx_r = gpu::Context::create({o.device, validation_from_env()});
