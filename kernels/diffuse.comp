@@ -2,7 +2,8 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
 // Stam's diffuse: implicit (I - k dt lap) x = x0, one Jacobi iteration (parity 2) or one
-// red-black Gauss-Seidel half-sweep in place (parity 0 or 1, x_out == x_in), on every
+// red-black Gauss-Seidel half-sweep in place (parity 0 or 1, x_out == x_in; only that colour
+// is launched, grid.glsl sweep_cell), on every
 // plane of a field. Per plane c = 1/a with a = k dt / h^2:  x = (c x0 + sum) / (c + 4),
 // which is Stam's (x0 + a sum) / (1 + 4a); c < 0 marks a plane that does not diffuse.
 #include "common.glsl"
@@ -17,21 +18,22 @@ layout(push_constant) uniform Push {
     uint parity;    // 0 or 1: red-black half-sweep over cells with (i+j)%2 == parity; 2: Jacobi
     uint unused;
     float c[8];
+    Uints flags;    // per cell: bit 0 solid, bits 1-4 W, E, S, N neighbour solid (grid.glsl)
 } pc;
 #include "grid.glsl"
 
 void main() {
     ivec2 ij;
-    if (!interior_cell(ij)) return;
-    if (pc.parity < 2u && uint((ij.x + ij.y) & 1) != pc.parity) return;
+    if (!sweep_cell(pc.parity, ij)) return;
     int cell = idx(ij);
-    if (is_solid(cell)) return;
+    uint f = pc.flags.v[cell];
+    if ((f & 1u) != 0u) return;
     [[unroll]] for (uint p = 0u; p < PLANES; ++p) {
         int base = int(p) * cells();
         float cp = pc.c[p];
         float x0 = pc.x0.v[base + cell];
         float value = cp < 0.0 ? x0
-                               : (cp * x0 + neighbour_sum(pc.x_in, base, cell, (KINDS >> (2u * p)) & 3u)) /
+                               : (cp * x0 + neighbour_sum_flags(pc.x_in, base, cell, (KINDS >> (2u * p)) & 3u, f)) /
                                      (cp + 4.0);
         pc.x_out.v[base + cell] = value;
         check_finite(value);

@@ -16,6 +16,17 @@ bool interior_cell(out ivec2 ij) {
     return ij.x <= pc.W && ij.y <= pc.H;
 }
 
+// The cell a solver sweep's invocation owns. parity 2 (Jacobi): interior_cell, the dispatch
+// covers W x H. parity 0 or 1 (a red-black half-sweep): only that colour is launched, the
+// dispatch covers ceil(W/2) x H and invocation (x, y) owns cell (2x + 1 + o, y + 1) with the
+// row offset o = (y + 2 + parity) & 1, so that (i + j) & 1 == parity.
+bool sweep_cell(uint parity, out ivec2 ij) {
+    if (parity >= 2u) return interior_cell(ij);
+    ivec2 g = ivec2(gl_GlobalInvocationID.xy);
+    ij = ivec2(2 * g.x + 1 + ((g.y + 2 + int(parity)) & 1), g.y + 1);
+    return ij.x <= pc.W && ij.y <= pc.H;
+}
+
 // Neighbour `n` of fluid cell `c` as a stencil sees it: its value, or the ghost value
 // for a solid neighbour (scalars: Neumann; u, v: normal component reflected).
 float tap(Floats x, int base, int n, float xc, uint kind, bool x_axis) {
@@ -28,6 +39,20 @@ float neighbour_sum(Floats x, int base, int c, uint kind) {
     float xc = x.v[base + c];
     return tap(x, base, c - 1, xc, kind, true) + tap(x, base, c + 1, xc, kind, true) +
            tap(x, base, c - stride(), xc, kind, false) + tap(x, base, c + stride(), xc, kind, false);
+}
+
+// The solver sweeps' (diffuse, pressure) neighbour sum from the cell's flags word, precomputed on
+// the host (GridFluid::solver_flags_): bit 0 the cell is solid, bits 1-4 its W, E, S, N
+// neighbour is. Same taps, same order as neighbour_sum, but one load for the five solid tests
+// and every tap loaded unconditionally (a solid cell holds 0) and selected: no divergence.
+float neighbour_sum_flags(Floats x, int base, int c, uint kind, uint f) {
+    float xc = x.v[base + c];
+    float gx = kind == KIND_U ? -xc : xc, gy = kind == KIND_V ? -xc : xc;
+    float w = (f & 2u) != 0u ? gx : x.v[base + c - 1];
+    float e = (f & 4u) != 0u ? gx : x.v[base + c + 1];
+    float s = (f & 8u) != 0u ? gy : x.v[base + c - stride()];
+    float n = (f & 16u) != 0u ? gy : x.v[base + c + stride()];
+    return w + e + s + n;
 }
 
 void check_finite(float value) {

@@ -51,7 +51,8 @@ layout(push_constant) uniform Push {
     uint mode;
     uint count;        // mode 1: cells in the list of this colour
     int n_levels;
-    uint pad;
+    uint stop;         // 1: grid.pressure_tolerance is on, skip the pass once control[0] is set
+    Uints control;     // pressure_residual.comp's
 } pc;
 
 const int PRE = 2, POST = 2, COARSEST_SWEEPS = 30;
@@ -211,10 +212,15 @@ void tail() {
     }
 }
 
+bool stopped() { return pc.stop != 0u && pc.control.v[0] != 0u; }
+
 #ifdef MG_TAIL
-void main() { tail(); }
+void main() {
+    if (!stopped()) tail();
+}
 #else
 void main() {
+    if (stopped()) return;
     uint k = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * gl_WorkGroupSize.x;
     if (pc.mode == 1u) {
         list_cell(pc.level, pc.parity, k);

@@ -315,6 +315,36 @@ void pressure_solve(const Grid<T>& g, const Plane<T>& div, Plane<T>& p, int iter
 }
 
 template <class T>
+double pressure_residual_ratio(const Grid<T>& g, const Plane<T>& p, const Plane<T>& div) {
+    double rr = 0, bb = 0;
+    const double h2 = double(g.h) * double(g.h);
+    for (int j = 1; j <= g.H; ++j)
+        for (int i = 1; i <= g.W; ++i) {
+            const int c = g.idx(i, j);
+            if (g.solid[c]) continue;
+            const double lap = (double(neighbour_sum(g, PlaneKind::Scalar, p, c)) - 4.0 * double(p[c])) / h2;
+            const double r = double(div[c]) - lap;
+            rr += r * r;
+            bb += double(div[c]) * double(div[c]);
+        }
+    return bb > 0 ? std::sqrt(rr / bb) : 0.0;
+}
+
+template <class T>
+int pressure_solve_to_tolerance(const Grid<T>& g, const Plane<T>& div, Plane<T>& p, int cap, Solver solver,
+                                double tolerance, bool warm) {
+    const int every = solver == Solver::Multigrid ? 1 : kPressureCheckSweeps;
+    int done = 0;
+    while (done < cap) {
+        const int n = std::min(every, cap - done);
+        pressure_solve(g, div, p, n, solver, warm || done > 0);
+        done += n;
+        if (done < cap && pressure_residual_ratio(g, p, div) <= tolerance) break;
+    }
+    return done;
+}
+
+template <class T>
 void subtract_gradient(const Grid<T>& g, Plane<T>& u, Plane<T>& v, const Plane<T>& p) {
     using K = PlaneKind;
     for (int j = 1; j <= g.H; ++j)
@@ -445,6 +475,8 @@ T fluid_sum(const Grid<T>& g, const Plane<T>& x) {
     template void conserve_total<T>(const Grid<T>&, Plane<T>&, T);                            \
     template void divergence<T>(const Grid<T>&, const Plane<T>&, const Plane<T>&, Plane<T>&);  \
     template void pressure_solve<T>(const Grid<T>&, const Plane<T>&, Plane<T>&, int, Solver, bool);  \
+    template double pressure_residual_ratio<T>(const Grid<T>&, const Plane<T>&, const Plane<T>&);   \
+    template int pressure_solve_to_tolerance<T>(const Grid<T>&, const Plane<T>&, Plane<T>&, int, Solver, double, bool); \
     template void subtract_gradient<T>(const Grid<T>&, Plane<T>&, Plane<T>&, const Plane<T>&); \
     template void project<T>(const Grid<T>&, Plane<T>&, Plane<T>&, int, Solver, Plane<T>*);               \
     template void vel_step<T>(const Grid<T>&, Plane<T>&, Plane<T>&, T, T, int, int, Solver, Plane<T>*, Plane<T>*,   \

@@ -72,6 +72,19 @@ template <class T>
 void pressure_solve(const Grid<T>& g, const Plane<T>& div, Plane<T>& p, int iterations,
                     Solver solver, bool warm = false);
 
+// ‖div − ∇²p‖ / ‖div‖ over the fluid cells, in double (Stam's Laplacian with Neumann ghosts;
+// 0 when div is 0): grid.pressure_tolerance's measure.
+template <class T>
+double pressure_residual_ratio(const Grid<T>& g, const Plane<T>& p, const Plane<T>& div);
+
+// grid.pressure_tolerance's solve (docs/kernels.md "Residual stop"): at most `cap` sweeps
+// (V-cycles with multigrid) from p = 0 (or the given p when warm), the ratio above checked
+// after every kPressureCheckSweeps sweeps (every cycle) short of the cap; stops at the first
+// check at or below `tolerance`. Returns the sweeps or cycles used.
+template <class T>
+int pressure_solve_to_tolerance(const Grid<T>& g, const Plane<T>& div, Plane<T>& p, int cap, Solver solver,
+                                double tolerance, bool warm = false);
+
 template <class T>
 void subtract_gradient(const Grid<T>& g, Plane<T>& u, Plane<T>& v, const Plane<T>& p);
 

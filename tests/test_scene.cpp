@@ -198,7 +198,7 @@ TEST_CASE("bad input gives an error naming file, key path, value and allowed ran
          {"time.steps_per_frame: expected an integer, got number 2.5", "allowed: an integer in [1, 1000]"}},
         {"an unknown grid key", grid_scene(R"("foo": 1)"),
          {"grid.foo: unknown key; allowed: size, cell_size, viscosity, solver, diffusion_iterations, "
-          "pressure_iterations, pressure_warm_start, advection, interpolation, initial_u, initial_v, layers, obstacles, "
+          "pressure_iterations, pressure_warm_start, pressure_tolerance, advection, interpolation, initial_u, initial_v, layers, obstacles, "
           "emitters, splats"}},
         {"an unknown top-level key", R"({"gird": {}})",
          {"gird: unknown key; allowed: name, seed, time, render, grid"}},
@@ -985,6 +985,27 @@ TEST_CASE("grid.pressure_warm_start is a boolean, off by default", "[scene]") {
     REQUIRE_FALSE(bad);
     CHECK_THAT(bad.error(), Catch::Contains("w.json: grid.pressure_warm_start: expected true or false, got"));
     CHECK_THAT(bad.error(), Catch::Contains("allowed: true or false"));
+}
+
+TEST_CASE("grid.pressure_tolerance is 0 (off) by default, a number in [0, 1)", "[scene]") {
+    auto off = slosh::parse_scene(R"({"grid": {"size": [8, 8]}})", "t.json");
+    REQUIRE(off);
+    CHECK(off->grid->pressure_tolerance == 0.0f);
+    auto on = slosh::parse_scene(R"({"grid": {"size": [8, 8], "pressure_tolerance": 1e-4}})", "t.json");
+    REQUIRE(on);
+    CHECK(on->grid->pressure_tolerance == 1e-4f);
+    auto back = slosh::parse_scene(slosh::to_json(*on), "back.json");
+    REQUIRE(back);
+    CHECK(back->grid->pressure_tolerance == 1e-4f);
+    for (const char* value : {"-0.001", "1", "2.5"}) {
+        auto bad = slosh::parse_scene(std::string(R"({"grid": {"size": [8, 8], "pressure_tolerance": )") + value + "}}", "t.json");
+        REQUIRE_FALSE(bad);
+        CHECK_THAT(bad.error(), Catch::Contains(std::string("t.json: grid.pressure_tolerance: ") + value + " is out of range"));
+        CHECK_THAT(bad.error(), Catch::Contains("allowed: a number in [0, 1)"));
+    }
+    auto text = slosh::parse_scene(R"({"grid": {"size": [8, 8], "pressure_tolerance": "tight"}})", "t.json");
+    REQUIRE_FALSE(text);
+    CHECK_THAT(text.error(), Catch::Contains("t.json: grid.pressure_tolerance: expected a number, got string \"tight\""));
 }
 
 TEST_CASE("the energy monitor's margins are scene keys, and Müller's mode checks speed only, at 6", "[scene][sph]") {

@@ -39,16 +39,23 @@ std::size_t conserve_threads(const GridConfig& g) {
     return (std::size_t(g.width + 2) * std::size_t(g.height + 2) + kConserveChunk - 1) / kConserveChunk;
 }
 std::size_t conserve_rows(const GridConfig& g) { return (conserve_threads(g) + 255) / 256; }
+
+// pressure_residual.comp's 16x16 workgroups over the interior.
+std::size_t residual_groups(const GridConfig& g) {
+    return ((std::size_t(g.width) + kLocal - 1) / kLocal) * ((std::size_t(g.height) + kLocal - 1) / kLocal);
+}
 }  // namespace
 
 frame::MemoryNeed GridFluid::memory_need(const GridConfig& g) {
     const std::size_t cells = std::size_t(g.width + 2) * std::size_t(g.height + 2);
     std::size_t planes = 1;   // solid mask
+    if (g.has_velocity() || any_diffusion(g)) planes += 1;   // the solver sweeps' flags
     if (g.has_velocity()) planes += 2 * 3 + 2 + 1 + (g.pressure_warm_start ? 2 : 0);
     planes += g.layers.size() * 3;
     std::size_t bytes = planes * cells * sizeof(float);
     if (g.has_velocity() && g.solver == Solver::Multigrid) bytes += Multigrid::device_bytes(g.width, g.height);
     if (g.has_velocity() && conserve_mask(g) != 0) bytes += conserve_rows(g) * 2 * g.layers.size() * sizeof(float);
+    if (g.has_velocity() && g.pressure_tolerance > 0) bytes += residual_groups(g) * 2 * sizeof(float) + 32;
     // The largest buffer: the dye field holds every layer in one plane stack.
     const std::size_t largest = cells * sizeof(float) * std::max<std::size_t>(2, g.layers.size());
     return {"grid.size", std::to_string(g.width) + "x" + std::to_string(g.height), bytes, largest, 0.8,
@@ -61,6 +68,18 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
     std::vector<std::uint32_t> mask32(mask_.begin(), mask_.end());
     solid_ = gpu::Buffer(ctx, mask32.size() * 4);
     solid_.upload(mask32);
+    if (cfg.has_velocity() || any_diffusion(cfg)) {
+        const int S = cfg.width + 2;
+        std::vector<std::uint32_t> flags(mask32.size(), 1u);
+        for (int j = 1; j <= cfg.height; ++j)
+            for (int i = 1; i <= cfg.width; ++i) {
+                const std::size_t c = std::size_t(i + S * j);
+                flags[c] = (mask_[c] ? 1u : 0u) | (mask_[c - 1] ? 2u : 0u) | (mask_[c + 1] ? 4u : 0u) |
+                           (mask_[c - std::size_t(S)] ? 8u : 0u) | (mask_[c + std::size_t(S)] ? 16u : 0u);
+            }
+        solver_flags_ = gpu::Buffer(ctx, flags.size() * 4);
+        solver_flags_.upload(flags);
+    }
 
     if (cfg.has_velocity()) {
         velocity_ = make_field(2, cfg.viscosity > 0, true, kU | (kV << 2));
@@ -94,6 +113,13 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
             pressure_ = std::make_unique<gpu::Kernel>(ctx, "pressure", sizeof(PressurePush), kLocal, kLocal);
         subtract_gradient_ =
             std::make_unique<gpu::Kernel>(ctx, "subtract_gradient", sizeof(SubtractGradientPush), kLocal, kLocal);
+        if (cfg.pressure_tolerance > 0) {
+            residual_partials_ = std::make_unique<gpu::Kernel>(ctx, "pressure_residual", sizeof(PressureResidualPush), kLocal, kLocal);
+            residual_final_ = std::make_unique<gpu::Kernel>(ctx, "pressure_residual", sizeof(PressureResidualPush), 256, 1);
+            residual_partials_buf_.emplace(ctx, residual_groups(cfg) * 2 * sizeof(float));
+            pressure_control_.emplace(ctx, 2 * 4 * sizeof(std::uint32_t));
+            pressure_control_->upload(std::vector<std::uint32_t>(8, 0));
+        }
     }
 }
 
@@ -139,6 +165,8 @@ GridFluid::Field GridFluid::make_field(int planes, bool diffuses, bool advects, 
 
 std::size_t GridFluid::device_bytes() const {
     std::size_t total = solid_.size() + render_params_.size();
+    if (solver_flags_.handle() != VK_NULL_HANDLE) total += solver_flags_.size();
+    if (residual_partials_buf_) total += residual_partials_buf_->size() + pressure_control_->size();
     for (const Field* f : {&velocity_, &dye_, &pressure_fields_[0], &pressure_fields_[1], &divergence_field_})
         for (const gpu::Buffer& b : f->buffers) total += b.size();
     if (dye_.partials) total += dye_.partials->size();
@@ -382,6 +410,7 @@ void GridFluid::record_diffuse(gpu::Recorder& rec, Field& f, const std::array<fl
     DiffusePush p{};
     p.g = header(rec);
     std::copy(c.begin(), c.end(), p.c);
+    p.flags = solver_flags_.address();
     const int x0 = f.cur;
     p.x0 = f.buffers[std::size_t(x0)].address();
     if (cfg_.solver == Solver::Jacobi) {
@@ -404,7 +433,7 @@ void GridFluid::record_diffuse(gpu::Recorder& rec, Field& f, const std::array<fl
         for (int k = 0; k < iterations; ++k)
             for (std::uint32_t parity : {0u, 1u}) {
                 p.parity = parity;
-                rec.dispatch(*f.diffuse, W, H, p);
+                rec.dispatch(*f.diffuse, (W + 1) / 2, H, p);   // that colour only (grid.glsl sweep_cell)
             }
         f.cur = x;
     }
@@ -418,38 +447,74 @@ void GridFluid::record_project(gpu::Recorder& rec, int step, int which) {
 
     rec.pass("pressure", step);
     const bool warm = cfg_.pressure_warm_start;
-    const gpu::Buffer& pressure = record_pressure_solve(rec, cfg_.pressure_iterations, !warm, warm ? which : 0);
+    const gpu::Buffer& pressure = record_pressure_solve(rec, cfg_.pressure_iterations, !warm, warm ? which : 0, which);
 
     rec.pass("subtract_gradient", step);
     rec.dispatch(*subtract_gradient_, W, H,
                  SubtractGradientPush{header(rec), velocity_.current().address(), pressure.address()});
 }
 
-const gpu::Buffer& GridFluid::record_pressure_solve(gpu::Recorder& rec, int iterations, bool from_zero, int which) {
-    PressurePush p{header(rec), 0, 0, divergence_field_.current().address(), kJacobi};
+const gpu::Buffer& GridFluid::record_pressure_solve(gpu::Recorder& rec, int iterations, bool from_zero, int which,
+                                                    int projection) {
+    if (projection < 0) projection = which;
+    const bool stop = pressure_control_.has_value();
+    const VkDeviceAddress control = stop ? pressure_control_->address() + std::size_t(projection) * 16 : 0;
+    PressurePush p{header(rec), 0,       0, divergence_field_.current().address(), kJacobi, stop ? 1u : 0u, control,
+                   solver_flags_.address()};
     Field& pressure = pressure_fields_[std::size_t(which)];
     const gpu::Buffer* in = &pressure.buffers[std::size_t(pressure.cur)];
     const gpu::Buffer* out = &pressure.buffers[std::size_t(1 - pressure.cur)];
     if (from_zero) rec.fill(*in, 0);   // p^0 = 0, as Stam; warm: the previous solve's result
+    if (stop) {
+        rec.fill(*pressure_control_, std::size_t(projection) * 16, 16, 0);
+        pressure_cap_[std::size_t(projection)] = iterations;
+    }
+    // The residual check after `done` sweeps or cycles (pressure_residual.comp), short of the cap.
+    auto check = [&](int done) {
+        if (!stop || done >= iterations) return;
+        PressureResidualPush r{header(rec), in->address(), divergence_field_.current().address(),
+                               residual_partials_buf_->address(), control, 0,
+                               std::uint32_t(residual_groups(cfg_)), cfg_.pressure_tolerance, std::uint32_t(done)};
+        rec.dispatch(*residual_partials_, std::uint32_t(cfg_.width), std::uint32_t(cfg_.height), r);
+        r.mode = 1;
+        rec.dispatch(*residual_final_, 256, 1, r);
+    };
+    const int every = multigrid_ ? 1 : kPressureCheckSweeps;
     for (int k = 0; k < iterations; ++k) {
         if (multigrid_) {
             // V-cycles, in place.
-            multigrid_->record_vcycle(rec, header(rec), in->address(), divergence_field_.current().address());
+            multigrid_->record_vcycle(rec, header(rec), in->address(), divergence_field_.current().address(), control);
         } else if (cfg_.solver == Solver::Jacobi) {
             p.p_in = in->address();
             p.p_out = out->address();
+            // Checks fall after an even count: with an odd cap the last sweep carries a
+            // converged iterate over (pressure.comp stop 2).
+            if (stop) p.stop = (k == iterations - 1 && iterations % 2 == 1) ? 2u : 1u;
             rec.dispatch(*pressure_, std::uint32_t(cfg_.width), std::uint32_t(cfg_.height), p);
             std::swap(in, out);
         } else {
             p.p_in = p.p_out = in->address();
             for (std::uint32_t parity : {0u, 1u}) {
                 p.parity = parity;
-                rec.dispatch(*pressure_, std::uint32_t(cfg_.width), std::uint32_t(cfg_.height), p);
+                rec.dispatch(*pressure_, std::uint32_t(cfg_.width + 1) / 2, std::uint32_t(cfg_.height), p);
             }
         }
+        if ((k + 1) % every == 0) check(k + 1);
     }
     pressure.cur = in == &pressure.buffers[0] ? 0 : 1;
     return *in;
+}
+
+GridFluid::PressureStop GridFluid::pressure_stop(int projection) const {
+    PressureStop s;
+    if (!pressure_control_) return s;
+    const std::vector<std::uint32_t> w = pressure_control_->download_as<std::uint32_t>();
+    const std::size_t o = std::size_t(projection) * 4;
+    s.converged = w[o] != 0;
+    s.used = s.converged ? int(w[o + 1]) : pressure_cap_[std::size_t(projection)];
+    std::memcpy(&s.last_ratio, &w[o + 2], 4);
+    s.checks = int(w[o + 3]);
+    return s;
 }
 
 void GridFluid::record_advect(gpu::Recorder& rec, Field& f, const Field& by) {

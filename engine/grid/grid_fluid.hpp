@@ -78,7 +78,20 @@ public:
     // The pressure solve alone, on the current divergence field: `iterations` sweeps (Jacobi,
     // red-black) or V-cycles (multigrid) on pressure field `which`, from 0 or from its contents.
     // Returns the buffer holding the result.
-    const gpu::Buffer& record_pressure_solve(gpu::Recorder& rec, int iterations, bool from_zero, int which = 0);
+    // With grid.pressure_tolerance > 0, `iterations` is the cap and the solve stops at the first
+    // residual check at or below the tolerance (GPU-side: later dispatches return at once);
+    // `projection` (0, 1; default `which`) picks the control words pressure_stop() reads.
+    const gpu::Buffer& record_pressure_solve(gpu::Recorder& rec, int iterations, bool from_zero, int which = 0,
+                                             int projection = -1);
+    // What the last recorded-and-run solve of projection `projection` did under
+    // grid.pressure_tolerance (blocking download; tests and the bench).
+    struct PressureStop {
+        bool converged = false;
+        int used = 0;              // sweeps or V-cycles: the cap when it did not converge
+        float last_ratio = 0;      // ||div - lap p|| / ||div|| at the last check
+        int checks = 0;
+    };
+    PressureStop pressure_stop(int projection = 0) const;
     // Advection of the dye or the velocity by the current velocity, with the scene's scheme
     // and interpolant (grid.advection, grid.interpolation; Stam's semi-Lagrangian bilinear by
     // default), then the conservative correction of the layers that ask for it.
@@ -167,6 +180,9 @@ private:
     GridConfig cfg_;
     float dt_;
     gpu::Buffer solid_;
+    // Per cell: bit 0 the cell is solid, bits 1-4 its W, E, S, N neighbour is (the ring and
+    // beyond-the-grid count as solid); read by diffuse.comp and pressure.comp.
+    gpu::Buffer solver_flags_;
     gpu::Buffer render_params_;
     Field velocity_, dye_, divergence_field_;
     std::array<Field, 2> pressure_fields_;   // [1] only with warm start
@@ -181,6 +197,11 @@ private:
     std::unique_ptr<gpu::Kernel> take_dye_, deposit_dye_;
     std::unique_ptr<Multigrid> multigrid_;   // solver "multigrid" only
     std::unique_ptr<gpu::Kernel> add_source_, divergence_, pressure_, subtract_gradient_, render_;
+    // grid.pressure_tolerance only: the residual check (pressure_residual.comp, its two modes),
+    // its per-workgroup partial sums, and 4 control words per projection.
+    std::unique_ptr<gpu::Kernel> residual_partials_, residual_final_;
+    std::optional<gpu::Buffer> residual_partials_buf_, pressure_control_;
+    std::array<int, 2> pressure_cap_{0, 0};   // the cap of each projection's last recorded solve
 };
 
 }  // namespace slosh::grid

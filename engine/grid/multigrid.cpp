@@ -181,8 +181,10 @@ void Multigrid::dispatch(gpu::Recorder& rec, MultigridPush p, int mode, int leve
 }
 
 void Multigrid::record_vcycle(gpu::Recorder& rec, const GridHeader& header, VkDeviceAddress x,
-                              VkDeviceAddress b) const {
+                              VkDeviceAddress b, VkDeviceAddress control) const {
     MultigridPush p{};
+    p.stop = control != 0 ? 1u : 0u;
+    p.control = control;
     p.g = header;
     p.levels = descs_.address();
     p.x0 = x;

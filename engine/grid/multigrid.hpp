@@ -33,9 +33,10 @@ struct MultigridPush {
     std::int32_t level;
     std::uint32_t parity, mode, count;
     std::int32_t n_levels;
-    std::uint32_t pad;
+    std::uint32_t stop;        // 1: skip once control[0] (converged) is set
+    VkDeviceAddress control;   // pressure_residual.comp's control words
 };
-static_assert(offsetof(MultigridPush, level) == 56 && sizeof(MultigridPush) == 80);
+static_assert(offsetof(MultigridPush, level) == 56 && offsetof(MultigridPush, control) == 80 && sizeof(MultigridPush) == 88);
 
 // The host's description of the hierarchy (also what the tests and the bench count).
 struct MgLevelHost {
@@ -59,7 +60,10 @@ public:
     std::size_t device_bytes() const;
 
     // One V(2,2) cycle on x (level 0 iterate, in place) for the right-hand side b (the divergence).
-    void record_vcycle(gpu::Recorder& rec, const GridHeader& header, VkDeviceAddress x, VkDeviceAddress b) const;
+    // With `control` (pressure_residual.comp's words, grid.pressure_tolerance) every pass
+    // returns at once when the solve has converged.
+    void record_vcycle(gpu::Recorder& rec, const GridHeader& header, VkDeviceAddress x, VkDeviceAddress b,
+                       VkDeviceAddress control = 0) const;
     int levels() const { return int(host_.size()); }
     int tail_level() const { return tail_; }
     // Dispatches one V-cycle records.

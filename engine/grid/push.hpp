@@ -37,8 +37,9 @@ struct DiffusePush {
     VkDeviceAddress x_out, x_in, x0;
     std::uint32_t parity, unused;
     float c[8];   // per plane 1/a, or -1: the plane does not diffuse
+    VkDeviceAddress flags;   // GridFluid's solver flags (kernels/grid.glsl neighbour_sum_flags)
 };
-static_assert(offsetof(DiffusePush, c) == 64 && sizeof(DiffusePush) == 96);
+static_assert(offsetof(DiffusePush, c) == 64 && offsetof(DiffusePush, flags) == 96 && sizeof(DiffusePush) == 104);
 
 struct DivergencePush {
     GridHeader g;
@@ -50,8 +51,21 @@ struct PressurePush {
     GridHeader g;
     VkDeviceAddress p_out, p_in, div;
     std::uint32_t parity;
+    std::uint32_t stop;        // 1: skip once control[0] (converged) is set
+    VkDeviceAddress control;   // pressure_residual.comp's control words
+    VkDeviceAddress flags;     // GridFluid's solver flags
 };
-static_assert(offsetof(PressurePush, parity) == 56);
+static_assert(offsetof(PressurePush, parity) == 56 && offsetof(PressurePush, control) == 64 && sizeof(PressurePush) == 80);
+
+// pressure_residual.comp: the residual check of grid.pressure_tolerance.
+struct PressureResidualPush {
+    GridHeader g;
+    VkDeviceAddress p, div, partials, control;
+    std::uint32_t mode, groups;
+    float tolerance;
+    std::uint32_t iteration;
+};
+static_assert(offsetof(PressureResidualPush, mode) == 64 && sizeof(PressureResidualPush) == 80);
 
 struct SubtractGradientPush {
     GridHeader g;

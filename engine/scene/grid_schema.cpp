@@ -65,7 +65,7 @@ void splat_schema(V& v, S& s, const GridConfig& g) {
 template <class V, class G>
 void grid_schema(V& v, G& g) {
     v.keys({"size", "cell_size", "viscosity", "solver", "diffusion_iterations", "pressure_iterations",
-            "pressure_warm_start", "advection", "interpolation", "initial_u", "initial_v", "layers", "obstacles", "emitters", "splats"});
+            "pressure_warm_start", "pressure_tolerance", "advection", "interpolation", "initial_u", "initial_v", "layers", "obstacles", "emitters", "splats"});
     v.size("size", g.width, g.height, {2, kMaxGridSide, {}}, "[W, H] in cells", Need::Required);
     // 0 in a config means the default 1/H; a file that gives cell_size must give one > 0.
     if (g.cell_size != 0.0f || v.has("cell_size")) v.number("cell_size", g.cell_size, above(0.0));
@@ -82,6 +82,8 @@ void grid_schema(V& v, G& g) {
     v.integer("diffusion_iterations", g.diffusion_iterations, {1, 10000, {}});
     v.integer("pressure_iterations", g.pressure_iterations, {1, 10000, {}});
     v.boolean("pressure_warm_start", g.pressure_warm_start);
+    // 0 (off) or a relative residual in (0, 1).
+    v.number("pressure_tolerance", g.pressure_tolerance, Bounds{0.0, 1.0, false, true});
     v.choice("advection", g.advection,
              {{"semi_lagrangian", Advection::SemiLagrangian}, {"maccormack", Advection::MacCormack}, {"bfecc", Advection::Bfecc}},
              "advection scheme");

@@ -256,9 +256,19 @@ TEST_CASE_METHOD(GpuFixture, "Kernel: specialization constants set the workgroup
     for (auto& v : x0) v = d(rng);
     const float sentinel = -7.0f, c0 = 0.7f;
 
+    // The sweeps' flags word (kernels/grid.glsl neighbour_sum_flags): bit 0 solid, bits 1-4 the
+    // W, E, S, N neighbour solid; only interior cells are read.
+    std::vector<std::uint32_t> flags(std::size_t(cells), 1u);
+    for (int j = 1; j <= H; ++j)
+        for (int i = 1; i <= W; ++i) {
+            const auto s = [&](int a, int b) { return solid[std::size_t(idx(a, b))] != 0; };
+            flags[std::size_t(idx(i, j))] = (s(i, j) ? 1u : 0u) | (s(i - 1, j) ? 2u : 0u) | (s(i + 1, j) ? 4u : 0u) |
+                                            (s(i, j - 1) ? 8u : 0u) | (s(i, j + 1) ? 16u : 0u);
+        }
     gpu::Buffer solid_b(*ctx, solid.size() * 4), in_b(*ctx, x_in.size() * 4), x0_b(*ctx, x0.size() * 4),
-        out_b(*ctx, x_in.size() * 4);
+        out_b(*ctx, x_in.size() * 4), flags_b(*ctx, flags.size() * 4);
     solid_b.upload(solid);
+    flags_b.upload(flags);
     in_b.upload(x_in);
     x0_b.upload(x0);
     auto sweep = [&](const gpu::Kernel& k) {
@@ -272,6 +282,7 @@ TEST_CASE_METHOD(GpuFixture, "Kernel: specialization constants set the workgroup
             p.parity = grid::kJacobi;
             p.c[0] = c0;
             p.c[1] = -1.0f;
+            p.flags = flags_b.address();
             rec.dispatch(k, std::uint32_t(W), std::uint32_t(H), p);
         });
         return out_b.download_as<float>();

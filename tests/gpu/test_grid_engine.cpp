@@ -95,8 +95,8 @@ TEST_CASE("memory is allocated only for what the scene names", "[passes][grid]")
     auto moving = Simulation::create(scene, {.validation = true});
     REQUIRE(moving);
     // + velocity (2 planes x 2 buffers, no viscosity), pressure x 2, divergence x 1,
-    //   dye 2 planes x 3 buffers (Jacobi diffusion).
-    CHECK((*moving)->device_bytes() == cells + 2 * 2 * cells + 2 * cells + cells + 2 * 3 * cells + 176);
+    //   dye 2 planes x 3 buffers (Jacobi diffusion), the solver sweeps' flags.
+    CHECK((*moving)->device_bytes() == cells + 2 * 2 * cells + 2 * cells + cells + 2 * 3 * cells + cells + 176);
 }
 
 TEST_CASE("the same scene gives identical frames", "[determinism][grid]") {

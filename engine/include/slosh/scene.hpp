@@ -55,6 +55,9 @@ inline constexpr int kMaxSweepVariants = 10000;
 // Linear solver of the pressure (and diffusion) solves. Multigrid: geometric V(2,2) cycles for the
 // pressure (pressure_iterations = V-cycles), red-black Gauss-Seidel for the diffusion.
 enum class Solver { Jacobi, RedBlackGaussSeidel, Multigrid };
+// grid.pressure_tolerance's check interval: Jacobi and red-black sweeps between residual checks
+// (multigrid checks after every V-cycle).
+inline constexpr int kPressureCheckSweeps = 4;   // even: see kernels/pressure.comp `stop`
 
 // How the grid advects its fields (docs/kernels.md "Advection schemes"). SemiLagrangian is
 // Stam's one back-trace (the reference mode); MacCormack and Bfecc add Selle et al.'s (2008)
@@ -118,6 +121,11 @@ struct GridConfig {
     // Start each pressure solve from the previous step's pressure instead of 0 (Stam's).
     // Free per step; the low modes Jacobi is slow on then converge across steps.
     bool pressure_warm_start = false;
+    // Residual stop of each pressure solve (docs/kernels.md "Residual stop"): 0 = off (the
+    // fixed pressure_iterations); otherwise the solve checks ||div - lap p|| / ||div|| every
+    // kPressureCheckSweeps sweeps (every V-cycle with multigrid) and stops at the first check
+    // at or below it; pressure_iterations is then the cap.
+    float pressure_tolerance = 0.0f;
     Advection advection = Advection::SemiLagrangian;   // of the velocity and every dye layer
     Interpolation interpolation = Interpolation::Linear;
     // .npy files (as DyeLayer::initial) the velocity planes start from; "" = 0.

@@ -1,0 +1,145 @@
+// grid.pressure_tolerance: the residual stop of the pressure solve (docs/kernels.md "Residual
+// stop"). The GPU checks ||div - lap p|| / ||div|| every kPressureCheckSweeps sweeps (every
+// V-cycle) and later dispatches return once it is met; checked against the double reference's
+// solve with the same stop (reference::pressure_solve_to_tolerance), written independently.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+
+#include "support/gpu_fixture.hpp"
+#include "support/grid.hpp"
+#include "grid/grid_fluid.hpp"
+#include "reference/grid_reference.hpp"
+
+using namespace slosh;
+using reference::Plane;
+using test::plane_of;
+using test::to_float;
+
+namespace {
+
+GridConfig open_box(int W, int H, Solver solver, float tolerance) {
+    GridConfig g;
+    g.width = W;
+    g.height = H;
+    g.cell_size = 1.0f / float(H);
+    g.solver = solver;
+    g.pressure_tolerance = tolerance;
+    g.emitters = {test::dormant_force()};
+    return g;
+}
+
+// An eigenmode of the Neumann Laplacian, cos(pi k (i - 1/2) / W) cos(pi l (j - 1/2) / H), with
+// k = W/3, l = H/3: Jacobi damps it by (cos(pi/3) + cos(pi/3)) / 2 = 1/2 a sweep (an easy
+// field), red-black Gauss-Seidel faster, multigrid in a few cycles.
+Plane<double> easy_divergence(const reference::Grid<double>& g) {
+    const double pi = std::acos(-1.0);
+    Plane<double> d(std::size_t(g.cells()), 0.0);
+    for (int j = 1; j <= g.H; ++j)
+        for (int i = 1; i <= g.W; ++i)
+            d[std::size_t(g.idx(i, j))] = std::cos(pi * (g.W / 3) * (i - 0.5) / g.W) * std::cos(pi * (g.H / 3) * (j - 0.5) / g.H);
+    return d;
+}
+
+double max_abs(const Plane<double>& x) {
+    double m = 0;
+    for (double a : x) m = std::max(m, std::abs(a));
+    return m;
+}
+
+const char* name(Solver s) {
+    return s == Solver::Jacobi ? "jacobi" : s == Solver::RedBlackGaussSeidel ? "rbgs" : "multigrid";
+}
+
+}  // namespace
+
+TEST_CASE_METHOD(test::GpuFixture, "a pressure tolerance stops the solve early on an easy field, as the reference does",
+                 "[kernels][grid]") {
+    const Solver solver = GENERATE(Solver::Jacobi, Solver::RedBlackGaussSeidel, Solver::Multigrid);
+    const double tol = 1e-3;
+    // Odd caps: Jacobi's converged iterate must be carried to the buffer the cap ends in.
+    const int cap = solver == Solver::Multigrid ? 21 : 201;
+    const GridConfig cfg = open_box(48, 40, solver, float(tol));
+    const reference::Grid<double> g(cfg);
+    const Plane<double> b = easy_divergence(g);
+    grid::GridFluid fluid(*ctx, cfg, 0.01f, {});
+    fluid.upload(grid::FieldId::Divergence, to_float({&b}));
+    run([&](gpu::Recorder& rec) { fluid.record_pressure_solve(rec, cap, true); });
+    const grid::GridFluid::PressureStop stop = fluid.pressure_stop(0);
+    const Plane<double> p = plane_of(fluid.download(grid::FieldId::Pressure), 0, g.cells());
+
+    Plane<double> pr;
+    const int ref_used = reference::pressure_solve_to_tolerance(g, b, pr, cap, solver, tol);
+    const double ratio = reference::pressure_residual_ratio(g, p, b);
+    INFO(name(solver) << ": GPU used " << stop.used << " (ratio " << stop.last_ratio << " at check " << stop.checks
+                      << "), reference " << ref_used << "; residual ratio of the GPU result " << ratio);
+    CHECK(stop.converged);
+    CHECK(stop.used == ref_used);
+    CHECK(stop.used < cap);
+    CHECK(stop.checks == (solver == Solver::Multigrid ? stop.used : stop.used / kPressureCheckSweeps));
+    CHECK(ratio <= tol * 1.001);   // float residual against double: a rounding's slack
+    CHECK(stop.last_ratio <= tol);
+    // The iterate itself: the reference's, to float rounding.
+    double diff = 0;
+    for (std::size_t c = 0; c < p.size(); ++c) diff = std::max(diff, std::abs(p[c] - pr[c]));
+    CHECK(diff <= 1e-4 * max_abs(pr));
+}
+
+TEST_CASE_METHOD(test::GpuFixture, "a pressure tolerance out of reach runs to the cap, bit for bit the fixed count", "[kernels][grid]") {
+    const Solver solver = GENERATE(Solver::Jacobi, Solver::RedBlackGaussSeidel, Solver::Multigrid);
+    const int cap = solver == Solver::Multigrid ? 5 : 13;
+    GridConfig cfg = open_box(30, 26, solver, 1e-9f);   // below float's reach
+    Obstacle box;
+    box.min = {0.3f, 0.3f};
+    box.max = {0.5f, 0.6f};
+    cfg.obstacles = {box};
+    const reference::Grid<double> g(cfg);
+    const Plane<double> b = easy_divergence(g);
+    GridConfig fixed_cfg = cfg;
+    fixed_cfg.pressure_tolerance = 0;
+    grid::GridFluid fluid(*ctx, cfg, 0.01f, {}), fixed(*ctx, fixed_cfg, 0.01f, {});
+    for (grid::GridFluid* f : {&fluid, &fixed}) {
+        f->upload(grid::FieldId::Divergence, to_float({&b}));
+        run([&](gpu::Recorder& rec) { f->record_pressure_solve(rec, cap, true); });
+    }
+    const grid::GridFluid::PressureStop stop = fluid.pressure_stop(0);
+    CHECK_FALSE(stop.converged);
+    CHECK(stop.used == cap);
+    const int checks = solver == Solver::Multigrid ? cap - 1 : (cap - 1) / kPressureCheckSweeps;
+    CHECK(stop.checks == checks);
+    CHECK(stop.last_ratio > 1e-9f);
+    CHECK(fluid.download(grid::FieldId::Pressure) == fixed.download(grid::FieldId::Pressure));
+    // The command buffer is fixed: the checks add two dispatches each, nothing else changes.
+    gpu::Recorder a = gpu::Recorder::dry(), c = gpu::Recorder::dry();
+    a.pass("pressure");
+    c.pass("pressure");
+    fluid.record_pressure_solve(a, cap, true);
+    fixed.record_pressure_solve(c, cap, true);
+    CHECK(a.dispatch_count() == c.dispatch_count() + 2 * std::uint32_t(checks));
+    // Without a tolerance no control words exist.
+    CHECK(fixed.pressure_stop(0).used == 0);
+}
+
+TEST_CASE_METHOD(test::GpuFixture, "the residual stop works in the step: both projections report, the field stays divergence-free",
+                 "[grid]") {
+    GridConfig cfg = open_box(32, 32, Solver::Multigrid, 1e-4f);
+    cfg.pressure_iterations = 12;
+    Emitter push;
+    push.position = {0.3f, 0.5f};
+    push.radius = 0.08f;
+    push.force = {4.0f, 1.0f};
+    cfg.emitters = {push};
+    grid::GridFluid fluid(*ctx, cfg, 0.02f, {});
+    run([&](gpu::Recorder& rec) {
+        for (int s = 0; s < 3; ++s) fluid.record_step(rec, 0.02 * s, s);
+    });
+    for (int projection : {0, 1}) {
+        const grid::GridFluid::PressureStop stop = fluid.pressure_stop(projection);
+        INFO("projection " << projection << ": " << stop.used << " cycles, ratio " << stop.last_ratio);
+        CHECK(stop.converged);
+        CHECK(stop.used >= 1);
+        CHECK(stop.used < cfg.pressure_iterations);
+        CHECK(stop.last_ratio <= 1e-4f);
+    }
+}
