@@ -73,73 +73,105 @@ CFloats B(int l) {
     return pc.levels.l[l].b;
 }
 
-// Gauss-Seidel update of cell c of level l with the exact diagonal sum(w).
-void relax(int l, int c) {
-    MgLevel L = pc.levels.l[l];
+// What a pass reads of one level, each field loaded once per invocation (level 0's size,
+// mask, iterate and right-hand side come from the push constants).
+struct Lv {
+    CFloats wx, wy, x, b;
+    Uints solid;
+    int W, H;
+    float h;
+};
+Lv level(int l) {
+    Lv v;
+    v.wx = pc.levels.l[l].wx;
+    v.wy = pc.levels.l[l].wy;
+    if (l == 0) {
+        v.x = pc.x0;
+        v.b = pc.b0;
+        v.solid = pc.solid;
+        v.W = pc.W;
+        v.H = pc.H;
+        v.h = pc.h;
+    } else {
+        v.x = pc.levels.l[l].x;
+        v.b = pc.levels.l[l].b;
+        v.solid = pc.levels.l[l].solid;
+        v.W = pc.levels.l[l].W;
+        v.H = pc.levels.l[l].H;
+        v.h = pc.levels.l[l].h;
+    }
+    return v;
+}
+
+// Gauss-Seidel update of cell c with the exact diagonal sum(w).
+void relax(Lv L, int c) {
     if (L.solid.v[c] != 0u) return;
     int S = L.W + 2;
     float we = L.wx.v[c], ww = L.wx.v[c - 1], wn = L.wy.v[c], ws = L.wy.v[c - S];
     float d = we + ww + wn + ws;
     if (d == 0.0) return;   // an isolated cell: nothing couples to it
-    CFloats x = X(l);
-    float value = (we * x.v[c + 1] + ww * x.v[c - 1] + wn * x.v[c + S] + ws * x.v[c - S] -
-                   L.h * L.h * B(l).v[c]) / d;
-    x.v[c] = value;
+    float value = (we * L.x.v[c + 1] + ww * L.x.v[c - 1] + wn * L.x.v[c + S] + ws * L.x.v[c - S] -
+                   L.h * L.h * L.b.v[c]) / d;
+    L.x.v[c] = value;
     check_finite(value);
 }
 
-// Colour half-sweep, invocation k of ceil(W/2) * H.
-void colour_cell(int l, uint parity, uint k) {
-    MgLevel L = pc.levels.l[l];
-    int half_w = (L.W + 1) / 2;
-    int x = int(k) % half_w, y = int(k) / half_w;
+// Colour half-sweep at invocation (x, y) of ceil(W/2) x H: cell (2x + 1 + ((y + 2 + parity) & 1), y + 1).
+void colour_at(Lv L, uint parity, int x, int y) {
     if (y >= L.H) return;
     int j = y + 1;
     int i = 2 * x + 1 + int((uint(j) + 1u + parity) & 1u);
     if (i > L.W) return;
-    relax(l, i + (L.W + 2) * j);
+    relax(L, i + (L.W + 2) * j);
+}
+
+// The same, invocation k of ceil(W/2) * H (the tail's loops).
+void colour_cell(int l, uint parity, uint k) {
+    Lv L = level(l);
+    int half_w = (L.W + 1) / 2;
+    colour_at(L, parity, int(k) % half_w, int(k) / half_w);
 }
 
 void list_cell(int l, uint parity, uint k) {
-    MgLevel L = pc.levels.l[l];
-    uint n = parity == 0u ? L.n_red : L.n_black;
+    uint n = parity == 0u ? pc.levels.l[l].n_red : pc.levels.l[l].n_black;
     if (k >= n) return;
-    relax(l, int(L.list.v[(parity == 0u ? 0u : L.n_red) + k]));
+    Uints list = pc.levels.l[l].list;
+    relax(level(l), int(list.v[(parity == 0u ? 0u : pc.levels.l[l].n_red) + k]));
 }
 
-float residual(int l, int c) {
-    MgLevel L = pc.levels.l[l];
+float residual(Lv L, int c) {
     if (L.solid.v[c] != 0u) return 0.0;
     int S = L.W + 2;
     float we = L.wx.v[c], ww = L.wx.v[c - 1], wn = L.wy.v[c], ws = L.wy.v[c - S];
-    CFloats x = X(l);
-    float xc = x.v[c];
-    float ax = (we * (x.v[c + 1] - xc) + ww * (x.v[c - 1] - xc) + wn * (x.v[c + S] - xc) +
-                ws * (x.v[c - S] - xc)) / (L.h * L.h);
-    return B(l).v[c] - ax;
+    float xc = L.x.v[c];
+    float ax = (we * (L.x.v[c + 1] - xc) + ww * (L.x.v[c - 1] - xc) + wn * (L.x.v[c + S] - xc) +
+                ws * (L.x.v[c - S] - xc)) / (L.h * L.h);
+    return L.b.v[c] - ax;
 }
 
-// Coarse cell k (row-major over Wc x Hc) of level l + 1.
-void restrict_cell(int l, uint k) {
-    MgLevel F = pc.levels.l[l], C = pc.levels.l[l + 1];
-    int I = int(k) % C.W + 1, J = int(k) / C.W + 1;
-    if (J > C.H) return;
+// Coarse cell (I, J), 1-based, of C = level l + 1 from F = level l.
+void restrict_at(Lv F, Lv C, int I, int J) {
+    if (I > C.W || J > C.H) return;
     float s = 0.0;
     for (int dj = 0; dj < 2; ++dj)
         for (int di = 0; di < 2; ++di) {
             int i = 2 * I - 1 + di, j = 2 * J - 1 + dj;
-            if (i <= F.W && j <= F.H) s += residual(l, i + (F.W + 2) * j);
+            if (i <= F.W && j <= F.H) s += residual(F, i + (F.W + 2) * j);
         }
     int c = I + (C.W + 2) * J;
     C.b.v[c] = 0.25 * s;
     C.x.v[c] = 0.0;
 }
 
-// Fine cell k (row-major over W x H) of level l.
-void prolong_cell(int l, uint k) {
-    MgLevel F = pc.levels.l[l], C = pc.levels.l[l + 1];
-    int i = int(k) % F.W + 1, j = int(k) / F.W + 1;
-    if (j > F.H) return;
+// Coarse cell k (row-major over Wc x Hc) of level l + 1.
+void restrict_cell(int l, uint k) {
+    Lv F = level(l), C = level(l + 1);
+    restrict_at(F, C, int(k) % C.W + 1, int(k) / C.W + 1);
+}
+
+// Fine cell (i, j), 1-based, of F = level l from C = level l + 1.
+void prolong_at(Lv F, Lv C, int i, int j) {
+    if (i > F.W || j > F.H) return;
     int f = i + (F.W + 2) * j;
     if (F.solid.v[f] != 0u) return;
     int S = C.W + 2;
@@ -157,8 +189,13 @@ void prolong_cell(int l, uint k) {
     if (ox) { e += 3.0 * xc.v[cx]; w += 3.0; }
     if (oy) { e += 3.0 * xc.v[cy]; w += 3.0; }
     if (od) { e += xc.v[cd]; w += 1.0; }
-    CFloats x = X(l);
-    x.v[f] += e / w;
+    F.x.v[f] += e / w;
+}
+
+// Fine cell k (row-major over W x H) of level l.
+void prolong_cell(int l, uint k) {
+    Lv F = level(l), C = level(l + 1);
+    prolong_at(F, C, int(k) % F.W + 1, int(k) / F.W + 1);
 }
 
 void sync() {
@@ -226,17 +263,16 @@ void main() {
         list_cell(pc.level, pc.parity, k);
         return;
     }
-    // 2D passes: invocation (x, y) of a W' x H' range, W' = the row length of that pass.
-    MgLevel L = pc.levels.l[pc.level];
-    uint x = gl_GlobalInvocationID.x, y = gl_GlobalInvocationID.y;
+    // 2D passes: invocation (x, y) of a W' x H' range, W' = the row length of that pass; no
+    // division (llvmpipe has no vector integer divide), each level field loaded once.
+    int x = int(gl_GlobalInvocationID.x), y = int(gl_GlobalInvocationID.y);
+    Lv L = level(pc.level);
     if (pc.mode == 0u) {
-        uint half_w = uint((L.W + 1) / 2);
-        if (x < half_w) colour_cell(pc.level, pc.parity, x + half_w * y);
+        colour_at(L, pc.parity, x, y);
     } else if (pc.mode == 2u) {
-        MgLevel C = pc.levels.l[pc.level + 1];
-        if (x < uint(C.W)) restrict_cell(pc.level, x + uint(C.W) * y);
+        restrict_at(L, level(pc.level + 1), x + 1, y + 1);
     } else if (pc.mode == 3u) {
-        if (x < uint(L.W)) prolong_cell(pc.level, x + uint(L.W) * y);
+        prolong_at(L, level(pc.level + 1), x + 1, y + 1);
     }
 }
 #endif
