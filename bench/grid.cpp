@@ -95,6 +95,69 @@ json bench_size(int n, const GridBenchOptions& o) {
     return r;
 }
 
+// Equal work against Stam's own loop: one dye layer, 20 diffusion and 20 pressure iterations,
+// Jacobi and red-black Gauss-Seidel, the bench scene otherwise. Per size and solver, three
+// rounds, each timing `steps` GPU steps (the profile's median GPU ms and the wall ms per step)
+// and then the one-core CPU loop (reference::GridSolver<float>, median ms of its steps); the
+// ratio of each round's GPU to CPU time, the median of the rounds reported.
+json equal_work(const GridBenchOptions& o) {
+    json out = json::array();
+    for (int n : o.sizes)
+        for (Solver solver : {Solver::Jacobi, Solver::RedBlackGaussSeidel}) {
+            SceneConfig scene = bench_scene(n, solver);
+            scene.grid->layers.resize(1);
+            scene.grid->emitters[1].layer = 0;   // both emitters feed the one dye
+            scene.grid->diffusion_iterations = 20;
+            scene.grid->pressure_iterations = 20;
+            const std::unique_ptr<Simulation> sim = profiled_simulation(scene, o.device);
+            reference::GridSolver<float> cpu(*scene.grid, scene.time.dt);
+            for (int k = 0; k < 3; ++k) sim->advance(false);   // warm-up: pipelines, caches
+            sim->finish();
+            cpu.step();
+            const int cpu_steps = std::max(3, std::min(o.steps, int(20.0 * 256.0 * 256.0 / (double(n) * n))));
+            std::vector<double> gpu_ms, wall_ms, cpu_ms, ratio, wall_ratio;
+            for (int round = 0; round < 3; ++round) {
+                const auto t0 = Clock::now();
+                for (int k = 0; k < o.steps; ++k) sim->advance(false);
+                sim->finish();
+                wall_ms.push_back(1e3 * seconds_since(t0) / o.steps);
+                gpu_ms.push_back(sim->profile().median_gpu_ms);
+                std::vector<double> each;
+                for (int k = 0; k < cpu_steps; ++k) {
+                    const auto c0 = Clock::now();
+                    cpu.step();
+                    each.push_back(1e3 * seconds_since(c0));
+                }
+                std::sort(each.begin(), each.end());
+                cpu_ms.push_back(each[each.size() / 2]);
+                ratio.push_back(gpu_ms.back() / cpu_ms.back());
+                wall_ratio.push_back(wall_ms.back() / cpu_ms.back());
+            }
+            auto median = [](std::vector<double> v) {
+                std::sort(v.begin(), v.end());
+                return v[v.size() / 2];
+            };
+            const Profile p = sim->profile();
+            json row{{"n", n},
+                     {"solver", solver == Solver::Jacobi ? "jacobi" : "rbgs"},
+                     {"gpu_ms_per_step", median(gpu_ms)},
+                     {"wall_ms_per_step", median(wall_ms)},
+                     {"cpu_ms_per_step", median(cpu_ms)},
+                     {"gpu_over_cpu", median(ratio)},
+                     {"wall_over_cpu", median(wall_ratio)},
+                     {"dispatches_per_step", p.median_dispatches},
+                     {"target_1_5x_met", median(ratio) <= 1.5}};
+            for (const PassProfile& pp : p.passes) row["passes"][pp.name] = {{"ms", pp.median_ms}, {"dispatches", pp.median_dispatches}};
+            std::fprintf(stderr,
+                         "equal work N=%4d %-6s: GPU %8.2f ms/step (wall %8.2f), CPU one core %8.2f ms/step: GPU/CPU %.2f, "
+                         "wall/CPU %.2f, %3.0f dispatches\n",
+                         n, row["solver"].get<std::string>().c_str(), median(gpu_ms), median(wall_ms), median(cpu_ms),
+                         median(ratio), median(wall_ratio), p.median_dispatches);
+            out.push_back(row);
+        }
+    return out;
+}
+
 // --- error against cost --------------------------------------------------------------
 
 using reference::Plane;
@@ -286,9 +349,11 @@ json pressure_solve(const GridBenchOptions& o) {
             const std::vector<float> divf(div.begin(), div.end());
             const reference::MultigridReference ref(g);
             const double r0 = ref.residual_norm(Plane<double>(div.size(), 0.0), div);
-            auto measure = [&](Solver solver, int iterations) {
+            double jacobi_ms = 0;
+            auto measure = [&](Solver solver, int iterations, float tolerance) {
                 GridConfig c = cfg;
                 c.solver = solver;
+                c.pressure_tolerance = tolerance;
                 grid::GridFluid fluid(ctx, c, 1.0f / 60, {});
                 fluid.upload(grid::FieldId::Divergence, divf);
                 auto solve = [&](gpu::Recorder& rec) { fluid.record_pressure_solve(rec, iterations, true); };
@@ -300,20 +365,30 @@ json pressure_solve(const GridBenchOptions& o) {
                 gpu::Recorder dry = gpu::Recorder::dry();
                 dry.pass("pressure");
                 fluid.record_pressure_solve(dry, iterations, true);
+                if (solver == Solver::Jacobi) jacobi_ms = ms[1];
+                const int used = tolerance > 0 ? fluid.pressure_stop(0).used : iterations;
                 json row{{"n", n},
                          {"domain", obstacles ? "box+circle" : "open"},
-                         {"solver", solver == Solver::Jacobi ? "jacobi" : "multigrid"},
+                         {"solver", solver == Solver::Jacobi ? "jacobi" : solver == Solver::Multigrid ? "multigrid" : "rbgs"},
                          {"iterations", iterations},
+                         {"tolerance", tolerance},
+                         {"used", used},
                          {"dispatches", dry.dispatch_count()},
                          {"gpu_ms", ms[1]},
+                         {"gpu_ms_vs_jacobi40", jacobi_ms > 0 ? ms[1] / jacobi_ms : 0.0},
                          {"residual_left", ref.residual_norm(Plane<double>(p.begin(), p.end()), div) / r0}};
-                std::fprintf(stderr, "pressure N=%4d %-10s %-9s it=%2d: %4u dispatches, GPU %8.2f ms, residual left %.3e\n", n,
-                             obstacles ? "box+circle" : "open", row["solver"].get<std::string>().c_str(), iterations,
-                             dry.dispatch_count(), ms[1], row["residual_left"].get<double>());
+                std::fprintf(stderr,
+                             "pressure N=%4d %-10s %-9s it=%2d tol=%.0e used %2d: %4u dispatches, GPU %8.2f ms (x%.2f Jacobi 40), "
+                             "residual left %.3e\n",
+                             n, obstacles ? "box+circle" : "open", row["solver"].get<std::string>().c_str(), iterations,
+                             double(tolerance), used, dry.dispatch_count(), ms[1], row["gpu_ms_vs_jacobi40"].get<double>(),
+                             row["residual_left"].get<double>());
                 out.push_back(row);
             };
-            measure(Solver::Jacobi, 40);
-            for (int k = 1; k <= 5; ++k) measure(Solver::Multigrid, k);
+            measure(Solver::Jacobi, 40, 0);
+            measure(Solver::RedBlackGaussSeidel, 20, 0);
+            for (int k = 1; k <= 5; ++k) measure(Solver::Multigrid, k, 0);
+            measure(Solver::Multigrid, 10, 1e-3f);   // the residual stop, cap 10
         }
     if (ctx.validation_message_count()) throw std::runtime_error("Vulkan validation messages during the benchmark");
     return out;
@@ -502,6 +577,12 @@ int run_grid_bench(const GridBenchOptions& o) {
             write_json(o.out, doc);
             return 0;
         }
+        if (o.equal_work_only) {
+            doc["config"] = "1 dye layer, viscosity, 20 diffusion + 20 pressure iterations, dt 1/60";
+            doc["equal_work"] = equal_work(o);
+            write_json(o.out, doc);
+            return 0;
+        }
         if (o.pressure_only) {
             doc["pressure_solve"] = pressure_solve(o);
             write_json(o.out, doc);
@@ -509,6 +590,7 @@ int run_grid_bench(const GridBenchOptions& o) {
         }
         for (int n : o.sizes) doc["sizes"].push_back(bench_size(n, o));
         doc["tradeoff"] = tradeoff(o, std::min(64, *std::min_element(o.sizes.begin(), o.sizes.end())));
+        doc["equal_work"] = equal_work(o);
         doc["warm_start"] = warm_start(o);
         doc["pressure_solve"] = pressure_solve(o);
         doc["advection"] = advection(o, 128);

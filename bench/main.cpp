@@ -19,6 +19,9 @@ int main(int argc, char** argv) {
     grid->add_flag("!--no-cpu", go.cpu, "skip the CPU baseline");
     grid->add_flag("--overwrite", go.overwrite, "replace an existing --out file");
     grid->add_flag("--pressure-only", go.pressure_only, "only the cold pressure solves: multigrid V-cycles against Stam's 40 Jacobi iterations");
+    grid->add_flag("--equal-work-only", go.equal_work_only,
+                   "only the equal-work steps (one dye, 20 diffusion + 20 pressure iterations, Jacobi and red-black): "
+                   "GPU time per step over the one-core CPU loop's, same run");
     grid->add_flag("--advection-only", go.advection_only,
                    "only the advection schemes on a slotted disc turned once round (--sizes: its N, the smallest given)");
     grid->add_option("--advection-png", go.advection_png,

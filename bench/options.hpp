@@ -16,6 +16,7 @@ struct GridBenchOptions {
     bool overwrite = false;
     bool pressure_only = false; // only the cold pressure solve table (multigrid against Jacobi)
     bool advection_only = false; // only the advection schemes' error against cost (rotating slotted disc)
+    bool equal_work_only = false; // only the equal-work table: GPU step over the one-core CPU step
     std::string advection_png;   // if set: a PNG strip of the disc after the turn, per scheme (GPU fields)
 };
 
