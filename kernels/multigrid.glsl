@@ -10,7 +10,8 @@
 //   1  the same update over level pc.level's list of cells near a closed face, colour pc.parity
 //      (McAdams et al. 2010 boundary smoothing)
 //   2  residual of level pc.level restricted to level pc.level + 1 (mean of the 4 children's
-//      residuals), the coarse iterate zeroed
+//      residuals), the coarse iterate zeroed; with pc.parity 1 the coarse level's first red
+//      half-sweep fused in (its red cells set to what that sweep gives from 0)
 //   3  bilinear prolongation of level pc.level + 1's iterate added to level pc.level; a coarse
 //      tap is used only through open coarse faces, the used weights renormalised
 //   4  the whole V-cycle from level pc.level down to the coarsest (pc.levels - 1) and back, in
@@ -159,8 +160,20 @@ void restrict_at(Lv F, Lv C, int I, int J) {
             if (i <= F.W && j <= F.H) s += residual(F, i + (F.W + 2) * j);
         }
     int c = I + (C.W + 2) * J;
-    C.b.v[c] = 0.25 * s;
-    C.x.v[c] = 0.0;
+    float b = 0.25 * s;
+    C.b.v[c] = b;
+    // x' = 0, then (pc.parity == 1, a coarse level outside the tail) the first red half-sweep
+    // of its pre-smoothing fused in: with every neighbour 0 relax() gives exactly -h^2 b / d.
+    float x = 0.0;
+    if (pc.parity == 1u && ((I + J) & 1) == 0 && C.solid.v[c] == 0u) {
+        int S = C.W + 2;
+        float d = C.wx.v[c] + C.wx.v[c - 1] + C.wy.v[c] + C.wy.v[c - S];
+        if (d != 0.0) {
+            x = (0.0 - C.h * C.h * b) / d;
+            check_finite(x);
+        }
+    }
+    C.x.v[c] = x;
 }
 
 // Coarse cell k (row-major over Wc x Hc) of level l + 1.

@@ -192,12 +192,13 @@ void Multigrid::record_vcycle(gpu::Recorder& rec, const GridHeader& header, VkDe
     p.n_levels = levels();
     for (int l = 0; l < tail_; ++l) {
         for (int s = 0; s < kPre; ++s) {
-            dispatch(rec, p, kColour, l, 0);
+            // A coarse level's first red half-sweep is fused into the restriction that fed it.
+            if (!(l > 0 && s == 0)) dispatch(rec, p, kColour, l, 0);
             dispatch(rec, p, kColour, l, 1);
         }
         dispatch(rec, p, kList, l, 0);
         dispatch(rec, p, kList, l, 1);
-        dispatch(rec, p, kRestrict, l, 0);
+        dispatch(rec, p, kRestrict, l, l + 1 < tail_ ? 1u : 0u);   // parity 1: fuse level l+1's first red
     }
     if (tail_ < levels()) dispatch(rec, p, kTail, tail_, 0);
     for (int l = tail_ - 1; l >= 0; --l) {

@@ -1,7 +1,8 @@
 #pragma once
 // Geometric multigrid for the pressure Poisson equation (docs/kernels.md "Multigrid pressure";
 // /work design: V(2,2), red-black Gauss-Seidel smoother launched per colour, one boundary
-// smoothing sweep, residual fused with the restriction, bilinear prolongation through open
+// smoothing sweep, residual fused with the restriction (and with the coarse level's first red
+// half-sweep), bilinear prolongation through open
 // coarse faces, the levels of at most kTailCells cells in ONE one-workgroup dispatch).
 // The hierarchy (face weights, solid masks, the lists of cells near closed faces) is static:
 // built on the host from the grid's solid mask once and uploaded.

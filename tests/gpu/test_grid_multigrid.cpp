@@ -78,8 +78,9 @@ double max_abs(const Plane<double>& x) {
 
 TEST_CASE_METHOD(test::GpuFixture, "multigrid V-cycles match the CPU reference V-cycle", "[kernels][grid][multigrid]") {
     // 40x36: level 0 in separate dispatches, 20x18 and below in the one-workgroup tail;
-    // 24x20: the whole cycle in the tail. Obstacles at every level.
-    const auto [W, H] = GENERATE(std::pair{40, 36}, std::pair{24, 20}, std::pair{37, 29});
+    // 24x20: the whole cycle in the tail; 90x74: two levels in separate dispatches (45x37's first
+    // red half-sweep fused into the restriction). Obstacles at every level.
+    const auto [W, H] = GENERATE(std::pair{40, 36}, std::pair{24, 20}, std::pair{37, 29}, std::pair{90, 74});
     const GridConfig cfg = domain(W, H, "box+circle");
     const reference::Grid<double> g(cfg);
     grid::GridFluid fluid(*ctx, cfg, 0.01f, {});
@@ -219,7 +220,8 @@ TEST_CASE_METHOD(test::GpuFixture, "multigrid projection reaches the converged d
 
 TEST_CASE_METHOD(test::GpuFixture, "multigrid dispatches per V-cycle follow the level count", "[grid][multigrid]") {
     // Levels above the tail (W*H > 1024) each record 4 + 4 smoothing half-sweeps, 2 + 2
-    // boundary half-sweeps, a restriction and a prolongation; the tail is one dispatch.
+    // boundary half-sweeps, a restriction and a prolongation, less the first red half-sweep of
+    // every such level but the finest (fused into the restriction); the tail is one dispatch.
     for (int N : {32, 64, 128, 256}) {
         const GridConfig cfg = domain(N, N, "box");
         grid::GridFluid fluid(*ctx, cfg, 0.01f, {});
@@ -229,7 +231,8 @@ TEST_CASE_METHOD(test::GpuFixture, "multigrid dispatches per V-cycle follow the 
         gpu::Recorder dry = gpu::Recorder::dry();
         dry.pass("pressure");
         fluid.record_pressure_solve(dry, 4, true);
-        CHECK(int(dry.dispatch_count()) == 4 * (14 * above + 1));
-        CHECK(fluid.multigrid()->dispatches_per_cycle() == 14 * above + 1);
+        const int per_cycle = 14 * above + 1 - std::max(0, above - 1);
+        CHECK(int(dry.dispatch_count()) == 4 * per_cycle);
+        CHECK(fluid.multigrid()->dispatches_per_cycle() == per_cycle);
     }
 }
