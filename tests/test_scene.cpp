@@ -987,7 +987,7 @@ TEST_CASE("grid.pressure_warm_start is a boolean, off by default", "[scene]") {
     CHECK_THAT(bad.error(), Catch::Contains("allowed: true or false"));
 }
 
-TEST_CASE("grid.pressure_tolerance is 0 (off) by default, a number in [0, 1)", "[scene]") {
+TEST_CASE("grid.pressure_tolerance is 0 (off) by default, else a relative residual below 1", "[scene]") {
     auto off = slosh::parse_scene(R"({"grid": {"size": [8, 8]}})", "t.json");
     REQUIRE(off);
     CHECK(off->grid->pressure_tolerance == 0.0f);

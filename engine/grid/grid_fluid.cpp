@@ -459,7 +459,7 @@ const gpu::Buffer& GridFluid::record_pressure_solve(gpu::Recorder& rec, int iter
     if (projection < 0) projection = which;
     const bool stop = pressure_control_.has_value();
     const VkDeviceAddress control = stop ? pressure_control_->address() + std::size_t(projection) * 16 : 0;
-    PressurePush p{header(rec), 0,       0, divergence_field_.current().address(), kJacobi, stop ? 1u : 0u, control,
+    PressurePush p{header(rec), 0, 0, divergence_field_.current().address(), kJacobi, stop ? 1u : 0u, control,
                    solver_flags_.address()};
     Field& pressure = pressure_fields_[std::size_t(which)];
     const gpu::Buffer* in = &pressure.buffers[std::size_t(pressure.cur)];
