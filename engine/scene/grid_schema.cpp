@@ -67,8 +67,8 @@ void splat_schema(V& v, S& s, const GridConfig& g) {
 template <class V, class G>
 void grid_schema(V& v, G& g) {
     v.keys({"size", "cell_size", "viscosity", "solver", "diffusion_iterations", "pressure_iterations",
-            "pressure_warm_start", "advection", "velocity_advection", "interpolation", "backtrace", "initial_u", "initial_v",
-            "layers", "obstacles", "emitters", "splats", "preset"});
+            "pressure_warm_start", "pressure_tolerance", "advection", "velocity_advection", "interpolation", "backtrace",
+            "initial_u", "initial_v", "layers", "obstacles", "emitters", "splats", "preset"});
     v.size("size", g.width, g.height, {2, kMaxGridSide, {}}, "[W, H] in cells", Need::Required);
     // 0 in a config means the default 1/H; a file that gives cell_size must give one > 0.
     if (g.cell_size != 0.0f || v.has("cell_size")) v.number("cell_size", g.cell_size, above(0.0));
@@ -94,6 +94,8 @@ void grid_schema(V& v, G& g) {
     v.integer("diffusion_iterations", g.diffusion_iterations, {1, 10000, {}});
     v.integer("pressure_iterations", g.pressure_iterations, {1, 10000, {}});
     v.boolean("pressure_warm_start", g.pressure_warm_start);
+    // 0 (off) or a relative residual in (0, 1).
+    v.number("pressure_tolerance", g.pressure_tolerance, Bounds{0.0, 1.0, false, true});
     const std::initializer_list<std::pair<std::string_view, Advection>> schemes = {
         {"semi_lagrangian", Advection::SemiLagrangian}, {"maccormack", Advection::MacCormack}, {"bfecc", Advection::Bfecc}};
     v.choice("advection", g.advection, schemes, "advection scheme");

@@ -42,6 +42,7 @@ void apply_grid_preset(GridConfig& g, GridPreset preset) {
         knobs.advection = Advection::SemiLagrangian;
         knobs.interpolation = Interpolation::Linear;
         knobs.backtrace = Backtrace::Euler;
+        knobs.pressure_tolerance = 0.0f;
     }
     g.solver = knobs.solver;
     g.pressure_iterations = knobs.pressure_iterations;
@@ -51,6 +52,7 @@ void apply_grid_preset(GridConfig& g, GridPreset preset) {
     g.interpolation = knobs.interpolation;
     g.velocity_advection = knobs.velocity_advection;   // unset: the velocity follows `advection`
     g.backtrace = knobs.backtrace;
+    g.pressure_tolerance = knobs.pressure_tolerance;
 }
 
 glm::vec2 particle_domain(const SceneConfig& scene) {

@@ -96,8 +96,8 @@ TEST_CASE("memory is allocated only for what the scene names", "[passes][grid]")
     auto moving = Simulation::create(scene, {.validation = true});
     REQUIRE(moving);
     // + velocity (2 planes x 2 buffers, no viscosity), pressure x 2, divergence x 1,
-    //   dye 2 planes x 3 buffers (Jacobi diffusion).
-    CHECK((*moving)->device_bytes() == cells + 2 * 2 * cells + 2 * cells + cells + 2 * 3 * cells + 176);
+    //   dye 2 planes x 3 buffers (Jacobi diffusion), the solver sweeps' flags.
+    CHECK((*moving)->device_bytes() == cells + 2 * 2 * cells + 2 * cells + cells + 2 * 3 * cells + cells + 176);
 
     // The defaults add: a third buffer per advected field (MacCormack: velocity 2 planes, the
     // dye's third buffer exists already for its diffusion) and a second pressure field (warm
@@ -107,7 +107,7 @@ TEST_CASE("memory is allocated only for what the scene names", "[passes][grid]")
     scene.grid = cfg;
     auto defaults = Simulation::create(scene, {.validation = true});
     REQUIRE(defaults);
-    CHECK((*defaults)->device_bytes() == cells + 2 * 3 * cells + 2 * 2 * cells + cells + 2 * 3 * cells + 176);
+    CHECK((*defaults)->device_bytes() == cells + 2 * 3 * cells + 2 * 2 * cells + cells + 2 * 3 * cells + cells + 176);
 }
 
 TEST_CASE("the same scene gives identical frames", "[determinism][grid]") {
