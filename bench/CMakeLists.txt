@@ -4,5 +4,5 @@ add_library(slosh_baselines STATIC cpu_sph.cpp)
 target_include_directories(slosh_baselines PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(slosh_baselines PUBLIC slosh_engine slosh_engine_internal)
 
-add_executable(slosh-bench main.cpp grid.cpp accuracy.cpp sph.cpp exchange.cpp common.cpp)
+add_executable(slosh-bench main.cpp grid.cpp accuracy.cpp sph.cpp dam_front.cpp exchange.cpp common.cpp)
 target_link_libraries(slosh-bench PRIVATE slosh_baselines slosh_reference CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -51,6 +51,22 @@ int main(int argc, char** argv) {
     sph->add_flag("!--no-cpu", so.cpu, "skip the CPU baseline");
     sph->add_flag("--overwrite", so.overwrite, "replace an existing --out file");
     sph->add_flag("--memory-only", so.memory_only, "only the device bytes per particle of each solver (no timing)");
+    sph->add_flag("--dam-front", so.dam_front,
+                  "only the dam break's front against experiment (Martin & Moyce; Koshizuka & Oka's MPS) at each --dam-h, per solver");
+    sph->add_option("--dam-h", so.dam_h, "kernel radii h of --dam-front, m")
+        ->delimiter(',')
+        ->check(CLI::Range(0.005, 0.1))
+        ->capture_default_str();
+    sph->add_option("--dam-solvers", so.dam_solvers, "solvers of --dam-front")
+        ->delimiter(',')
+        ->check(CLI::IsMember({"muller", "wcsph", "dfsph"}))
+        ->capture_default_str();
+    sph->add_option("--dam-iterations", so.dam_iterations, "dfsph iterations K swept by --dam-front (default: the scene default)")
+        ->delimiter(',')
+        ->check(CLI::Range(1, 64));
+    sph->add_option("--dam-courant", so.dam_courant, "dfsph Courant numbers swept by --dam-front (default: the scene default)")
+        ->delimiter(',')
+        ->check(CLI::Range(0.05, 2.0));
 
     ExchangeBenchOptions xo;
     auto* exchange = app.add_subcommand("exchange", "live export and import: bytes and ms per frame, on against off");

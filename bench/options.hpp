@@ -29,6 +29,11 @@ struct SphBenchOptions {
     int cpu_max_particles = 262144;   // CPU baseline above this is skipped (time)
     bool overwrite = false;
     bool memory_only = false;   // only the device bytes per particle of each solver
+    bool dam_front = false;     // only the dam break's front against experiment at dam_h, per solver
+    std::vector<double> dam_h{0.04, 0.02, 0.01};
+    std::vector<std::string> dam_solvers{"dfsph", "wcsph"};
+    std::vector<int> dam_iterations;     // dfsph knobs swept by --dam-front (empty: the default)
+    std::vector<double> dam_courant;
 };
 
 struct ExchangeBenchOptions {

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/common.hpp"
+#include "bench/dam_front.hpp"
 #include "bench/options.hpp"
 #include "gpu/context.hpp"
 #include "slosh/simulation.hpp"
@@ -323,6 +324,31 @@ int run_sph_bench(const SphBenchOptions& options) {
         doc["cpu_max_particles"] = o.cpu_max_particles;
         doc["config"] = "dam break: 0.5 x 0.6 m water column in a 1.6 x 0.8 m tank, spacing h/2, clamped EOS, "
                         "k 800, mu 0.01 rho0 h sqrt(k), " + std::to_string(kSubsteps) + " substeps per step at the adaptive bound for h";
+        if (o.dam_front) {
+            doc["kind"] = "sph-dam-front";
+            doc["config"] = "dam break: column 0.4 x 0.8 m in a 1.6 x 1.0 m tank, spacing h/2, free slip, inviscid, 24 "
+                            "frames of 1/60 s at each solver's default step rule; Z = max x / a at T = t sqrt(2g/a)";
+            doc["reference"] = {{"martin_moyce_1952_z_t2", 2.292}, {"koshizuka_oka_1996_mps_z_t2", 2.654},
+                                {"source", "PySPH examples/db_exp_data.py, as in docs/accuracy.md"}};
+            std::vector<DamRun> runs;
+            const std::vector<int> ks = o.dam_iterations.empty() ? std::vector<int>{0} : o.dam_iterations;
+            const std::vector<double> cs = o.dam_courant.empty() ? std::vector<double>{0.0} : o.dam_courant;
+            for (const std::string& name : o.dam_solvers)
+                for (double h : o.dam_h) {
+                    const ParticleSolver solver = name == "dfsph"   ? ParticleSolver::Dfsph
+                                                  : name == "wcsph" ? ParticleSolver::Wcsph
+                                                                    : ParticleSolver::Muller;
+                    if (solver != ParticleSolver::Dfsph) {
+                        runs.push_back({solver, h, 0, 0.0});
+                        continue;
+                    }
+                    for (int k : ks)
+                        for (double c : cs) runs.push_back({solver, h, k, c});
+                }
+            doc["runs"] = dam_front(o.device, runs);
+            write_json(o.out, doc);
+            return 0;
+        }
         doc["memory"] = memory_per_solver(o);
         if (o.memory_only) {
             doc["memory_only"] = true;

@@ -1,0 +1,134 @@
+// `slosh-bench sph --dam-front`: the dam break of docs/accuracy.md "Dam break against
+// experiment" at three resolutions: a column a x 2a (a = 0.4 m) in a 1.6 x 1.0 m tank, free
+// slip, inviscid, run for 24 frames of 1/60 s at each solver's default step rule; the front
+// Z = max x / a against T = t sqrt(2 g / a), interpolated linearly between frames, against the
+// published data as digitised in PySPH's examples/db_exp_data.py (Martin & Moyce 1952's
+// experiment; Koshizuka & Oka 1996's MPS computation of the same 2D inviscid flow), and the
+// wall time: simulated seconds per wall second, and the density error: the mean compression
+// max(rho/rho0 - 1, 0) over every particle and frame (a free surface's particles are under-dense
+// by their missing neighbours, so only compression is error).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "bench/common.hpp"
+#include "bench/dam_front.hpp"
+
+namespace slosh::bench {
+
+namespace {
+
+using json = nlohmann::json;
+
+constexpr double kA = 0.4;           // column width, m (height 2a)
+constexpr int kFrames = 24;          // T = 2.8 at the last frame
+constexpr double kMartinMoyceT2 = 2.292, kKoshizukaMpsT2 = 2.654;   // Z at T = 2 (REPORT §7.1)
+
+SceneConfig front_scene(const DamRun& run) {
+    const ParticleSolver solver = run.solver;
+    const double h = run.h;
+    SceneConfig s;
+    s.name = "dam front";
+    s.time.dt = 1.0f / 60.0f;
+    s.time.frames = kFrames;
+    ParticleConfig pc;
+    pc.solver = solver;
+    pc.domain = {1.6f, 1.0f};
+    pc.h = float(h);
+    pc.friction = 0.0f;
+    FluidType w;
+    w.name = "water";
+    w.viscosity = 0.0f;
+    pc.fluids = {w};
+    pc.blocks = {{{0.0f, 0.0f}, {float(kA), float(2 * kA)}, 0, {0, 0}}};
+    if (run.iterations > 0) pc.iterations = run.iterations;
+    if (run.courant > 0) pc.courant = float(run.courant);
+    const double s_lat = h / 2;
+    pc.capacity = int(std::ceil(kA / s_lat + 1) * std::ceil(2 * kA / s_lat + 1)) + 64;
+    s.particles = pc;
+    return s;
+}
+
+}  // namespace
+
+json dam_front(const std::string& device, const std::vector<DamRun>& runs) {
+    json out = json::array();
+    for (const DamRun& run : runs) {
+        const ParticleSolver solver = run.solver;
+        const double h = run.h;
+        const SceneConfig scene = front_scene(run);
+        const double rho0 = double(scene.particles->fluids[0].rest_density);
+        double compression = 0;
+        long samples = 0;
+        std::unique_ptr<Simulation> sim = profiled_simulation(scene, device);
+        const double scale = std::sqrt(2.0 * 9.81 / kA);
+        std::vector<double> T{0.0}, Z{1.0};
+        long substeps = 0;
+        std::string blowup;
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int f = 1; f <= kFrames; ++f) {
+            if (!sim->advance(false)) {
+                blowup = sim->blowup() ? sim->blowup()->message() : "stopped";
+                break;
+            }
+            substeps += sim->particle_stats()->substeps;
+            const ParticleSnapshot snap = sim->particle_snapshot();
+            double x = 0;
+            for (std::size_t i = 0; i < snap.count; ++i) {
+                x = std::max(x, double(snap.rows[i * 8]));
+                compression += std::max(0.0, double(snap.rows[i * 8 + 6]) / rho0 - 1.0);
+                ++samples;
+            }
+            T.push_back(double(f) / 60.0 * scale);
+            Z.push_back(x / kA);
+        }
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        auto at = [&](double t) {
+            for (std::size_t k = 1; k < T.size(); ++k)
+                if (T[k] >= t) return Z[k - 1] + (Z[k] - Z[k - 1]) * (t - T[k - 1]) / (T[k] - T[k - 1]);
+            return Z.back();
+        };
+        const int frames = int(T.size()) - 1;
+        const std::size_t n = sim->particle_snapshot().count;
+        const ParticleConfig& pc = *scene.particles;
+        char knob_text[48] = "";
+        if (solver == ParticleSolver::Dfsph)
+            std::snprintf(knob_text, sizeof knob_text, "K %d C %.2f", pc.iterations, double(pc.courant_number()));
+        const std::string knobs = knob_text;
+        json row{{"solver", particle_solver_name(solver)},
+                 {"h", h},
+                 {"iterations", solver == ParticleSolver::Dfsph ? json(pc.iterations) : json(nullptr)},
+                 {"courant", solver == ParticleSolver::Dfsph ? json(pc.courant_number()) : json(nullptr)},
+                 {"mean_compression", samples > 0 ? compression / double(samples) : 0.0},
+                 {"particles", n},
+                 {"frames", frames},
+                 {"z_t1", at(1.0)},
+                 {"z_t2", at(2.0)},
+                 {"z_t25", at(2.5)},
+                 {"error_vs_martin_moyce_t2", at(2.0) / kMartinMoyceT2 - 1},
+                 {"error_vs_koshizuka_oka_mps_t2", at(2.0) / kKoshizukaMpsT2 - 1},
+                 {"substeps_per_frame", frames > 0 ? double(substeps) / frames : 0.0},
+                 {"wall_s", wall},
+                 {"simulated_s_per_wall_s", frames / 60.0 / wall},
+                 {"T", T},
+                 {"Z", Z}};
+        if (!blowup.empty()) row["blowup"] = blowup;
+        std::fprintf(stderr,
+                     "dam front %-6s h %.3f %s (%zu particles): Z(1) %.3f Z(2) %.3f Z(2.5) %.3f, vs M&M %+.1f %%, "
+                     "vs K&O MPS %+.1f %%, compression %.2f %%, %.1f substeps/frame, %.1f s wall, %.4f sim s / wall s%s%s\n",
+                     particle_solver_name(solver), h, knobs.c_str(), n, at(1.0), at(2.0),
+                     at(2.5), 100 * (at(2.0) / kMartinMoyceT2 - 1),
+                     100 * (at(2.0) / kKoshizukaMpsT2 - 1), 100 * row["mean_compression"].get<double>(),
+                     row["substeps_per_frame"].get<double>(), wall,
+                     row["simulated_s_per_wall_s"].get<double>(), blowup.empty() ? "" : "; ", blowup.c_str());
+        out.push_back(row);
+    }
+    return out;
+}
+
+}  // namespace slosh::bench

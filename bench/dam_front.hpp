@@ -1,0 +1,24 @@
+#pragma once
+// `slosh-bench sph --dam-front` (bench/dam_front.cpp): the dam break's front against experiment
+// at several resolutions, per solver.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "slosh/scene.hpp"
+
+namespace slosh::bench {
+
+// One run: a solver at kernel radius h; dfsph's iterations and Courant number where > 0.
+struct DamRun {
+    ParticleSolver solver = ParticleSolver::Dfsph;
+    double h = 0.04;
+    int iterations = 0;
+    double courant = 0;
+};
+
+nlohmann::json dam_front(const std::string& device, const std::vector<DamRun>& runs);
+
+}  // namespace slosh::bench
