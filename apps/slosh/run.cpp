@@ -57,7 +57,7 @@ public:
         }
         if (scene.grid) {
             for (const DyeLayer& l : scene.grid->layers) column("dye_", l.name);
-            header_ += ",grid_max_speed";
+            header_ += ",grid_max_speed,pressure_solves,pressure_iterations,pressure_converged";
         }
         header_ += ",gpu_ms\n";
         particles_ = scene.particles.has_value();
@@ -75,7 +75,8 @@ public:
         }
         if (grid_) {
             for (double d : s.dye_total) row += "," + num(d);
-            row += "," + num(s.grid_max_speed);
+            row += "," + num(s.grid_max_speed) + "," + std::to_string(s.pressure_solves) + "," +
+                   std::to_string(s.pressure_iterations) + "," + std::to_string(s.pressure_converged);
         }
         row += "," + (s.gpu_ms >= 0 ? num(s.gpu_ms) : std::string()) + "\n";
         if (files_.empty())

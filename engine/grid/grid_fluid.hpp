@@ -92,6 +92,11 @@ public:
         int checks = 0;
     };
     PressureStop pressure_stop(int projection = 0) const;
+    // For observers that copy the stop's record on the GPU (the frame statistics): the control
+    // words (per projection: converged, used, last ratio as float bits, checks; 8 words), null
+    // without grid.pressure_tolerance, and the cap of each projection's last recorded solve.
+    const gpu::Buffer* pressure_control() const { return pressure_control_ ? &*pressure_control_ : nullptr; }
+    int pressure_cap(int projection) const { return pressure_cap_[std::size_t(projection)]; }
     // Advection of the dye or the velocity by the current velocity, with the scene's scheme
     // and interpolant (grid.advection, grid.interpolation; Stam's semi-Lagrangian bilinear by
     // default), then the conservative correction of the layers that ask for it.

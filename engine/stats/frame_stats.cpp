@@ -76,6 +76,17 @@ void FrameStatsSystem::record_step(frame::FrameContext& frame, const frame::Step
     s.time = step.t + step.dt;
     ++s.steps;
     if (particles_) s.substeps += particles_->last_substeps();
+    if (grid_ && grid_->has_velocity()) {
+        s.pressure_solves += 2;
+        if (const gpu::Buffer* control = grid_->pressure_control()) {
+            // The stop's record of this step's two solves, copied before the next step resets it.
+            Pending::Solves solves{frame.readback(8 * 4), {grid_->pressure_cap(0), grid_->pressure_cap(1)}};
+            frame.rec.copy(*control, *solves.control.buffer, 8 * 4, 0, solves.control.offset);
+            pending_[frame.frame].solves.push_back(solves);
+        } else {
+            s.pressure_iterations += 2 * grid_->config().pressure_iterations;
+        }
+    }
 }
 
 void FrameStatsSystem::record_frame_end(frame::FrameContext& frame) {
@@ -117,6 +128,13 @@ void FrameStatsSystem::harvest(const frame::Retired& retired) {
         for (int k = 0; k < layers_; ++k) s.dye_total.push_back(double(word(p.grid, std::size_t(k))) * cell_area_);
         s.grid_max_speed = word(p.grid, std::size_t(layers_));
     }
+    for (const Pending::Solves& solves : p.solves)
+        for (int k = 0; k < 2; ++k) {
+            std::uint32_t w[2];   // converged, used (pressure_residual.comp)
+            std::memcpy(w, solves.control.host + 16 * k, sizeof(w));
+            s.pressure_converged += w[0] != 0 ? 1 : 0;
+            s.pressure_iterations += w[0] != 0 ? int(w[1]) : solves.cap[k];
+        }
     if (p.particles) {
         for (int k = 0; k < fluids_; ++k) {
             s.fluid_mass.push_back(double(word(p.particles, std::size_t(k))));

@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "frame/system.hpp"
 #include "gpu/buffer.hpp"
@@ -47,6 +48,12 @@ private:
     struct Pending {
         FrameStats stats;
         frame::Span grid, particles;   // the reductions' results, one float per column
+        // Per step with grid.pressure_tolerance: a copy of the stop's control words and the caps.
+        struct Solves {
+            frame::Span control;
+            int cap[2];
+        };
+        std::vector<Solves> solves;
     };
     const grid::GridFluid* grid_;
     const sph::ParticleFluid* particles_;

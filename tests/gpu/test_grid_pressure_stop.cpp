@@ -11,6 +11,8 @@
 #include "support/grid.hpp"
 #include "grid/grid_fluid.hpp"
 #include "reference/grid_reference.hpp"
+#include "slosh/simulation.hpp"
+#include "support/simulation.hpp"
 
 using namespace slosh;
 using reference::Plane;
@@ -144,5 +146,57 @@ TEST_CASE_METHOD(test::GpuFixture, "the residual stop works in the step: both pr
         CHECK(stop.used >= 1);
         CHECK(stop.used < cfg.pressure_iterations);
         CHECK(stop.last_ratio <= 1e-4f);
+    }
+}
+
+// The frame statistics (pressure_solves, pressure_iterations, pressure_converged) copy the
+// stop's record on the GPU after every step; here against the same grid stepped on its own, one
+// step per submission, with the blocking pressure_stop() read after each.
+TEST_CASE_METHOD(test::GpuFixture, "frame statistics count the iterations each pressure solve used before its stop",
+                 "[grid][stats]") {
+    for (const float tolerance : {1e-4f, 1e-12f, 0.0f}) {
+        INFO("tolerance " << tolerance);
+        SceneConfig scene;
+        scene.name = "stop-stats";
+        scene.time.dt = 0.02f;
+        GridConfig& cfg = scene.grid.emplace(open_box(32, 32, Solver::Multigrid, tolerance));
+        cfg.pressure_iterations = 12;   // V-cycles
+        cfg.layers = {{"smoke", {0.8f, 0.8f, 0.8f}, 0.0f}};
+        Emitter push;
+        push.position = {0.3f, 0.5f};
+        push.radius = 0.08f;
+        push.force = {4.0f, 1.0f};
+        cfg.emitters = {push};
+        auto r = Simulation::create(scene, {.validation = true, .render_width = 16, .render_height = 16, .frame_stats = true});
+        REQUIRE(r);
+        Simulation& sim = *r.value();
+        grid::GridFluid alone(*ctx, cfg, scene.time.dt, scene.render);
+        int converged_somewhere = 0;
+        for (int f = 0; f < 6; ++f) {
+            INFO("frame " << f);
+            REQUIRE(sim.advance(false));
+            run([&](gpu::Recorder& rec) { alone.record_step(rec, scene.time.dt * f, f); });
+            int used = 0, converged = 0;
+            for (int projection : {0, 1}) {
+                const grid::GridFluid::PressureStop stop = alone.pressure_stop(projection);
+                used += tolerance > 0 ? stop.used : cfg.pressure_iterations;
+                converged += stop.converged ? 1 : 0;
+            }
+            (void)sim.snapshot();   // finishes the frame: its statistics are harvested
+            std::optional<FrameStats> s;
+            while (auto next = sim.take_frame_stats()) s = next;
+            REQUIRE(s);
+            CHECK(s->frame == f);
+            CHECK(s->pressure_solves == 2);
+            UNSCOPED_INFO("used " << used << ", converged " << converged);
+            CHECK(s->pressure_iterations == used);
+            CHECK(s->pressure_converged == converged);
+            converged_somewhere += converged;
+        }
+        // The three cases are what they claim: a reachable tolerance stops solves short of the
+        // cap, one out of reach and none never do.
+        if (tolerance == 1e-4f) CHECK(converged_somewhere > 0);
+        else CHECK(converged_somewhere == 0);
+        test::check_validation(sim);
     }
 }

@@ -24,6 +24,15 @@ struct FrameStats {
                                      // concentration x m^2 (sum x h^2), the amount take_dye /
                                      // deposit_dye and the player count in
     float grid_max_speed = 0;        // m/s, max |u| over the fluid cells (0 when nothing moves it)
+    // The grid's pressure solves over the frame's steps (two per step with velocity: after
+    // diffusion and after advection): how many, and the sweeps (jacobi, redblack) or V-cycles
+    // (multigrid) they used in all. With grid.pressure_tolerance > 0 each solve counts what it
+    // used before its residual check stopped it (the GPU's own record), and pressure_converged
+    // how many stopped short of the cap; without, every solve uses the fixed count and
+    // pressure_converged is 0.
+    int pressure_solves = 0;
+    int pressure_iterations = 0;
+    int pressure_converged = 0;
     // GPU time of the whole frame from timestamps (SimulationOptions::profile); < 0 without.
     double gpu_ms = -1;
 };
