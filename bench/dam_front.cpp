@@ -6,7 +6,9 @@
 // experiment; Koshizuka & Oka 1996's MPS computation of the same 2D inviscid flow), and the
 // wall time: simulated seconds per wall second, and the density error: the mean compression
 // max(rho/rho0 - 1, 0) over every particle and frame (a free surface's particles are under-dense
-// by their missing neighbours, so only compression is error).
+// by their missing neighbours, so only compression is error). dfsph also runs on one CPU core
+// (bench/cpu_dfsph: the same algorithm in float, the large-step solver's CPU baseline of issue
+// 9's cost target) over the same frames with the same step rule, timed alone.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -14,10 +16,15 @@
 #include <string>
 #include <vector>
 
+#include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
 #include "bench/common.hpp"
+#include "bench/cpu_dfsph.hpp"
 #include "bench/dam_front.hpp"
+#include "sph/boundary.hpp"
+#include "sph/emission.hpp"
+#include "sph/time_step.hpp"
 
 namespace slosh::bench {
 
@@ -54,9 +61,59 @@ SceneConfig front_scene(const DamRun& run) {
     return s;
 }
 
+// Z(t) interpolated linearly between frames.
+double front_at(const std::vector<double>& T, const std::vector<double>& Z, double t) {
+    for (std::size_t k = 1; k < T.size(); ++k)
+        if (T[k] >= t) return Z[k - 1] + (Z[k] - Z[k - 1]) * (t - T[k - 1]) / (T[k] - T[k - 1]);
+    return Z.back();
+}
+
+// The same dam on one CPU core: per frame the substeps of dfsph's step rule (sph::solver_dt
+// with the speed and the depth at the frame's start: the engine's rule, without its lag of the
+// frames in flight), the front after each frame; the substeps alone are timed.
+json cpu_dam(const SceneConfig& scene) {
+    const ParticleConfig& pc = *scene.particles;
+    const glm::vec2 domain = pc.domain;
+    CpuDfsph cpu(pc, domain, sph::boundary_particles(pc, domain));
+    cpu.add(sph::block_particles(pc));
+    const double dt = double(scene.time.dt), g = glm::length(pc.gravity);
+    const double scale = std::sqrt(2.0 * 9.81 / kA);
+    std::vector<double> T{0.0}, Z{1.0};
+    double compression = 0, seconds = 0;
+    long samples = 0, substeps = 0;
+    for (int f = 1; f <= kFrames; ++f) {
+        double top = 0, bottom = 1e300;
+        for (glm::vec2 x : cpu.x) {
+            top = std::max(top, double(x.y));
+            bottom = std::min(bottom, double(x.y));
+        }
+        const double depth = g > 0 ? top - bottom + double(pc.lattice()) : 0.0;
+        const double sub = sph::solver_dt(pc, double(cpu.max_speed()), g, depth, 0.0);
+        const int n = std::clamp(int(std::ceil(dt / sub - 1e-9)), 1, kMaxSubsteps);
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int k = 0; k < n; ++k) cpu.substep(float(dt / n));
+        seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        substeps += n;
+        double x = 0;
+        for (std::size_t i = 0; i < cpu.size(); ++i) {
+            x = std::max(x, double(cpu.x[i].x));
+            compression += std::max(0.0, double(cpu.theta[i]) - 1.0);   // theta = rho / rho0
+            ++samples;
+        }
+        T.push_back(double(f) / 60.0 * scale);
+        Z.push_back(x / kA);
+    }
+    return {{"substeps_per_frame", double(substeps) / kFrames},
+            {"wall_s", seconds},
+            {"simulated_s_per_wall_s", kFrames / 60.0 / seconds},
+            {"z_t2", front_at(T, Z, 2.0)},
+            {"error_vs_koshizuka_oka_mps_t2", front_at(T, Z, 2.0) / kKoshizukaMpsT2 - 1},
+            {"mean_compression", compression / double(std::max(1L, samples))}};
+}
+
 }  // namespace
 
-json dam_front(const std::string& device, const std::vector<DamRun>& runs) {
+json dam_front(const std::string& device, const std::vector<DamRun>& runs, bool cpu) {
     json out = json::array();
     for (const DamRun& run : runs) {
         const ParticleSolver solver = run.solver;
@@ -88,11 +145,7 @@ json dam_front(const std::string& device, const std::vector<DamRun>& runs) {
             Z.push_back(x / kA);
         }
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        auto at = [&](double t) {
-            for (std::size_t k = 1; k < T.size(); ++k)
-                if (T[k] >= t) return Z[k - 1] + (Z[k] - Z[k - 1]) * (t - T[k - 1]) / (T[k] - T[k - 1]);
-            return Z.back();
-        };
+        auto at = [&](double t) { return front_at(T, Z, t); };
         const int frames = int(T.size()) - 1;
         const std::size_t n = sim->particle_snapshot().count;
         const ParticleConfig& pc = *scene.particles;
@@ -126,6 +179,19 @@ json dam_front(const std::string& device, const std::vector<DamRun>& runs) {
                      100 * (at(2.0) / kKoshizukaMpsT2 - 1), 100 * row["mean_compression"].get<double>(),
                      row["substeps_per_frame"].get<double>(), wall,
                      row["simulated_s_per_wall_s"].get<double>(), blowup.empty() ? "" : "; ", blowup.c_str());
+        if (solver == ParticleSolver::Dfsph && cpu) {
+            row["cpu"] = cpu_dam(scene);
+            // Wall seconds per simulated second on lavapipe over those on one CPU core.
+            row["lavapipe_over_cpu"] = row["cpu"]["simulated_s_per_wall_s"].get<double>() /
+                                       row["simulated_s_per_wall_s"].get<double>();
+            std::fprintf(stderr,
+                         "  one CPU core: vs K&O MPS %+.1f %%, compression %.2f %%, %.1f substeps/frame, %.1f s, %.4f sim s / "
+                         "wall s; lavapipe takes %.2fx the CPU's time\n",
+                         100 * row["cpu"]["error_vs_koshizuka_oka_mps_t2"].get<double>(),
+                         100 * row["cpu"]["mean_compression"].get<double>(), row["cpu"]["substeps_per_frame"].get<double>(),
+                         row["cpu"]["wall_s"].get<double>(), row["cpu"]["simulated_s_per_wall_s"].get<double>(),
+                         row["lavapipe_over_cpu"].get<double>());
+        }
         out.push_back(row);
     }
     return out;

@@ -19,6 +19,7 @@ struct DamRun {
     double courant = 0;
 };
 
-nlohmann::json dam_front(const std::string& device, const std::vector<DamRun>& runs);
+// With `cpu`, each dfsph run is repeated on one CPU core (bench/cpu_dfsph), row["cpu"].
+nlohmann::json dam_front(const std::string& device, const std::vector<DamRun>& runs, bool cpu = true);
 
 }  // namespace slosh::bench

@@ -345,7 +345,7 @@ int run_sph_bench(const SphBenchOptions& options) {
                     for (int k : ks)
                         for (double c : cs) runs.push_back({solver, h, k, c});
                 }
-            doc["runs"] = dam_front(o.device, runs);
+            doc["runs"] = dam_front(o.device, runs, o.cpu);
             write_json(o.out, doc);
             return 0;
         }
