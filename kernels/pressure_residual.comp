@@ -9,6 +9,8 @@
 //           control[1] = pc.iteration (the sweeps or cycles the solve used)
 // Both skip all work once control[0] is set: every later dispatch of that solve reads the
 // flag and returns (no host round trip; the command buffer is fixed, the work is skipped).
+// On convergence mode 1 also zeroes the solve's table of workgroup counts (grid/stoppable.hpp),
+// so the solve's later dispatches, indirect through it, launch no workgroup.
 // control: [0] converged, [1] iterations used, [2] the last check's ratio (float bits), [3] checks.
 #include "common.glsl"
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
@@ -22,6 +24,9 @@ layout(push_constant) uniform Push {
     uint groups;       // mode 1: workgroups of mode 0
     float tolerance;
     uint iteration;
+    Uints table;
+    uint table_words;
+    uint pad;
 } pc;
 #include "grid.glsl"
 
@@ -82,6 +87,7 @@ void main() {
         if (ratio <= pc.tolerance) {
             pc.control.v[1] = pc.iteration;
             pc.control.v[0] = 1u;
+            for (uint w = 0u; w < pc.table_words; ++w) pc.table.v[w] = 0u;
         }
     }
 }

@@ -56,10 +56,10 @@ void Recorder::barrier() {
     if (dry_run()) return;
     VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
     mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
-    mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT |
-                       VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+    mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT |
+                       VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_INDIRECT_COMMAND_READ_BIT;
     const VkPipelineStageFlags stages = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT;
-    vkCmdPipelineBarrier(cmd_, stages, stages, 0, 1, &mb, 0, nullptr, 0, nullptr);
+    vkCmdPipelineBarrier(cmd_, stages, stages | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
 }
 
 void Recorder::dispatch_raw(const Kernel& k, std::uint32_t tx, std::uint32_t ty, const void* push,
@@ -71,6 +71,17 @@ void Recorder::dispatch_raw(const Kernel& k, std::uint32_t tx, std::uint32_t ty,
     vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, k.pipeline());
     vkCmdPushConstants(cmd_, k.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, bytes, push);
     vkCmdDispatch(cmd_, (tx + k.local_x() - 1) / k.local_x(), (ty + k.local_y() - 1) / k.local_y(), 1);
+    barrier();
+}
+
+void Recorder::dispatch_indirect_raw(const Kernel& k, const Buffer& args, std::size_t offset, const void* push,
+                                     std::uint32_t bytes) {
+    ++dispatches_;
+    if (!passes_.empty()) ++passes_.back().dispatches;
+    if (dry_run()) return;
+    vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, k.pipeline());
+    vkCmdPushConstants(cmd_, k.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, bytes, push);
+    vkCmdDispatchIndirect(cmd_, args.handle(), offset);
     barrier();
 }
 

@@ -1,8 +1,8 @@
 #pragma once
 // Records a frame's work into one command buffer as a sequence of named passes.
 // Every command is followed by one global memory barrier (compute and transfer writes ->
-// compute and transfer reads/writes): passes form a chain, each reading what the
-// previous wrote. A pass opens with a GPU timestamp, so per-pass time is measured.
+// compute and transfer reads/writes and indirect-command reads): passes form a chain, each
+// reading what the previous wrote. A pass opens with a GPU timestamp, so per-pass time is measured.
 #include <vulkan/vulkan.h>
 
 #include <cstdint>
@@ -64,6 +64,13 @@ public:
         static_assert(sizeof(Push) <= 128, "push constants are limited to 128 bytes");
         dispatch_raw(k, threads_x, threads_y, &push, sizeof(Push));
     }
+    // The group counts (3 words) read from `args` at `offset` when the GPU runs it: work that an
+    // earlier dispatch may cancel by writing zeros there (grid/stoppable.hpp).
+    template <class Push>
+    void dispatch_indirect(const Kernel& k, const Buffer& args, std::size_t offset, const Push& push) {
+        static_assert(sizeof(Push) <= 128, "push constants are limited to 128 bytes");
+        dispatch_indirect_raw(k, args, offset, &push, sizeof(Push));
+    }
     void fill(const Buffer& b, std::uint32_t value);
     void fill(const Buffer& b, std::size_t offset, std::size_t bytes, std::uint32_t value);
     void update(const Buffer& b, const void* data, std::uint32_t bytes, std::size_t offset = 0);   // bytes <= 65536
@@ -81,6 +88,8 @@ public:
 
 private:
     void dispatch_raw(const Kernel& k, std::uint32_t tx, std::uint32_t ty, const void* push, std::uint32_t bytes);
+    void dispatch_indirect_raw(const Kernel& k, const Buffer& args, std::size_t offset, const void* push,
+                               std::uint32_t bytes);
     void barrier();
     void stamp();
     VkCommandBuffer cmd_;

@@ -15,6 +15,7 @@ namespace slosh::grid {
 
 namespace {
 constexpr std::uint32_t kLocal = 16;   // 16x16 workgroups for every grid kernel
+constexpr std::size_t kControlBytes = 2 * 4 * sizeof(std::uint32_t);   // the stop's words, per projection 4
 
 bool any_diffusion(const GridConfig& cfg) {
     return std::any_of(cfg.layers.begin(), cfg.layers.end(), [](const DyeLayer& l) { return l.diffusion > 0; });
@@ -56,7 +57,8 @@ frame::MemoryNeed GridFluid::memory_need(const GridConfig& g) {
     std::size_t bytes = planes * cells * sizeof(float);
     if (g.has_velocity() && g.solver == Solver::Multigrid) bytes += Multigrid::device_bytes(g.width, g.height);
     if (g.has_velocity() && conserve_mask(g) != 0) bytes += conserve_rows(g) * 2 * g.layers.size() * sizeof(float);
-    if (g.has_velocity() && g.pressure_tolerance > 0) bytes += residual_groups(g) * 2 * sizeof(float) + 32;
+    if (g.has_velocity() && g.pressure_tolerance > 0)
+        bytes += residual_groups(g) * 2 * sizeof(float) + kControlBytes + 2 * StopTable::kBytes;
     // The largest buffer: the dye field holds every layer in one plane stack.
     const std::size_t largest = cells * sizeof(float) * std::max<std::size_t>(2, g.layers.size());
     return {"grid.size", std::to_string(g.width) + "x" + std::to_string(g.height), bytes, largest, 0.8,
@@ -118,8 +120,8 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
             residual_partials_ = std::make_unique<gpu::Kernel>(ctx, "pressure_residual", sizeof(PressureResidualPush), kLocal, kLocal);
             residual_final_ = std::make_unique<gpu::Kernel>(ctx, "pressure_residual", sizeof(PressureResidualPush), 256, 1);
             residual_partials_buf_.emplace(ctx, residual_groups(cfg) * 2 * sizeof(float));
-            pressure_control_.emplace(ctx, 2 * 4 * sizeof(std::uint32_t));
-            pressure_control_->upload(std::vector<std::uint32_t>(8, 0));
+            pressure_control_.emplace(ctx, kControlBytes + 2 * StopTable::kBytes);
+            pressure_control_->upload(std::vector<std::uint32_t>(pressure_control_->size() / 4, 0));
         }
     }
 }
@@ -473,33 +475,43 @@ const gpu::Buffer& GridFluid::record_pressure_solve(gpu::Recorder& rec, int iter
         pressure_cap_[std::size_t(projection)] = iterations;
     }
     // The residual check after `done` sweeps or cycles (pressure_residual.comp), short of the cap.
+    // With a stop, the solve's dispatches are indirect through this projection's table, which
+    // the check zeroes on convergence (grid/stoppable.hpp): the rest of the solve launches nothing.
+    const StopTable table =
+        stop ? StopTable(*pressure_control_, kControlBytes + std::size_t(projection) * StopTable::kBytes, stop_groups_)
+             : StopTable();
+    table.begin(rec);
     auto check = [&](int done) {
         if (!stop || done >= iterations) return;
         PressureResidualPush r{header(rec), in->address(), divergence_field_.current().address(),
                                residual_partials_buf_->address(), control, 0,
-                               std::uint32_t(residual_groups(cfg_)), cfg_.pressure_tolerance, std::uint32_t(done)};
-        rec.dispatch(*residual_partials_, std::uint32_t(cfg_.width), std::uint32_t(cfg_.height), r);
+                               std::uint32_t(residual_groups(cfg_)), cfg_.pressure_tolerance, std::uint32_t(done),
+                               table.address(), StopTable::kSlots * 3, 0};
+        table.dispatch(rec, *residual_partials_, std::uint32_t(cfg_.width), std::uint32_t(cfg_.height), r);
         r.mode = 1;
-        rec.dispatch(*residual_final_, 256, 1, r);
+        table.dispatch(rec, *residual_final_, 256, 1, r);
     };
     const int every = multigrid_ ? 1 : kPressureCheckSweeps;
     for (int k = 0; k < iterations; ++k) {
         if (multigrid_) {
             // V-cycles, in place.
-            multigrid_->record_vcycle(rec, header(rec), in->address(), divergence_field_.current().address(), control);
+            multigrid_->record_vcycle(rec, header(rec), in->address(), divergence_field_.current().address(), control,
+                                      table);
         } else if (cfg_.solver == Solver::Jacobi) {
             p.p_in = in->address();
             p.p_out = out->address();
             // Checks fall after an even count: with an odd cap the last sweep carries a
             // converged iterate over (pressure.comp stop 2).
             if (stop) p.stop = (k == iterations - 1 && iterations % 2 == 1) ? 2u : 1u;
-            rec.dispatch(*pressure_, std::uint32_t(cfg_.width), std::uint32_t(cfg_.height), p);
+            // The carrying sweep must run after a stop: direct.
+            if (p.stop == 2u) rec.dispatch(*pressure_, std::uint32_t(cfg_.width), std::uint32_t(cfg_.height), p);
+            else table.dispatch(rec, *pressure_, std::uint32_t(cfg_.width), std::uint32_t(cfg_.height), p);
             std::swap(in, out);
         } else {
             p.p_in = p.p_out = in->address();
             for (std::uint32_t parity : {0u, 1u}) {
                 p.parity = parity;
-                rec.dispatch(*pressure_, std::uint32_t(cfg_.width + 1) / 2, std::uint32_t(cfg_.height), p);
+                table.dispatch(rec, *pressure_, std::uint32_t(cfg_.width + 1) / 2, std::uint32_t(cfg_.height), p);
             }
         }
         if ((k + 1) % every == 0) check(k + 1);

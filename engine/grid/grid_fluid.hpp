@@ -17,6 +17,7 @@
 #include "gpu/recorder.hpp"
 #include "grid/multigrid.hpp"
 #include "grid/push.hpp"
+#include "grid/stoppable.hpp"
 #include "slosh/exchange.hpp"
 #include "slosh/scene.hpp"
 
@@ -207,7 +208,9 @@ private:
     // grid.pressure_tolerance only: the residual check (pressure_residual.comp, its two modes),
     // its per-workgroup partial sums, and 4 control words per projection.
     std::unique_ptr<gpu::Kernel> residual_partials_, residual_final_;
+    // pressure_control_: the stop's control words (2 x 4), then each projection's StopTable.
     std::optional<gpu::Buffer> residual_partials_buf_, pressure_control_;
+    StopTable::Registry stop_groups_;
     std::array<int, 2> pressure_cap_{0, 0};   // the cap of each projection's last recorded solve
 };
 

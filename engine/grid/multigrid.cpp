@@ -156,32 +156,33 @@ std::size_t Multigrid::device_bytes() const {
     return total;
 }
 
-void Multigrid::dispatch(gpu::Recorder& rec, MultigridPush p, int mode, int level, std::uint32_t parity) const {
+void Multigrid::dispatch(gpu::Recorder& rec, const StopTable& table, MultigridPush p, int mode, int level,
+                         std::uint32_t parity) const {
     p.mode = std::uint32_t(mode);
     p.level = level;
     p.parity = parity;
     const MgLevelHost& L = host_[std::size_t(level)];
     switch (mode) {
-    case kColour: rec.dispatch(*grid2d_, std::uint32_t((L.W + 1) / 2), std::uint32_t(L.H), p); break;
+    case kColour: table.dispatch(rec, *grid2d_, std::uint32_t((L.W + 1) / 2), std::uint32_t(L.H), p); break;
     case kList: {
         const auto n = std::uint32_t(parity == 0 ? L.red.size() : L.black.size());
         p.count = n;
-        rec.dispatch(*linear_, n, 1, p);   // no dispatch for an empty list
+        table.dispatch(rec, *linear_, n, 1, p);   // no dispatch for an empty list
         break;
     }
     case kRestrict: {
         const MgLevelHost& C = host_[std::size_t(level + 1)];
-        rec.dispatch(*grid2d_, std::uint32_t(C.W), std::uint32_t(C.H), p);
+        table.dispatch(rec, *grid2d_, std::uint32_t(C.W), std::uint32_t(C.H), p);
         break;
     }
-    case kProlong: rec.dispatch(*grid2d_, std::uint32_t(L.W), std::uint32_t(L.H), p); break;
-    case kTail: rec.dispatch(*tail_kernel_, 256, 1, p); break;
+    case kProlong: table.dispatch(rec, *grid2d_, std::uint32_t(L.W), std::uint32_t(L.H), p); break;
+    case kTail: table.dispatch(rec, *tail_kernel_, 256, 1, p); break;
     default: break;
     }
 }
 
 void Multigrid::record_vcycle(gpu::Recorder& rec, const GridHeader& header, VkDeviceAddress x,
-                              VkDeviceAddress b, VkDeviceAddress control) const {
+                              VkDeviceAddress b, VkDeviceAddress control, const StopTable& table) const {
     MultigridPush p{};
     p.stop = control != 0 ? 1u : 0u;
     p.control = control;
@@ -193,21 +194,21 @@ void Multigrid::record_vcycle(gpu::Recorder& rec, const GridHeader& header, VkDe
     for (int l = 0; l < tail_; ++l) {
         for (int s = 0; s < kPre; ++s) {
             // A coarse level's first red half-sweep is fused into the restriction that fed it.
-            if (!(l > 0 && s == 0)) dispatch(rec, p, kColour, l, 0);
-            dispatch(rec, p, kColour, l, 1);
+            if (!(l > 0 && s == 0)) dispatch(rec, table, p, kColour, l, 0);
+            dispatch(rec, table, p, kColour, l, 1);
         }
-        dispatch(rec, p, kList, l, 0);
-        dispatch(rec, p, kList, l, 1);
-        dispatch(rec, p, kRestrict, l, l + 1 < tail_ ? 1u : 0u);   // parity 1: fuse level l+1's first red
+        dispatch(rec, table, p, kList, l, 0);
+        dispatch(rec, table, p, kList, l, 1);
+        dispatch(rec, table, p, kRestrict, l, l + 1 < tail_ ? 1u : 0u);   // parity 1: fuse level l+1's first red
     }
-    if (tail_ < levels()) dispatch(rec, p, kTail, tail_, 0);
+    if (tail_ < levels()) dispatch(rec, table, p, kTail, tail_, 0);
     for (int l = tail_ - 1; l >= 0; --l) {
-        dispatch(rec, p, kProlong, l, 0);
-        dispatch(rec, p, kList, l, 0);
-        dispatch(rec, p, kList, l, 1);
+        dispatch(rec, table, p, kProlong, l, 0);
+        dispatch(rec, table, p, kList, l, 0);
+        dispatch(rec, table, p, kList, l, 1);
         for (int s = 0; s < kPost; ++s) {
-            dispatch(rec, p, kColour, l, 1);
-            dispatch(rec, p, kColour, l, 0);
+            dispatch(rec, table, p, kColour, l, 1);
+            dispatch(rec, table, p, kColour, l, 0);
         }
     }
 }

@@ -14,6 +14,7 @@
 #include "gpu/kernel.hpp"
 #include "gpu/recorder.hpp"
 #include "grid/push.hpp"
+#include "grid/stoppable.hpp"
 
 namespace slosh::gpu { class Context; }
 
@@ -62,9 +63,10 @@ public:
 
     // One V(2,2) cycle on x (level 0 iterate, in place) for the right-hand side b (the divergence).
     // With `control` (pressure_residual.comp's words, grid.pressure_tolerance) every pass
-    // returns at once when the solve has converged.
+    // returns at once when the solve has converged, and with `table` its dispatches are
+    // indirect through it (launching nothing once the check has zeroed it).
     void record_vcycle(gpu::Recorder& rec, const GridHeader& header, VkDeviceAddress x, VkDeviceAddress b,
-                       VkDeviceAddress control = 0) const;
+                       VkDeviceAddress control = 0, const StopTable& table = {}) const;
     int levels() const { return int(host_.size()); }
     int tail_level() const { return tail_; }
     // Dispatches one V-cycle records.
@@ -72,7 +74,8 @@ public:
     const std::vector<MgLevelHost>& hierarchy() const { return host_; }
 
 private:
-    void dispatch(gpu::Recorder& rec, MultigridPush p, int mode, int level, std::uint32_t parity) const;
+    void dispatch(gpu::Recorder& rec, const StopTable& table, MultigridPush p, int mode, int level,
+                  std::uint32_t parity) const;
     std::vector<MgLevelHost> host_;
     int tail_ = 0;
     std::vector<gpu::Buffer> floats_, uints_;   // per level: wx, wy[, x, b]; [solid,] list

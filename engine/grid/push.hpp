@@ -64,8 +64,11 @@ struct PressureResidualPush {
     std::uint32_t mode, groups;
     float tolerance;
     std::uint32_t iteration;
+    VkDeviceAddress table;        // the solve's StopTable, zeroed on convergence (0: none)
+    std::uint32_t table_words, pad;
 };
-static_assert(offsetof(PressureResidualPush, mode) == 64 && sizeof(PressureResidualPush) == 80);
+static_assert(offsetof(PressureResidualPush, mode) == 64 && offsetof(PressureResidualPush, table) == 80 &&
+              sizeof(PressureResidualPush) == 96);
 
 struct SubtractGradientPush {
     GridHeader g;

@@ -4,6 +4,7 @@
 // solve with the same stop (reference::pressure_solve_to_tolerance), written independently.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -89,6 +90,58 @@ TEST_CASE_METHOD(test::GpuFixture, "a pressure tolerance stops the solve early o
     double diff = 0;
     for (std::size_t c = 0; c < p.size(); ++c) diff = std::max(diff, std::abs(p[c] - pr[c]));
     CHECK(diff <= 1e-4 * max_abs(pr));
+}
+
+// The solve's dispatches are indirect through a table of workgroup counts (grid/stoppable.hpp)
+// that the converging check zeroes: after an early stop the projection's table is all zeros
+// (the rest of the solve launched nothing), after a solve that ran to its cap it holds every
+// distinct count the solve used, each the kernels' own ceil(threads / local size); the next
+// solve restores it and stops at the same count again.
+TEST_CASE_METHOD(test::GpuFixture, "a converged solve zeroes its table of workgroup counts, and the next solve restores it",
+                 "[kernels][grid]") {
+    const Solver solver = GENERATE(Solver::Jacobi, Solver::RedBlackGaussSeidel, Solver::Multigrid);
+    const int cap = solver == Solver::Multigrid ? 21 : 201;
+    const GridConfig cfg = open_box(48, 40, solver, 1e-3f);
+    const reference::Grid<double> g(cfg);
+    const Plane<double> b = easy_divergence(g);
+    grid::GridFluid fluid(*ctx, cfg, 0.01f, {});
+    fluid.upload(grid::FieldId::Divergence, to_float({&b}));
+    REQUIRE(fluid.pressure_control());
+    auto table = [&](int projection) {
+        const std::vector<std::uint32_t> w = fluid.pressure_control()->download_as<std::uint32_t>();
+        const std::size_t o = 8 + std::size_t(projection) * grid::StopTable::kSlots * 3;
+        return std::vector<std::uint32_t>(w.begin() + std::ptrdiff_t(o), w.begin() + std::ptrdiff_t(o + grid::StopTable::kSlots * 3));
+    };
+    auto nonzero = [](const std::vector<std::uint32_t>& t) { return std::count_if(t.begin(), t.end(), [](std::uint32_t x) { return x != 0; }); };
+    // 12 sweeps (2 cycles) are short of the 12 (2) that reach 1e-3 here, as no check runs at the
+    // cap: the table stays as the solve wrote it.
+    run([&](gpu::Recorder& rec) { fluid.record_pressure_solve(rec, solver == Solver::Multigrid ? 2 : 12, true); });
+    REQUIRE_FALSE(fluid.pressure_stop(0).converged);
+    const std::vector<std::uint32_t> full = table(0);
+    const std::uint32_t W = std::uint32_t(cfg.width), H = std::uint32_t(cfg.height);
+    // The sweeps' count: the whole grid (Jacobi) or one colour (red-black), 16 x 16 groups.
+    const std::uint32_t sweep_x = solver == Solver::RedBlackGaussSeidel ? (W + 1) / 2 : W;
+    bool has_sweep = false, has_final = false;
+    for (std::size_t s = 0; s + 2 < full.size(); s += 3) {
+        has_sweep |= full[s] == (sweep_x + 15) / 16 && full[s + 1] == (H + 15) / 16 && full[s + 2] == 1;
+        has_final |= full[s] == 1 && full[s + 1] == 1 && full[s + 2] == 1;   // the check's joining pass
+    }
+    INFO(grid::StopTable::kSlots << " slots, " << nonzero(full) << " non-zero words");
+    if (solver != Solver::Multigrid) CHECK(has_sweep);
+    CHECK(has_final);
+    // Converging: zeroed.
+    run([&](gpu::Recorder& rec) { fluid.record_pressure_solve(rec, cap, true); });
+    const grid::GridFluid::PressureStop first = fluid.pressure_stop(0);
+    REQUIRE(first.converged);
+    CHECK(nonzero(table(0)) == 0);
+    // Again: the table was restored at the start (else nothing would run and no check would
+    // meet the tolerance), the same stop.
+    run([&](gpu::Recorder& rec) { fluid.record_pressure_solve(rec, cap, true); });
+    const grid::GridFluid::PressureStop second = fluid.pressure_stop(0);
+    CHECK(second.converged);
+    CHECK(second.used == first.used);
+    CHECK(second.last_ratio == first.last_ratio);
+    CHECK(nonzero(table(0)) == 0);
 }
 
 TEST_CASE_METHOD(test::GpuFixture, "a pressure tolerance out of reach runs to the cap, bit for bit the fixed count", "[kernels][grid]") {
