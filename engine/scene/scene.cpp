@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "geometry/lattice.hpp"
+#include "sph/emission.hpp"
 #include "scene/file.hpp"
 #include "scene/text.hpp"
 #include "scene/overrides.hpp"
@@ -73,7 +74,10 @@ std::int64_t block_particle_count(const ParticleConfig& p) {
         const glm::dvec2 size(double(b.max.x) - double(b.min.x), double(b.max.y) - double(b.min.y));
         total = std::min(kSaturated, total + geometry::lattice_points(size, double(p.lattice())));
     }
-    return total;
+    // The points in obstacles are not placed (sph::block_particles): counted one by one where
+    // the lattice is small enough to place at all; a larger one is over any capacity anyway.
+    if (p.obstacles.empty() || total > std::int64_t(kMaxParticles) * 4) return total;
+    return std::int64_t(sph::block_particles(p).size());
 }
 
 std::string scene_label(const SceneConfig& scene) {

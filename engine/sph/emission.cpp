@@ -6,6 +6,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "geometry/distance.hpp"
 #include "geometry/lattice.hpp"
 #include "sph/kernels.hpp"
 
@@ -13,6 +14,14 @@ namespace slosh::sph {
 
 namespace {
 constexpr double kPi = std::numbers::pi;
+}
+
+bool in_solid(const ParticleConfig& cfg, glm::dvec2 x) {
+    // Just under s/2: a point on a lattice aligned with the solid's face (s/2 away) stays.
+    const float half = 0.499f * cfg.lattice();
+    for (const Obstacle& o : cfg.obstacles)
+        if (geometry::signed_distance(o, glm::vec2(x)) < half) return true;
+    return false;
 }
 
 std::vector<NewParticle> block_particles(const ParticleConfig& cfg) {
@@ -25,8 +34,10 @@ std::vector<NewParticle> block_particles(const ParticleConfig& cfg) {
         const std::int64_t nx = geometry::lattice_points(double(b.max.x) - double(b.min.x), s);
         const std::int64_t ny = geometry::lattice_points(double(b.max.y) - double(b.min.y), s);
         for (std::int64_t j = 0; j < ny; ++j)
-            for (std::int64_t i = 0; i < nx; ++i)
-                out.push_back({geometry::lattice_point(min, i, j, s), glm::dvec2(b.velocity), m, b.fluid});
+            for (std::int64_t i = 0; i < nx; ++i) {
+                const glm::dvec2 x = geometry::lattice_point(min, i, j, s);
+                if (!in_solid(cfg, x)) out.push_back({x, glm::dvec2(b.velocity), m, b.fluid});
+            }
     }
     return out;
 }

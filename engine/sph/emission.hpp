@@ -16,7 +16,12 @@ struct NewParticle {
     int fluid;
 };
 
-// The particles of every block (row by row, blocks in scene order).
+// Whether a lattice point at x stands in an obstacle: its centre closer than s/2 to it (its
+// lattice cell overlaps the solid), where the incompressible solvers' boundary particles stand.
+bool in_solid(const ParticleConfig& cfg, glm::dvec2 x);
+
+// The particles of every block (row by row, blocks in scene order), less those in an obstacle
+// (in_solid): a block may overlap the level's solids and fills only around them.
 std::vector<NewParticle> block_particles(const ParticleConfig& cfg);
 
 // The rate a hose emits at: its own, clamped to the most its lattice holds (slosh::hose_clamps

@@ -431,7 +431,8 @@ glm::vec2 particle_domain(const SceneConfig& scene);
 // huge count is representable (validate refuses more than kMaxNeighbourCells in all).
 glm::dvec2 neighbour_grid(glm::vec2 domain, float h);
 
-// Particles the blocks place at t = 0 (the exact lattice count, geometry/lattice.hpp).
+// Particles the blocks place at t = 0 (the exact lattice count, geometry/lattice.hpp, less the
+// points in obstacles: a block fills around the solids).
 std::int64_t block_particle_count(const ParticleConfig& particles);
 
 // What messages call the scene: its source, else its name (escaped and shortened).
