@@ -14,6 +14,10 @@
 //   disc      Zalesak's slotted disc and a smooth Gaussian hump, two dye layers, carried once
 //             round by a prescribed rigid rotation (the velocity is not stepped: only the dye
 //             knobs act). Error: L1 of the disc / its mass; relative L2 of the hump.
+//   layout    vortex and obstacle on both grid.layout values (Stam's collocated, the staggered
+//             MAC), Stam's knobs, the defaults and multigrid to convergence, at N/2, N and 2N
+//             with dt scaled with h over the same time span: the error, its order as h
+//             halves, and the divergence each layout leaves (its own discrete divergence).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -30,6 +34,7 @@
 #include "gpu/context.hpp"
 #include "gpu/recorder.hpp"
 #include "grid/grid_fluid.hpp"
+#include "reference/grid_mac.hpp"
 #include "reference/grid_reference.hpp"
 #include "slosh/simulation.hpp"
 #include "tests/support/analytic.hpp"
@@ -326,6 +331,106 @@ json run_disc(gpu::Context& ctx, const gpu::Buffer& status, int n, double cfl, c
     return row;
 }
 
+// --- the layouts: collocated against MAC --------------------------------------------------
+
+// f at the faces (u(i, j) at (i h, (j - 1/2) h), v(i, j) at ((i - 1/2) h, j h)), solid faces 0.
+std::pair<Plane<double>, Plane<double>> sample_faces(const reference::Grid<double>& g,
+                                                     const std::function<double(glm::dvec2)>& fu,
+                                                     const std::function<double(glm::dvec2)>& fv) {
+    const auto n = std::size_t(g.cells());
+    Plane<double> u(n, 0.0), v(n, 0.0);
+    for (int j = 0; j < g.H + 2; ++j)
+        for (int i = 0; i < g.W + 2; ++i) {
+            const auto c = std::size_t(g.idx(i, j));
+            u[c] = fu(glm::dvec2(i * g.h, (j - 0.5) * g.h));
+            v[c] = fv(glm::dvec2((i - 0.5) * g.h, j * g.h));
+        }
+    reference::mac_zero_solid_faces(g, u, v);
+    return {u, v};
+}
+
+// velocity_error over the fluid faces.
+double face_error(const reference::Grid<double>& g, const std::vector<float>& vel, const Plane<double>& u,
+                  const Plane<double>& v) {
+    const auto n = std::size_t(g.cells());
+    double num = 0, den = 0;
+    for (int j = 0; j < g.H + 2; ++j)
+        for (int i = 0; i < g.W + 2; ++i) {
+            const auto c = std::size_t(g.idx(i, j));
+            if (!reference::mac_face_solid(g, 0, i, j)) {
+                num += (double(vel[c]) - u[c]) * (double(vel[c]) - u[c]);
+                den += u[c] * u[c];
+            }
+            if (!reference::mac_face_solid(g, 1, i, j)) {
+                num += (double(vel[n + c]) - v[c]) * (double(vel[n + c]) - v[c]);
+                den += v[c] * v[c];
+            }
+        }
+    return std::sqrt(num / std::max(den, 1e-300));
+}
+
+const char* layout_name(GridLayout l) { return l == GridLayout::Mac ? "mac" : "collocated"; }
+
+// A Taylor-Green case on `layout`, steps at dt = c.dt * c.n0 / n over c.steps * n / c.n0 steps
+// (CFL and time span fixed as h halves). Also the layout's own discrete divergence after the
+// last step (compact for MAC, Stam's 2h differences for collocated), max |div| h / max |u| and
+// its RMS over the fluid cells likewise scaled.
+json run_layout(gpu::Context& ctx, const gpu::Buffer& status, const CaseSetup& c, int n, const Knobs& k,
+                GridLayout layout, const analytic::TaylorGreen& tg, const std::vector<Obstacle>& obstacles) {
+    GridConfig cfg;
+    cfg.layout = layout;
+    cfg.width = cfg.height = n;
+    cfg.viscosity = float(tg.nu);
+    cfg.obstacles = obstacles;
+    cfg.emitters = {dormant_force()};
+    apply(k, cfg);
+    const reference::Grid<double> g(cfg);
+    const double dt = c.dt * double(c.n) / n;
+    const int steps = c.steps * n / c.n;
+    const double T = steps * dt;
+    const bool mac = layout == GridLayout::Mac;
+    auto at = [&](double t) {
+        if (mac)
+            return sample_faces(g, [&](glm::dvec2 p) { return tg.u(p, t); }, [&](glm::dvec2 p) { return tg.v(p, t); });
+        return std::pair{analytic::sample(g, [&](glm::dvec2 p) { return tg.u(p, t); }),
+                         analytic::sample(g, [&](glm::dvec2 p) { return tg.v(p, t); })};
+    };
+    const auto [u0, v0] = at(0);
+    grid::GridFluid fluid(ctx, cfg, float(dt), {});
+    fluid.upload(grid::FieldId::Velocity, to_float({&u0, &v0}));
+    const Timed t = run_timed(ctx, status, steps, 10, [&](gpu::Recorder& rec, int s) { fluid.record_step(rec, s * dt, s); });
+    const auto [ue, ve] = at(T);
+    const std::vector<float> vel = fluid.download(grid::FieldId::Velocity);
+    const bool finite = std::all_of(vel.begin(), vel.end(), [](float x) { return std::isfinite(x); });
+    const auto cells = std::size_t(g.cells());
+    const Plane<double> u(vel.begin(), vel.begin() + std::ptrdiff_t(cells)), v(vel.begin() + std::ptrdiff_t(cells), vel.end());
+    Plane<double> div;
+    if (mac)
+        reference::mac_divergence(g, u, v, div);
+    else
+        reference::divergence(g, u, v, div);
+    double peak = 0, worst = 0, sq = 0;
+    int fluid_cells = 0;
+    for (std::size_t q = 0; q < cells; ++q) {
+        peak = std::max({peak, std::abs(u[q]), std::abs(v[q])});
+        if (g.solid[q]) continue;
+        worst = std::max(worst, std::abs(div[q]));
+        sq += div[q] * div[q];
+        ++fluid_cells;
+    }
+    json row = knobs_json(k);
+    row["layout"] = layout_name(layout);
+    row["n"] = n;
+    row["dt"] = dt;
+    row["steps"] = steps;
+    row["gpu_ms_per_step"] = t.gpu_ms_per_step;
+    row["dispatches_per_step"] = t.dispatches_per_step;
+    row["error"] = finite ? (mac ? face_error(g, vel, ue, ve) : velocity_error(g, vel, ue, ve)) : INFINITY;
+    row["div_max_h_over_u"] = worst * g.h / std::max(peak, 1e-300);
+    row["div_rms_h_over_u"] = std::sqrt(sq / std::max(1, fluid_cells)) * g.h / std::max(peak, 1e-300);
+    return row;
+}
+
 // Marks "pareto": true on the rows no other row beats in both GPU ms and error.
 void mark_front(json& rows) {
     for (json& r : rows) {
@@ -441,8 +546,8 @@ bool wanted(const AccuracyBenchOptions& o, const std::string& c) {
 int run_accuracy_bench(const AccuracyBenchOptions& o) {
     if (!output_file_free(o.out, o.overwrite)) return 1;
     for (const std::string& c : o.cases)
-        if (c != "vortex" && c != "obstacle" && c != "disc" && c != "scene") {
-            std::fprintf(stderr, "slosh-bench accuracy: --cases: \"%s\" is not a case; allowed: vortex, obstacle, disc, scene\n",
+        if (c != "vortex" && c != "obstacle" && c != "disc" && c != "scene" && c != "layout") {
+            std::fprintf(stderr, "slosh-bench accuracy: --cases: \"%s\" is not a case; allowed: vortex, obstacle, disc, scene, layout\n",
                          c.c_str());
             return 1;
         }
@@ -518,6 +623,47 @@ int run_accuracy_bench(const AccuracyBenchOptions& o) {
                                     {"what", "Zalesak's slotted disc (L1 / mass: the error) and a Gaussian hump (s 0.06 m; hump_l2) turned once round by a rigid rotation, dye steps only; Pareto front per CFL"},
                                     {"n", n},
                                     {"rows", rows}});
+        }
+        if (wanted(o, "layout")) {
+            // Stam's, the defaults, and multigrid to convergence (the floor each layout leaves).
+            Knobs converged = default_knobs();
+            converged.solver = Solver::Multigrid;
+            converged.iterations = 8;
+            const std::vector<Knobs> knobs{stam, default_knobs(), converged};
+            Obstacle box;
+            box.min = {0.5f, 0.5f};
+            box.max = {1.0f, 1.0f};
+            struct Sub {
+                CaseSetup c;
+                analytic::TaylorGreen tg;
+                std::vector<Obstacle> obs;
+            };
+            const std::vector<Sub> subs{
+                {{"vortex", "", o.n, o.steps, 1.0 / 60}, {0.5, 1.0, 1e-3}, {}},
+                {{"obstacle", "", o.n, o.steps, 1.0 / 60}, {0.5, 0.5, 0.0}, {box}},
+            };
+            json rows = json::array();
+            for (const Sub& sub : subs)
+                for (const Knobs& k : knobs)
+                    for (GridLayout layout : {GridLayout::Collocated, GridLayout::Mac}) {
+                        double previous = 0;
+                        for (int n : {o.n / 2, o.n, 2 * o.n}) {
+                            json row = run_layout(ctx, status, sub.c, n, k, layout, sub.tg, sub.obs);
+                            row["case"] = sub.c.name;
+                            const double e = row["error"];
+                            if (previous > 0) row["order"] = std::log2(previous / e);
+                            previous = e;
+                            std::fprintf(stderr,
+                                         "accuracy layout %-8s %-10s %-48s n %4d: GPU %7.3f ms/step, error %.3e%s, div max h/|u| %.2e\n",
+                                         sub.c.name.c_str(), layout_name(layout), label(k).c_str(), n,
+                                         row["gpu_ms_per_step"].get<double>(), e,
+                                         row.contains("order") ? (" (order " + std::to_string(row["order"].get<double>()).substr(0, 4) + ")").c_str() : "",
+                                         row["div_max_h_over_u"].get<double>());
+                            rows.push_back(row);
+                        }
+                    }
+            doc["layouts"] = {{"what", "Taylor-Green vortex (1 cell, nu 1e-3) and obstacle (2 x 2 cells, the top-right a box) on the collocated and MAC layouts; dt = (1/60) N/n, steps = S n/N (CFL and time span fixed); error: relative L2 over the fluid cells (collocated) or faces (MAC); order: log2 of the error ratio to n/2; div: the layout's own discrete divergence after the last step, times h over max |u|"},
+                              {"n", o.n}, {"rows", rows}};
         }
         if (ctx.validation_message_count()) throw std::runtime_error("Vulkan validation messages during the benchmark");
         if (wanted(o, "scene")) doc["default_scene"] = default_scene_cost(o);

@@ -48,7 +48,7 @@ struct ExchangeBenchOptions {
 struct AccuracyBenchOptions {
     int n = 64;                 // the velocity cases' N (N x N); the disc runs on 2N
     int steps = 100;            // velocity steps per run (dt 1/60)
-    std::vector<std::string> cases;   // vortex, obstacle, disc, scene; empty = all
+    std::vector<std::string> cases;   // vortex, obstacle, disc, scene, layout; empty = all
     bool quick = false;         // a few knob values only (a smoke run)
     int rounds = 3;             // the default scene's cost: interleaved rounds
     int frames = 40;            // the default scene's cost: frames per round

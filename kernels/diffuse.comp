@@ -10,6 +10,9 @@
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
 layout(constant_id = 2) const uint PLANES = 1u;
 layout(constant_id = 3) const uint KINDS = 0u;   // 2 bits per plane: KIND_SCALAR, KIND_U, KIND_V
+// 1: `flags` holds one plane per field plane (the MAC faces' flags, GridFluid::face_flags_;
+// docs/kernels.md "MAC layout"), 0: one plane for the field (the cells').
+layout(constant_id = 4) const uint FACE_FLAGS = 0u;
 layout(push_constant) uniform Push {
     GRID_HEADER
     Floats x_out;
@@ -26,10 +29,14 @@ void main() {
     ivec2 ij;
     if (!sweep_cell(pc.parity, ij)) return;
     int cell = idx(ij);
-    uint f = pc.flags.v[cell];
+    uint f = FACE_FLAGS != 0u ? 0u : pc.flags.v[cell];
     if ((f & 1u) != 0u) return;
     [[unroll]] for (uint p = 0u; p < PLANES; ++p) {
         int base = int(p) * cells();
+        if (FACE_FLAGS != 0u) {
+            f = pc.flags.v[base + cell];
+            if ((f & 1u) != 0u) continue;   // a solid face keeps its 0
+        }
         float cp = pc.c[p];
         float x0 = pc.x0.v[base + cell];
         float value = cp < 0.0 ? x0

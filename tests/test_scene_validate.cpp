@@ -229,6 +229,9 @@ TEST_CASE("validate and the JSON path give the same message for every class of r
         {"a dfsph dt its viscosity cannot reach", true,
          [](SceneConfig& s) { s.time.dt = 1.0f; s.particles->solver = ParticleSolver::Dfsph; s.particles->fluids[0].viscosity = 1e5f; },
          "time.dt: 1 needs at least 1100506 particle substeps per step (dfsph's step rule allows 9.08674e-07 s at rest, h 0.04); allowed: at most 1000 substeps (kMaxSubsteps): lower dt or the viscosity, or raise h or courant"},
+        {"the monotone cubic on the MAC layout", false,
+         [](SceneConfig& s) { s.grid->layout = GridLayout::Mac; s.grid->interpolation = Interpolation::MonotoneCubic; },
+         "grid.interpolation: \"monotone_cubic\" with \"layout\": \"mac\"; allowed: \"linear\" with \"layout\": \"mac\" (the staggered advection is bilinear only), or \"layout\": \"collocated\""},
         {"a grid cell of 1e38 m", false, [](SceneConfig& s) { s.grid->cell_size = 1e38f; },
          "grid.cell_size: 1e+38 makes the grid inf m x inf m; allowed: a grid extent (size x cell_size) of at most 10000 m a side"},
         {"neither system", false, [](SceneConfig& s) { s.grid.reset(); },
@@ -333,6 +336,23 @@ TEST_CASE("to_json writes a scene that parses back to the same scene", "[scene][
     }
     // Floats are written as the shortest decimal that reads back to the same float.
     CHECK_THAT(to_json(grid_base()), Catch::Contains("\"radius\": 0.05") && Catch::Contains("\"diffusion\": 1e-05"));
+}
+
+TEST_CASE("grid.layout reads, writes back only when mac, and refuses unknown layouts", "[scene][validate]") {
+    SceneConfig s = grid_base();
+    CHECK(s.grid->layout == GridLayout::Collocated);
+    CHECK_THAT(to_json(s), !Catch::Contains("\"layout\""));   // Stam's scenes write as before
+    s.grid->layout = GridLayout::Mac;
+    const std::string text = to_json(s);
+    CHECK_THAT(text, Catch::Contains("\"layout\": \"mac\""));
+    const auto back = parse_scene(text, "mac.json");
+    INFO(back.error());
+    REQUIRE(back.ok());
+    CHECK(back->grid->layout == GridLayout::Mac);
+    const auto bad = parse_scene(R"({ "grid": { "size": [8, 8], "layout": "staggered" } })", "bad.json");
+    REQUIRE(!bad.ok());
+    CHECK_THAT(bad.error(), Catch::Contains("bad.json: grid.layout") && Catch::Contains("\"staggered\"") &&
+                                Catch::Contains("\"collocated\"") && Catch::Contains("\"mac\""));
 }
 
 TEST_CASE("particle_domain, neighbour_grid and block_particle_count", "[scene][validate]") {

@@ -52,6 +52,7 @@ frame::MemoryNeed GridFluid::memory_need(const GridConfig& g) {
     std::size_t planes = 1;   // solid mask
     if (g.has_velocity() || any_diffusion(g)) planes += 1;   // the solver sweeps' flags
     if (g.has_velocity()) planes += 2 * 3 + 2 + 1 + (g.pressure_warm_start ? 2 : 0);
+    if (g.has_velocity() && g.layout == GridLayout::Mac && g.viscosity > 0) planes += 2;   // face flags
     planes += g.layers.size() * 3;
     std::size_t bytes = planes * cells * sizeof(float);
     if (g.has_velocity() && g.solver == Solver::Multigrid) bytes += Multigrid::device_bytes(g.width, g.height);
@@ -81,9 +82,30 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
         solver_flags_ = gpu::Buffer(ctx, flags.size() * 4);
         solver_flags_.upload(flags);
     }
+    if (cfg.has_velocity() && mac() && cfg.viscosity > 0) {
+        const int S = cfg.width + 2;
+        const std::size_t n = mask_.size();
+        // Face (plane a, storage c) separates cell c from c + 1 (u) or c + S (v); faces beyond
+        // the last row or column count as solid.
+        auto solid = [&](int a, std::size_t c) {
+            const std::size_t other = c + (a == 0 ? 1 : std::size_t(S));
+            return other >= n || mask_[c] != 0 || mask_[other] != 0;
+        };
+        std::vector<std::uint32_t> flags(2 * n, 1u);
+        for (int j = 1; j <= cfg.height; ++j)
+            for (int i = 1; i <= cfg.width; ++i) {
+                const std::size_t c = std::size_t(i + S * j);
+                flags[c] = (solid(0, c) ? 1u : 0u) | (solid(0, c - std::size_t(S)) ? 8u : 0u) |
+                           (solid(0, c + std::size_t(S)) ? 16u : 0u);
+                flags[n + c] = (solid(1, c) ? 1u : 0u) | (solid(1, c - 1) ? 2u : 0u) | (solid(1, c + 1) ? 4u : 0u);
+            }
+        face_flags_ = gpu::Buffer(ctx, flags.size() * 4);
+        face_flags_.upload(flags);
+    }
 
     if (cfg.has_velocity()) {
-        velocity_ = make_field(2, cfg.viscosity > 0, true, kU | (kV << 2), 0, cfg.advection_of_velocity());
+        velocity_ = make_field(2, cfg.viscosity > 0, true, mac() ? kScalar : (kU | (kV << 2)), 0,
+                               cfg.advection_of_velocity(), mac());
         pressure_fields_[0] = make_field(1, false, false, kScalar);
         if (cfg.pressure_warm_start) pressure_fields_[1] = make_field(1, false, false, kScalar);
         divergence_field_ = make_field(1, false, false, kScalar);
@@ -106,14 +128,19 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
     }
     render_ = std::make_unique<gpu::Kernel>(ctx, "render_grid", sizeof(RenderPush), kLocal, kLocal,
                                             std::vector<std::uint32_t>{std::uint32_t(dye_.planes)});
+    if (velocity_ && mac())
+        mac_add_source_ = std::make_unique<gpu::Kernel>(ctx, "mac_add_source", sizeof(AddSourcePush), kLocal, kLocal);
     if (velocity_) {
-        divergence_ = std::make_unique<gpu::Kernel>(ctx, "divergence", sizeof(DivergencePush), kLocal, kLocal);
+        // The MAC layout's divergence and gradient are the compact face differences; the
+        // pressure solve between them is the same (docs/kernels.md "MAC layout").
+        divergence_ = std::make_unique<gpu::Kernel>(ctx, mac() ? "mac_divergence" : "divergence", sizeof(DivergencePush),
+                                                    kLocal, kLocal);
         if (cfg.solver == Solver::Multigrid)
             multigrid_ = std::make_unique<Multigrid>(ctx, mask_, cfg.width, cfg.height, cfg.h(), solid_);
         else
             pressure_ = std::make_unique<gpu::Kernel>(ctx, "pressure", sizeof(PressurePush), kLocal, kLocal);
-        subtract_gradient_ =
-            std::make_unique<gpu::Kernel>(ctx, "subtract_gradient", sizeof(SubtractGradientPush), kLocal, kLocal);
+        subtract_gradient_ = std::make_unique<gpu::Kernel>(ctx, mac() ? "mac_subtract_gradient" : "subtract_gradient",
+                                                           sizeof(SubtractGradientPush), kLocal, kLocal);
         if (cfg.pressure_tolerance > 0) {
             residual_partials_ = std::make_unique<gpu::Kernel>(ctx, "pressure_residual", sizeof(PressureResidualPush), kLocal, kLocal);
             residual_final_ = std::make_unique<gpu::Kernel>(ctx, "pressure_residual", sizeof(PressureResidualPush), 256, 1);
@@ -127,17 +154,29 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
 GridFluid::~GridFluid() = default;
 
 GridFluid::Field GridFluid::make_field(int planes, bool diffuses, bool advects, std::uint32_t kinds,
-                                       std::uint32_t conserve, Advection scheme) {
+                                       std::uint32_t conserve, Advection scheme, bool faces) {
     Field f;
     f.planes = planes;
     f.scheme = scheme;
-    const std::vector<std::uint32_t> constants{std::uint32_t(planes), kinds};
+    std::vector<std::uint32_t> constants{std::uint32_t(planes), kinds};
+    if (faces) constants.push_back(1u);   // diffuse.comp FACE_FLAGS
     if (diffuses) f.diffuse = std::make_unique<gpu::Kernel>(ctx_, "diffuse", sizeof(DiffusePush), kLocal, kLocal, constants);
-    const bool stam = stam_advection(cfg_, scheme);
+    const bool stam = stam_advection(cfg_, scheme) && !mac();
     if (advects && stam)
         f.advect = std::make_unique<gpu::Kernel>(ctx_, "advect", sizeof(AdvectPush), kLocal, kLocal,
                                                  std::vector<std::uint32_t>{std::uint32_t(planes)});
-    if (advects && !stam) {
+    if (advects && mac()) {
+        // Every scheme's stages on the staggered layout (bilinear only: the schema refuses cubic).
+        const std::uint32_t rk2 = cfg_.backtrace == Backtrace::Rk2 ? 1u : 0u;
+        std::vector<AdvectStage> used{kForward};
+        if (scheme == Advection::MacCormack) used.push_back(kMacCormack);
+        if (scheme == Advection::Bfecc) used.insert(used.end(), {kBfeccMid, kBfeccFinal});
+        for (AdvectStage st : used)
+            f.stages[st] = std::make_unique<gpu::Kernel>(
+                ctx_, "mac_advect", sizeof(AdvectHqPush), kLocal, kLocal,
+                std::vector<std::uint32_t>{std::uint32_t(planes), faces ? 1u : 0u, st, rk2});
+    }
+    if (advects && !stam && !mac()) {
         const std::uint32_t cubic = cfg_.interpolation == Interpolation::MonotoneCubic ? 1u : 0u;
         const std::uint32_t rk2 = cfg_.backtrace == Backtrace::Rk2 ? 1u : 0u;
         std::vector<AdvectStage> used{kForward};
@@ -169,6 +208,7 @@ GridFluid::Field GridFluid::make_field(int planes, bool diffuses, bool advects, 
 std::size_t GridFluid::device_bytes() const {
     std::size_t total = solid_.size() + render_params_.size();
     if (solver_flags_.handle() != VK_NULL_HANDLE) total += solver_flags_.size();
+    if (face_flags_.handle() != VK_NULL_HANDLE) total += face_flags_.size();
     if (residual_partials_buf_) total += residual_partials_buf_->size() + pressure_control_->size();
     for (const Field* f : {&velocity_, &dye_, &pressure_fields_[0], &pressure_fields_[1], &divergence_field_})
         for (const gpu::Buffer& b : f->buffers) total += b.size();
@@ -381,16 +421,27 @@ void GridFluid::record_sources(gpu::Recorder& rec, const std::vector<Source>& du
         const int hi_x = std::min(cfg_.width, int(std::ceil((s.pos.x + 3 * s.radius) / h + 0.5f)));
         const int hi_y = std::min(cfg_.height, int(std::ceil((s.pos.y + 3 * s.radius) / h + 0.5f)));
         if (hi_x < lo_x || hi_y < lo_y) continue;
+        if (mac() && moves) {
+            // The faces (at i h and (j - 1/2) h, or (i - 1/2) h and j h) reach half a cell
+            // beyond the cells' centres: the box one wider each side.
+            const int flo_x = std::max(1, lo_x - 1), flo_y = std::max(1, lo_y - 1);
+            const int fhi_x = std::min(cfg_.width, hi_x + 1), fhi_y = std::min(cfg_.height, hi_y + 1);
+            AddSourcePush f{header(rec), 0, velocity_.current().address(), {flo_x, flo_y}, {s.pos.x, s.pos.y},
+                            {s.dv.x, s.dv.y}, s.radius, 0.0f, -1, 1u};
+            rec.dispatch(*mac_add_source_, std::uint32_t(fhi_x - flo_x + 1), std::uint32_t(fhi_y - flo_y + 1), f);
+            if (s.layer < 0 || !dye_) continue;
+        }
+        const bool cell_velocity = moves && !mac();
         AddSourcePush p{header(rec),
                         dye_ && s.layer >= 0 ? dye_.current().address() : 0,
-                        moves ? velocity_.current().address() : 0,
+                        cell_velocity ? velocity_.current().address() : 0,
                         {lo_x, lo_y},
                         {s.pos.x, s.pos.y},
                         {s.dv.x, s.dv.y},
                         s.radius,
                         s.amount,
                         dye_ ? s.layer : -1,
-                        moves ? 1u : 0u};
+                        cell_velocity ? 1u : 0u};
         rec.dispatch(*add_source_, std::uint32_t(hi_x - lo_x + 1), std::uint32_t(hi_y - lo_y + 1), p);
     }
 }
@@ -413,7 +464,7 @@ void GridFluid::record_diffuse(gpu::Recorder& rec, Field& f, const std::array<fl
     DiffusePush p{};
     p.g = header(rec);
     std::copy(c.begin(), c.end(), p.c);
-    p.flags = solver_flags_.address();
+    p.flags = (&f == &velocity_ && mac()) ? face_flags_.address() : solver_flags_.address();
     const int x0 = f.cur;
     p.x0 = f.buffers[std::size_t(x0)].address();
     if (cfg_.solver == Solver::Jacobi) {
@@ -591,6 +642,17 @@ std::vector<float> GridFluid::download(FieldId id) const {
 void GridFluid::upload(FieldId id, const std::vector<float>& values) {
     Field& f = field(id);
     if (!f) return;
+    if (id == FieldId::Velocity && mac() && values.size() == 2 * mask_.size()) {
+        // Every MAC kernel relies on the solid faces holding 0 (kernels/mac.glsl).
+        std::vector<float> faces = values;
+        const std::size_t n = mask_.size(), S = std::size_t(cfg_.width + 2);
+        for (std::size_t c = 0; c < n; ++c) {
+            if (mask_[c] || c + 1 >= n || mask_[c + 1]) faces[c] = 0.0f;
+            if (mask_[c] || c + S >= n || mask_[c + S]) faces[n + c] = 0.0f;
+        }
+        f.buffers[std::size_t(f.cur)].upload(faces);
+        return;
+    }
     f.buffers[std::size_t(f.cur)].upload(values);
 }
 

@@ -112,6 +112,8 @@ public:
     const GridConfig& config() const { return cfg_; }
     int cells() const { return (cfg_.width + 2) * (cfg_.height + 2); }
     bool has_velocity() const { return bool(velocity_); }
+    // grid.layout "mac": the velocity planes hold the staggered faces (kernels/mac.glsl).
+    bool mac() const { return cfg_.layout == GridLayout::Mac; }
     int layers() const { return dye_.planes; }
     const Multigrid* multigrid() const { return multigrid_.get(); }
 
@@ -169,8 +171,10 @@ private:
     void record_advect(gpu::Recorder& rec, Field& f, const Field& by);
     GridHeader header(const gpu::Recorder& rec) const;
     std::array<float, 8> dye_coefficients() const;
+    // `faces`: the MAC velocity (mac_advect.comp's face mode, the face flags' diffusion); a
+    // field that advects under the MAC layout always uses mac_advect.comp.
     Field make_field(int planes, bool diffuses, bool advects, std::uint32_t kinds, std::uint32_t conserve = 0,
-                     Advection scheme = Advection::SemiLagrangian);
+                     Advection scheme = Advection::SemiLagrangian, bool faces = false);
     template <class Self>
     static auto& field_of(Self& self, FieldId id);
     const Field& field(FieldId id) const;
@@ -185,6 +189,10 @@ private:
     // Per cell: bit 0 the cell is solid, bits 1-4 its W, E, S, N neighbour is (the ring and
     // beyond-the-grid count as solid); read by diffuse.comp and pressure.comp.
     gpu::Buffer solver_flags_;
+    // MAC velocity with viscosity only: the same word per face, u plane then v plane: bit 0 the
+    // face is solid, and for its tangential neighbours (S, N of u; W, E of v) whether they are
+    // (a Neumann ghost in diffuse.comp). Normal neighbours are read as stored (0 when solid).
+    gpu::Buffer face_flags_;
     gpu::Buffer render_params_;
     Field velocity_, dye_, divergence_field_;
     std::array<Field, 2> pressure_fields_;   // [1] only with warm start
@@ -198,6 +206,7 @@ private:
     std::uint64_t next_ticket_ = 1;
     std::unique_ptr<gpu::Kernel> take_dye_, deposit_dye_;
     std::unique_ptr<Multigrid> multigrid_;   // solver "multigrid" only
+    std::unique_ptr<gpu::Kernel> mac_add_source_;   // MAC: the velocity half of the sources
     std::unique_ptr<gpu::Kernel> add_source_, divergence_, pressure_, subtract_gradient_, render_;
     // grid.pressure_tolerance only: the residual check (pressure_residual.comp, its two modes),
     // its per-workgroup partial sums, and 4 control words per projection.

@@ -68,7 +68,7 @@ template <class V, class G>
 void grid_schema(V& v, G& g) {
     v.keys({"size", "cell_size", "viscosity", "solver", "diffusion_iterations", "pressure_iterations",
             "pressure_warm_start", "pressure_tolerance", "advection", "velocity_advection", "interpolation", "backtrace",
-            "initial_u", "initial_v", "layers", "obstacles", "emitters", "splats", "preset"});
+            "layout", "initial_u", "initial_v", "layers", "obstacles", "emitters", "splats", "preset"});
     v.size("size", g.width, g.height, {2, kMaxGridSide, {}}, "[W, H] in cells", Need::Required);
     // 0 in a config means the default 1/H; a file that gives cell_size must give one > 0.
     if (g.cell_size != 0.0f || v.has("cell_size")) v.number("cell_size", g.cell_size, above(0.0));
@@ -112,6 +112,16 @@ void grid_schema(V& v, G& g) {
     v.choice("interpolation", g.interpolation,
              {{"linear", Interpolation::Linear}, {"monotone_cubic", Interpolation::MonotoneCubic}}, "interpolation");
     v.choice("backtrace", g.backtrace, {{"euler", Backtrace::Euler}, {"rk2", Backtrace::Rk2}}, "back-trace");
+    // Written only when not Stam's collocated default, so that existing scenes write as before.
+    if (g.layout != GridLayout::Collocated || v.has("layout"))
+        v.choice("layout", g.layout, {{"collocated", GridLayout::Collocated}, {"mac", GridLayout::Mac}}, "grid layout");
+    if constexpr (V::kChecking) {
+        // The staggered kernels (kernels/mac_advect.comp) interpolate bilinearly only.
+        if (g.layout == GridLayout::Mac && g.interpolation == Interpolation::MonotoneCubic)
+            v.fail("interpolation", v.show("interpolation", std::string("\"monotone_cubic\"")) + " with \"layout\": \"mac\"",
+                   "\"linear\" with \"layout\": \"mac\" (the staggered advection is bilinear only), or "
+                   "\"layout\": \"collocated\"");
+    }
     // Initial velocity planes, loaded when the simulation is created (a --dump resumed).
     if (!g.initial_u.empty() || v.has("initial_u")) v.text("initial_u", g.initial_u, kInitialAllowed);
     if (!g.initial_v.empty() || v.has("initial_v")) v.text("initial_v", g.initial_v, kInitialAllowed);

@@ -70,6 +70,12 @@ enum class Interpolation { Linear, MonotoneCubic };
 // midpoint rule (RK2: the velocity sampled half a step back), which keeps a rotation's
 // back-trace on its circle to O(dt^3) instead of O(dt^2) (docs/kernels.md "Back-trace").
 enum class Backtrace { Euler, Rk2 };
+// Where the grid keeps its velocity (docs/kernels.md "MAC layout"). Collocated is Stam's: u and v
+// at the cell centres, the reference mode that reproduces his 2003 results. Mac is Harlow &
+// Welch's (1965) staggered grid: u on the vertical cell faces, v on the horizontal ones, in the
+// same (W+2) x (H+2) planes (u(i, j) is cell (i, j)'s east face, v(i, j) its north face); its
+// projection leaves the compact divergence at the solver's tolerance.
+enum class GridLayout { Collocated, Mac };
 
 struct DyeLayer {
     std::string name;
@@ -140,6 +146,7 @@ struct GridConfig {
     std::optional<Advection> velocity_advection;
     Interpolation interpolation = Interpolation::Linear;   // every field's
     Backtrace backtrace = Backtrace::Euler;                // every field's
+    GridLayout layout = GridLayout::Collocated;            // of the velocity
     Advection advection_of_velocity() const { return velocity_advection.value_or(advection); }
     // .npy files (as DyeLayer::initial) the velocity planes start from; "" = 0.
     std::string initial_u, initial_v;

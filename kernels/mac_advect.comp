@@ -1,0 +1,157 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
+// Advection on the staggered (MAC) layout (docs/kernels.md "MAC layout"), one stage of
+// advect_hq.comp's schemes per dispatch (FORWARD, MACCORMACK, BFECC_MID, BFECC_FINAL; the
+// semi-Lagrangian step is FORWARD alone), bilinear only.
+//   FACES 0: a cell-centred field (dye layers) traced from the cell centres;
+//   FACES 1: the u, v face planes (self-advection), each traced from its own face.
+// The velocity at a point is each face plane sampled bilinearly at the point (mac.glsl's
+// offsets; the face range clamped, taps inside solids dropped, weights renormalised; the faces
+// on a solid's boundary hold 0 and count). A face plane is sampled the same way; a cell field as
+// advect.comp (solid cells dropped). Solid faces are written 0. Near solids (a tap that is not
+// fluid in either 2x2 the stage reads) the stage falls back as advect_hq.comp's.
+#include "common.glsl"
+layout(local_size_x_id = 0, local_size_y_id = 1) in;
+layout(constant_id = 2) const uint PLANES = 1u;
+layout(constant_id = 3) const uint FACES = 0u;
+layout(constant_id = 4) const uint STAGE = 0u;
+layout(constant_id = 5) const uint RK2 = 0u;     // 1: midpoint back-trace, 0: Euler
+layout(push_constant) uniform Push {
+    GRID_HEADER
+    Floats dst;
+    Floats src;        // phi^n
+    Floats aux;        // A(phi^n), or the BFECC_MID field (unused by FORWARD)
+    Floats velocity;   // u, v face planes that trace the points
+    float dt;
+    uint pad;
+} pc;
+#include "grid.glsl"
+#include "mac.glsl"
+
+const uint STAGE_FORWARD = 0u;
+const uint STAGE_MACCORMACK = 1u;
+const uint STAGE_BFECC_MID = 2u;
+const uint STAGE_BFECC_FINAL = 3u;
+
+struct Taps {
+    int c00;     // storage index of the lower-left tap
+    vec4 w;      // (00, 10, 01, 11), dropped taps 0
+    float wsum;
+    bool fluid4; // all four taps fluid (cells) or fluid faces
+};
+
+// Face plane `axis` at grid point p: its index-space point, clamped to the face range
+// [0, W] x [1, H] (u) or [1, W] x [0, H] (v), lower-left tap at most one short of the top.
+Taps taps_face(vec2 p, int axis) {
+    vec2 q = p - (axis == 0 ? vec2(0.5, 0.0) : vec2(0.0, 0.5));
+    vec2 lo = axis == 0 ? vec2(0.0, 1.0) : vec2(1.0, 0.0);
+    vec2 hi = vec2(pc.W, pc.H);
+    q = clamp(q, lo, hi);
+    ivec2 i0 = min(ivec2(floor(q)), ivec2(hi) - 1);
+    vec2 f = q - vec2(i0);
+    Taps t;
+    t.c00 = idx(i0);
+    int c10 = t.c00 + 1, c01 = t.c00 + stride(), c11 = c01 + 1;
+    t.w = vec4(face_inside(t.c00, axis) ? 0.0 : (1.0 - f.x) * (1.0 - f.y), face_inside(c10, axis) ? 0.0 : f.x * (1.0 - f.y),
+               face_inside(c01, axis) ? 0.0 : (1.0 - f.x) * f.y, face_inside(c11, axis) ? 0.0 : f.x * f.y);
+    t.wsum = t.w.x + t.w.y + t.w.z + t.w.w;
+    t.fluid4 = !(face_solid(t.c00, axis) || face_solid(c10, axis) || face_solid(c01, axis) || face_solid(c11, axis));
+    return t;
+}
+
+// A cell field at grid point p (in [0.5, W + 0.5] x [0.5, H + 0.5]): advect.comp's taps.
+Taps taps_cell(vec2 p) {
+    ivec2 i0 = ivec2(floor(p));
+    vec2 f = p - vec2(i0);
+    Taps t;
+    t.c00 = idx(i0);
+    int c10 = t.c00 + 1, c01 = t.c00 + stride(), c11 = c01 + 1;
+    bool s00 = is_solid(t.c00), s10 = is_solid(c10), s01 = is_solid(c01), s11 = is_solid(c11);
+    t.w = vec4(s00 ? 0.0 : (1.0 - f.x) * (1.0 - f.y), s10 ? 0.0 : f.x * (1.0 - f.y), s01 ? 0.0 : (1.0 - f.x) * f.y,
+               s11 ? 0.0 : f.x * f.y);
+    t.wsum = t.w.x + t.w.y + t.w.z + t.w.w;
+    t.fluid4 = !(s00 || s10 || s01 || s11);
+    return t;
+}
+
+float interpolate(Floats x, int base, Taps t, float fallback) {
+    if (t.wsum < 1e-6) return fallback;
+    int c00 = base + t.c00, c01 = c00 + stride();
+    return (t.w.x * x.v[c00] + t.w.y * x.v[c00 + 1] + t.w.z * x.v[c01] + t.w.w * x.v[c01 + 1]) / t.wsum;
+}
+
+vec2 tap_range(Floats x, int base, Taps t) {
+    int c00 = base + t.c00, c01 = c00 + stride();
+    float a = x.v[c00], b = x.v[c00 + 1], c = x.v[c01], d = x.v[c01 + 1];
+    return vec2(min(min(a, b), min(c, d)), max(max(a, b), max(c, d)));
+}
+
+vec2 velocity_at(vec2 p, vec2 fallback) {
+    return vec2(interpolate(pc.velocity, 0, taps_face(p, 0), fallback.x),
+                interpolate(pc.velocity, cells(), taps_face(p, 1), fallback.y));
+}
+
+vec2 clamp_domain(vec2 p) { return clamp(p, vec2(0.5), vec2(pc.W, pc.H) + 0.5); }
+
+// From grid point g (velocity vel there) along dir * dt (dir -1: back, +1: ahead).
+vec2 trace(vec2 g, vec2 vel, float dir) {
+    if (RK2 != 0u) vel = velocity_at(clamp_domain(g + dir * (0.5 * pc.dt * vel / pc.h)), vel);
+    return clamp_domain(g + dir * (pc.dt * vel / pc.h));
+}
+
+// The stage's value at point k of plane base, given its back and ahead taps.
+float stage_value(int base, int k, Taps back, Taps ahead) {
+    float phi = pc.src.v[base + k];
+    if (STAGE == STAGE_FORWARD) return interpolate(pc.src, base, back, phi);
+    if (STAGE == STAGE_MACCORMACK) {
+        float forward = pc.aux.v[base + k];
+        if (!(back.fluid4 && ahead.fluid4)) return forward;
+        vec2 range = tap_range(pc.src, base, back);
+        return clamp(forward + 0.5 * (phi - interpolate(pc.aux, base, ahead, forward)), range.x, range.y);
+    }
+    if (STAGE == STAGE_BFECC_MID) {
+        if (!ahead.fluid4) return phi;
+        return phi + 0.5 * (phi - interpolate(pc.aux, base, ahead, pc.aux.v[base + k]));
+    }
+    if (!back.fluid4) return interpolate(pc.src, base, back, phi);
+    vec2 range = tap_range(pc.src, base, back);
+    return clamp(interpolate(pc.aux, base, back, pc.aux.v[base + k]), range.x, range.y);
+}
+
+const bool AHEAD = STAGE == STAGE_MACCORMACK || STAGE == STAGE_BFECC_MID;
+
+void main() {
+    ivec2 ij;
+    if (!interior_cell(ij)) return;
+    int c = idx(ij);
+    if (FACES != 0u) {
+        [[unroll]] for (int axis = 0; axis < 2; ++axis) {
+            int base = axis * cells();
+            float value = 0.0;
+            if (!face_solid(c, axis)) {
+                vec2 g = vec2(ij) + (axis == 0 ? vec2(0.5, 0.0) : vec2(0.0, 0.5));
+                vec2 vel = velocity_at(g, vec2(0.0));
+                Taps back = taps_face(trace(g, vel, -1.0), axis);
+                Taps ahead = back;
+                if (AHEAD) ahead = taps_face(trace(g, vel, 1.0), axis);
+                value = stage_value(base, c, back, ahead);
+            }
+            pc.dst.v[base + c] = value;
+            check_finite(value);
+        }
+        return;
+    }
+    if (is_solid(c)) return;
+    vec2 g = vec2(ij);
+    vec2 vel = velocity_at(g, vec2(0.0));
+    Taps back = taps_cell(trace(g, vel, -1.0));
+    Taps ahead = back;
+    if (AHEAD) ahead = taps_cell(trace(g, vel, 1.0));
+    [[unroll]] for (uint p = 0u; p < PLANES; ++p) {
+        int base = int(p) * cells();
+        float value = stage_value(base, c, back, ahead);
+        pc.dst.v[base + c] = value;
+        check_finite(value);
+    }
+}
