@@ -114,8 +114,13 @@ TEST_CASE("set_grid_field and grid_field round-trip every plane exactly between 
 }
 
 TEST_CASE("a --dump resumed through the initial-field keys continues the run exactly", "[grid][initial]") {
+    // On both layouts: the MAC planes hold faces in the same shape (docs/scenes.md).
+    const std::string layout = GENERATE(std::string(), std::string(R"("layout": "mac", )"));
+    INFO("layout: " << (layout.empty() ? "collocated" : "mac"));
+    std::string base = kScene;
+    base.replace(base.find("\"viscosity\""), 0, layout);
     TempDir dir;
-    const SceneConfig scene = scene_from(kScene, dir.path() / "first.json");
+    const SceneConfig scene = scene_from(base, dir.path() / "first.json");
     const auto first = test::start(scene);
     const std::vector<std::uint8_t> mask = geometry::solid_mask(*scene.grid);
     // Something to carry: ink and a swirl, uploaded, then two frames of motion.
@@ -126,7 +131,7 @@ TEST_CASE("a --dump resumed through the initial-field keys continues the run exa
     REQUIRE(dump_grid(dir.path(), "frame_00002", at2).ok());
 
     // The same scene from the dump (paths relative to the scene file's folder).
-    std::string text = kScene;
+    std::string text = base;
     text.replace(text.find("\"viscosity\""), 0,
                  R"("initial_u": "frame_00002_u.npy", "initial_v": "frame_00002_v.npy", )");
     text.replace(text.find("{\"name\": \"smoke\""), std::string("{\"name\": \"smoke\"").size(),
@@ -149,6 +154,30 @@ TEST_CASE("a --dump resumed through the initial-field keys continues the run exa
     CHECK(a.dye == b.dye);
     test::check_validation(*first);
     test::check_validation(*resumed);
+}
+
+TEST_CASE("set_grid_field on the MAC layout keeps every solid face at 0", "[grid][initial][mac]") {
+    std::string text = kScene;
+    text.replace(text.find("\"viscosity\""), 0, R"("layout": "mac", )");
+    const SceneConfig scene = scene_from(text, "mac.json");
+    const auto sim = test::start(scene);
+    const std::vector<std::uint8_t> mask = geometry::solid_mask(*scene.grid);
+    const std::size_t n = mask.size(), S = 42;
+    const std::vector<float> u = random_values(n, 1, -2, 2), v = random_values(n, 2, -2, 2);
+    REQUIRE(sim->set_grid_field(GridField::U, 0, u).ok());
+    REQUIRE(sim->set_grid_field(GridField::V, 0, v).ok());
+    // u(i, j) is the face between cells c and c + 1, v(i, j) between c and c + S: 0 when either
+    // is solid, as given otherwise.
+    std::vector<float> eu = u, ev = v;
+    int boundary = 0;   // faces of a fluid cell on a solid (the walls', the circle's)
+    for (std::size_t c = 0; c < n; ++c) {
+        if (mask[c] || c + 1 >= n || mask[c + 1]) eu[c] = 0.0f, boundary += mask[c] == 0;
+        if (mask[c] || c + S >= n || mask[c + S]) ev[c] = 0.0f;
+    }
+    CHECK(boundary > 24);   // more than the east wall's 24 rows: the circle's faces too
+    CHECK(sim->grid_field(GridField::U) == eu);
+    CHECK(sim->grid_field(GridField::V) == ev);
+    test::check_validation(*sim);
 }
 
 TEST_CASE("initial-field files of the wrong shape, dtype or format are refused naming file and key", "[grid][initial]") {

@@ -273,3 +273,28 @@ TEST_CASE_METHOD(test::GpuFixture, "mac velocity steps match the reference mac_v
     CHECK(max_diff(vel, 0, u) < 1e-4);
     CHECK(max_diff(vel, 1, v) < 1e-4);
 }
+
+TEST_CASE_METHOD(test::GpuFixture, "mac whole steps are deterministic and keep every solid face at 0", "[kernels][grid][mac]") {
+    Setup s(Solver::RedBlackGaussSeidel);
+    s.cfg.advection = Advection::Bfecc;
+    s.cfg.backtrace = Backtrace::Rk2;
+    s.cfg.layers[1].conserve = true;
+    s.cfg.emitters[0].layer = 1;
+    s.cfg.emitters[0].rate = 3.0f;
+    s.cfg.emitters[0].force = {6.0f, 2.0f};
+    auto run_once = [&]() {
+        grid::GridFluid fluid(*ctx, s.cfg, s.dt, {});
+        run([&](gpu::Recorder& rec) {
+            for (int k = 0; k < 6; ++k) fluid.record_step(rec, k * double(s.dt), k);
+        });
+        return std::pair{fluid.download(grid::FieldId::Velocity), fluid.download(grid::FieldId::Dye)};
+    };
+    const auto a = run_once(), b = run_once();
+    CHECK(a.first == b.first);
+    CHECK(a.second == b.second);
+    Plane<double> u = plane_of(a.first, 0, s.g.cells()), v = plane_of(a.first, 1, s.g.cells()), zu = u, zv = v;
+    REQUIRE(reference::mac_face_norm(s.g, u, v) > 0.1);
+    reference::mac_zero_solid_faces(s.g, zu, zv);
+    CHECK(u == zu);
+    CHECK(v == zv);
+}
