@@ -1,15 +1,17 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
-// PBF, one iteration's position correction ("apply_corrections", Jacobi): from the positions P
-// and this iteration's lambda,
-//   dx_i = w_i [ sum_j (lambda_i V0_j + lambda_j V0_i) gradW_ij + lambda_i sum_b V_b gradW_ib ],
+// PBF, one iteration's position correction ("apply_corrections", Jacobi; Macklin & Müller
+// 2013 eq. 12-14): from the positions P and this iteration's lambda,
+//   dx_i = w_i [ sum_j (lambda_i V0_j + lambda_j V0_i + s_ij) gradW_ij + lambda_i sum_b V_b gradW_ib ],
+// with the tensile term s_ij = -(k / d_lat) (V0_i + V0_j)/2 (W_ij / W(dq))^4 (off at k = 0),
 // Q_i = P_i + dx_i clamped out of the solids (P and Q alternate between iterations). The
-// boundary part over dt joins dv_wall (friction in update_velocity).
+// boundary part over dt joins dv_wall (friction in update_velocity), its work against a moving
+// solid's boundary particles joins the monitor's budget.
 #include "common.glsl"
 #include "sph_types.glsl"
 layout(local_size_x_id = 0) in;
-layout(push_constant) uniform Push { SPH_HEADER Vec2s P; Vec2s Q; } pc;
+layout(push_constant) uniform Push { SPH_HEADER Vec2s P; Vec2s Q; float tensile; float inv_wdq; } pc;
 #include "sph.glsl"
 #include "sph_solver.glsl"
 
@@ -20,11 +22,20 @@ void main() {
     float li = pc.sys.factor.v[i], V0_i = pc.sys.volume.v[i];
     vec2 dx = vec2(0.0), dxw = vec2(0.0);
     FLUID_BEGIN(i, j, k)
-        dx += (li * pc.sys.volume.v[j] + pc.sys.factor.v[j] * V0_i) * grad_k(xi - pc.P.v[j]);
+        vec2 d = xi - pc.P.v[j];
+        float V0_j = pc.sys.volume.v[j], s = 0.0;
+        if (pc.tensile > 0.0) {
+            float q = W_k(length(d)) * pc.inv_wdq, q2 = q * q;
+            s = -pc.tensile * 0.5 * (V0_i + V0_j) * (q2 * q2);
+        }
+        dx += (li * V0_j + pc.sys.factor.v[j] * V0_i + s) * grad_k(d);
     FLUID_END
+    float work = 0.0;
     if (li != 0.0) {
         BOUNDARY_BEGIN(i, b, k)
-            dxw += (li * pc.sys.bvol.v[b]) * grad_k(xi - pc.sys.bpos.v[b]);
+            vec2 db = (li * pc.sys.bvol.v[b]) * grad_k(xi - pc.sys.bpos.v[b]);
+            dxw += db;
+            work += dot(db, pc.sys.bvel.v[b]);
         BOUNDARY_END
     }
     float w = 1.0 / pc.sys.mass.v[i];
@@ -33,5 +44,8 @@ void main() {
     clamp_to_fluid(i, x, unused, false);
     pc.Q.v[i] = x;
     pc.sys.dv_wall.v[i] += (w / pc.dt) * dxw;
+    // A moving solid's work on the particle: the impulse m dxw_b / dt against its velocity
+    // (the energy monitor's budget, as dfsph's apply_pressure counts it; m w = 1).
+    if (work != 0.0) pc.sys.work.v[i] += work / pc.dt;
     check_finite(x.x + x.y);
 }

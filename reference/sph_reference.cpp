@@ -597,3 +597,189 @@ void dfsph_substep(const ParticleConfig& cfg, glm::dvec2 domain, const Boundary&
 }
 
 }  // namespace slosh::reference::sph
+
+// --- PBF (Macklin & Müller 2013, "Position Based Fluids", ACM TOG 32(4); docs/kernels.md
+// "PBF") -------------------------------------------------------------------------------------
+// Written from the paper's Algorithm 1 (predict, find neighbours at x*, solver iterations of
+// lambda and delta p, v = (x* - x) / dt, XSPH) in the rest-volume form with per-particle
+// masses: the constraint of particle i is C_i = max(theta_i - 1, 0) (unilateral: no tension),
+// its gradients grad_i C_i = sum_j V0_j grad W_ij + sum_b V_b grad W_ib and grad_j C_i =
+// -V0_j grad W_ij, and each constraint moves the particles it touches by w_k grad_k C_i lambda_i
+// (w = 1/m; the boundary particles do not move) with
+//   lambda_i = -C_i / (w_i |grad_i C_i|^2 + sum_j w_j |grad_j C_i|^2 + eps)        (paper eq. 9, 11).
+
+namespace slosh::reference::sph {
+
+namespace {
+
+// The fluid and boundary particles within h of each fluid particle at the current positions.
+void pbf_lists(const Boundary& B, const SolverKernel& K, const Particles& p, PbfState& s) {
+    const std::size_t n = p.size();
+    const double h2 = K.h * K.h;
+    s.nf.assign(n, {});
+    s.nb.assign(n, {});
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!live(p, i)) continue;
+        for (std::size_t j = 0; j < n; ++j) {
+            const glm::dvec2 d = p.x[i] - p.x[j];
+            if (j != i && live(p, j) && glm::dot(d, d) < h2) s.nf[i].push_back(int(j));
+        }
+        for (std::size_t b = 0; b < B.size(); ++b) {
+            const glm::dvec2 d = p.x[i] - B.x[b];
+            if (glm::dot(d, d) < h2) s.nb[i].push_back(int(b));
+        }
+    }
+    s.valid = true;
+}
+
+}  // namespace
+
+PbfState pbf_start(const ParticleConfig& cfg, const Particles& p) {
+    PbfState s;
+    const std::size_t n = p.size();
+    s.V0.assign(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) s.V0[i] = live(p, i) ? p.m[i] / rest_density(cfg, p, i) : 0.0;
+    s.theta.assign(n, 1.0);
+    s.lambda_sum.assign(n, 0.0);
+    return s;
+}
+
+void pbf_substep(const ParticleConfig& cfg, glm::dvec2 domain, const Boundary& B, const PbfParams& P,
+                 Particles& p, PbfState& s, double dt) {
+    const SolverKernel K{double(cfg.h), cfg.kernel == ParticleKernel::Wendland};
+    const std::size_t n = p.size();
+    if (!s.valid) pbf_lists(B, K, p, s);
+    const std::vector<glm::dvec2> x0 = p.x, v0 = p.v;
+
+    // Predict (Algorithm 1 lines 1-4): gravity and Morris et al. 1997's viscosity over the last
+    // lists at the current positions (rho = rho0 theta, eta^2 = 0.01 h^2), v* = v + dt a,
+    // x* = x + dt v*, moved out of the solids (positions only).
+    const double eta2 = 0.01 * K.h * K.h;
+    std::vector<glm::dvec2> xs(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!live(p, i)) continue;
+        glm::dvec2 a = dvec(cfg.gravity);
+        const double mu_i = double(cfg.fluids[std::size_t(p.fluid[i])].viscosity);
+        const double rho_i = rest_density(cfg, p, i) * s.theta[i];
+        for (int jj : s.nf[i]) {
+            const std::size_t j = std::size_t(jj);
+            const double mu_j = double(cfg.fluids[std::size_t(p.fluid[j])].viscosity);
+            if (mu_i + mu_j <= 0.0) continue;
+            const glm::dvec2 d = p.x[i] - p.x[j];
+            const double rho_j = rest_density(cfg, p, j) * s.theta[j];
+            a += p.m[j] * (mu_i + mu_j) / (rho_i * rho_j) * glm::dot(d, K.grad(d)) / (glm::dot(d, d) + eta2) *
+                 (p.v[i] - p.v[j]);
+        }
+        glm::dvec2 v = p.v[i] + dt * a, x = p.x[i] + dt * v, unused(0.0);
+        clamp(cfg, domain, x, unused);
+        xs[i] = x;
+    }
+    for (std::size_t i = 0; i < n; ++i)
+        if (live(p, i)) p.x[i] = xs[i];
+
+    // The neighbours at x* (line 7), kept through the iterations.
+    pbf_lists(B, K, p, s);
+
+    // The tensile term of the paper's eq. 13, s_corr = -k (W(r) / W(dq))^n, enters beside
+    // lambda_i + lambda_j; in the rest-volume form it is a lambda of the full lattice's
+    // denominator d_lat for a constraint value k (W / W(dq))^n, weighted by the pair's mean
+    // rest volume (docs/kernels.md "PBF").
+    const double w_dq = K.W(P.dq * K.h);
+    auto s_corr = [&](std::size_t i, std::size_t j, double r) {
+        if (P.tensile <= 0.0) return 0.0;
+        return -(P.tensile / P.d_lat) * 0.5 * (s.V0[i] + s.V0[j]) * std::pow(K.W(r) / w_dq, P.tensile_n);
+    };
+
+    std::vector<glm::dvec2> dv_wall(n, glm::dvec2(0.0));
+    std::vector<double> lambda(n, 0.0);
+    std::fill(s.lambda_sum.begin(), s.lambda_sum.end(), 0.0);
+    for (int it = 0; it < P.iterations; ++it) {
+        // lambda_i at this iteration's positions (lines 9-11).
+        for (std::size_t i = 0; i < n; ++i) {
+            if (!live(p, i)) continue;
+            double theta = s.V0[i] * K.W(0.0), sum = 0.0;
+            glm::dvec2 g(0.0);
+            for (int jj : s.nf[i]) {
+                const std::size_t j = std::size_t(jj);
+                const glm::dvec2 d = p.x[i] - p.x[j];
+                theta += s.V0[j] * K.W(glm::length(d));
+                const glm::dvec2 gj = s.V0[j] * K.grad(d);
+                g += gj;
+                sum += glm::dot(gj, gj) / p.m[j];
+            }
+            for (int bb : s.nb[i]) {
+                const std::size_t b = std::size_t(bb);
+                const glm::dvec2 d = p.x[i] - B.x[b];
+                theta += B.V[b] * K.W(glm::length(d));
+                g += B.V[b] * K.grad(d);
+            }
+            const double C = std::max(theta - 1.0, 0.0);
+            s.theta[i] = theta;
+            lambda[i] = -C / (glm::dot(g, g) / p.m[i] + sum + P.eps);
+            s.lambda_sum[i] += lambda[i];
+        }
+        // delta p_i (lines 13-15), Jacobi: every constraint's move from the same positions.
+        for (std::size_t i = 0; i < n; ++i) {
+            if (!live(p, i)) continue;
+            glm::dvec2 dx(0.0), dxw(0.0);
+            for (int jj : s.nf[i]) {
+                const std::size_t j = std::size_t(jj);
+                const glm::dvec2 d = p.x[i] - p.x[j];
+                dx += (lambda[i] * s.V0[j] + lambda[j] * s.V0[i] + s_corr(i, j, glm::length(d))) * K.grad(d);
+            }
+            for (int bb : s.nb[i]) {
+                const std::size_t b = std::size_t(bb);
+                dxw += lambda[i] * B.V[b] * K.grad(p.x[i] - B.x[b]);
+            }
+            glm::dvec2 x = p.x[i] + (dx + dxw) / p.m[i], unused(0.0);
+            clamp(cfg, domain, x, unused);
+            xs[i] = x;
+            dv_wall[i] += dxw / (p.m[i] * dt);
+        }
+        for (std::size_t i = 0; i < n; ++i)
+            if (live(p, i)) p.x[i] = xs[i];
+    }
+
+    // v = (x* - x) / dt (line 21), Coulomb friction against the boundary's correction impulse
+    // per mass over dt (relative to the boundary's W-weighted velocity), then XSPH (eq. 17),
+    // v_i += c sum_j V0_j / theta_j (v_j - v_i) W_ij, Jacobi over the lists at x*.
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!live(p, i)) continue;
+        glm::dvec2 v = (p.x[i] - x0[i]) / dt;
+        const double dn = glm::length(dv_wall[i]);
+        if (P.friction > 0.0 && dn > 0.0) {
+            glm::dvec2 vb(0.0);
+            double w = 0.0;
+            for (int b : s.nb[i]) {
+                const double wb = B.V[std::size_t(b)] * K.W(glm::length(p.x[i] - B.x[std::size_t(b)]));
+                vb += wb * B.v[std::size_t(b)];
+                w += wb;
+            }
+            if (w > 0.0) vb /= w;
+            const glm::dvec2 nrm = dv_wall[i] / dn, u = v - vb, ut = u - glm::dot(u, nrm) * nrm;
+            const double lt = glm::length(ut);
+            if (lt > 0.0) v -= ut * (std::min(lt, P.friction * dn) / lt);
+        }
+        p.v[i] = v;
+    }
+    std::vector<glm::dvec2> v = p.v;
+    if (P.xsph > 0.0)
+        for (std::size_t i = 0; i < n; ++i) {
+            if (!live(p, i)) continue;
+            glm::dvec2 sum(0.0);
+            for (int jj : s.nf[i]) {
+                const std::size_t j = std::size_t(jj);
+                sum += s.V0[j] / s.theta[j] * K.W(glm::length(p.x[i] - p.x[j])) * (p.v[j] - p.v[i]);
+            }
+            v[i] = p.v[i] + P.xsph * sum;
+        }
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!live(p, i)) continue;
+        p.v[i] = v[i];
+        p.a[i] = (p.v[i] - v0[i]) / dt;
+        p.rho[i] = rest_density(cfg, p, i) * s.theta[i];
+        p.p[i] = -s.lambda_sum[i] / (s.V0[i] * dt * dt) * s.theta[i] * s.theta[i];
+    }
+}
+
+}  // namespace slosh::reference::sph

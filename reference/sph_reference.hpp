@@ -125,4 +125,42 @@ DfsphState dfsph_start(const ParticleConfig& cfg, const Particles& p);
 void dfsph_substep(const ParticleConfig& cfg, glm::dvec2 domain, const Boundary& B, const DfsphParams& P,
                    Particles& p, DfsphState& s, double dt);
 
+
+// --- PBF (Macklin & Müller 2013; docs/kernels.md "PBF") ----------------------------------------
+// Position-based fluids as particles.solver "pbf" runs it, written from the paper's Algorithm 1
+// and docs/kernels.md in double with brute-force neighbours and the kernels above: the
+// constraint C_i = max(theta_i - 1, 0) on the rest-volume density theta_i = sum_j V0_j W_ij +
+// sum_b V_b W_ib (j includes i), per-particle inverse masses w = 1/m, the relaxation eps, the
+// optional tensile term s_corr = -k (W_ij / W(dq))^n, Jacobi iterations over the neighbours
+// found once at the predicted positions, v = (x* - x) / dt, Coulomb wall friction against the
+// boundary's correction impulse, then XSPH.
+
+struct PbfParams {
+    int iterations = 4;
+    double eps = 0.0;            // the relaxation in the denominator (absolute, 1 / (kg m^2))
+    double tensile = 0.0;        // s_corr's k (0: off), as a constraint value per pair
+    double dq = 0.2;             // s_corr's dq / h
+    int tensile_n = 4;           // s_corr's n
+    double d_lat = 1.0;          // the full lattice's denominator: s_corr's scale (see .cpp)
+    double xsph = 0.01;          // XSPH c
+    double friction = 0.0;       // Coulomb mu_f
+};
+
+// What a PBF particle carries between substeps: its rest volume, the rest-volume density of the
+// last iteration, the substep's sum of lambda, and the fluid lists of the last substep (the
+// viscosity at the next substep's start reads them, as the engine does).
+struct PbfState {
+    std::vector<double> V0, theta, lambda_sum;
+    std::vector<std::vector<int>> nf, nb;
+    bool valid = false;          // false: the lists are rebuilt at the substep's start
+};
+
+PbfState pbf_start(const ParticleConfig& cfg, const Particles& p);
+// One substep of dt: v* = v + dt (g + a_visc), x* = x + dt v*, the solid clamp -> lists at x*
+// -> K iterations (lambda, then the Jacobi position correction, the solid clamp) -> v = (x* -
+// x) / dt, friction, XSPH. Sets p.rho = rho0 theta, p.p = -theta^2 sum(lambda) / (V0 dt^2),
+// p.a = (v1 - v0) / dt.
+void pbf_substep(const ParticleConfig& cfg, glm::dvec2 domain, const Boundary& B, const PbfParams& P,
+                 Particles& p, PbfState& s, double dt);
+
 }  // namespace slosh::reference::sph

@@ -36,5 +36,7 @@ double lattice_mass(const ParticleConfig& cfg, int fluid);
 // PBF's lattice denominator: Σ_{j != 0} w V0² |W'(r_j)|² over the lattice (w = 1 / m of fluid
 // 0), the scale of the constraint relaxation eps.
 double pbf_lattice_denominator(const ParticleConfig& cfg);
+// PBF's tensile term s_corr = -k (W(r) / W(dq))^4 (Macklin & Müller 2013 eq. 13): dq / h.
+inline constexpr double kPbfTensileDq = 0.2;
 
 }  // namespace slosh::sph

@@ -241,7 +241,7 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
                     monitor_.address(), partials_.address(),
                     float(sk.sigma), float(sk.sigma / cfg.h), cfg.lattice(), float(V0_lat),
                     1.0f, 0.0f, cfg.artificial_viscosity, cfg.xsph,
-                    float(1e-3 * pbf_lattice_denominator(cfg)), 0.5f, float(phi0_), 0.01f * cfg.h * cfg.h,
+                    float(double(cfg.relaxation) * pbf_lattice_denominator(cfg)), 0.5f, float(phi0_), 0.01f * cfg.h * cfg.h,
                     cfg.kernel == ParticleKernel::Wendland ? 1u : 0u, kMaxNeighbours, std::uint32_t(nb),
                     std::uint32_t(cfg.capacity),
                     cfg.friction, 0.95f, h_domain_, float(1e-6 * d_lat)};

@@ -76,12 +76,14 @@ struct FlagsPush {
 };
 static_assert(sizeof(FlagsPush) == 48);
 
-// pbf passes: the positions read (P) and written (Q).
+// pbf passes: the positions read (P) and written (Q); apply_corrections' tensile term (k over
+// the lattice's denominator, 0 = off, and 1 / W(dq)).
 struct PositionsPush {
     SphPush s;
     VkDeviceAddress P, Q;
+    float tensile, inv_wdq;
 };
-static_assert(sizeof(PositionsPush) == 56);
+static_assert(sizeof(PositionsPush) == 64);
 
 // sph_reorder: the scratch arrays (Targets in kernels/sph_reorder.comp).
 struct ReorderTargets {

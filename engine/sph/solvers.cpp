@@ -10,6 +10,7 @@
 
 #include "gpu/context.hpp"
 #include "gpu/status.hpp"
+#include "sph/kernels.hpp"
 #include "sph/particle_fluid.hpp"
 
 namespace slosh::sph {
@@ -127,17 +128,21 @@ void ParticleFluid::record_pbf_predict(gpu::Recorder& rec, float dt) {
 }
 
 void ParticleFluid::record_pbf_solve(gpu::Recorder& rec, int from) {
-    PositionsPush p{push(rec), from ? aux_.address() : pos_.address(), 0};
+    PositionsPush p{push(rec), from ? aux_.address() : pos_.address(), 0, 0.0f, 0.0f};
     rec.dispatch(*pbf_solve_, threads(), 1, p);
 }
 
 void ParticleFluid::record_pbf_correct(gpu::Recorder& rec, float dt, int from) {
-    PositionsPush p{push(rec, dt), from ? aux_.address() : pos_.address(), from ? pos_.address() : aux_.address()};
+    // s_corr = -k (W / W(dq))^n as a lambda: k over the full lattice's denominator (docs/kernels.md "PBF").
+    const double d_lat = pbf_lattice_denominator(cfg_);
+    const double w_dq = SmoothingKernel(cfg_.kernel, cfg_.h).W(kPbfTensileDq * double(cfg_.h));
+    PositionsPush p{push(rec, dt), from ? aux_.address() : pos_.address(), from ? pos_.address() : aux_.address(),
+                    float(double(cfg_.tensile) / d_lat), float(1.0 / w_dq)};
     rec.dispatch(*pbf_correct_, threads(), 1, p);
 }
 
 void ParticleFluid::record_pbf_update(gpu::Recorder& rec, float dt, int from) {
-    PositionsPush p{push(rec, dt), from ? aux_.address() : pos_.address(), 0};
+    PositionsPush p{push(rec, dt), from ? aux_.address() : pos_.address(), 0, 0.0f, 0.0f};
     rec.dispatch(*pbf_update_, threads(), 1, p);
 }
 

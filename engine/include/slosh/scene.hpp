@@ -276,6 +276,11 @@ struct ParticleConfig {
     // iterations. Fixed counts (no read-back), 1..64. Density error ~ c C^2 / K (docs/stability.md).
     int iterations = 4;
     float xsph = 0.01f;              // dfsph, pbf: XSPH velocity filter c, [0, 0.5]
+    // pbf: the relaxation eps of the constraint's denominator (Macklin & Müller 2013 eq. 11) as
+    // a fraction of a full lattice's denominator, [1e-6, 10]; and the tensile term's k (s_corr of
+    // eq. 13, n = 4, dq = 0.2 h) as a constraint value per pair, [0, 1], 0 = off (docs/kernels.md "PBF").
+    float relaxation = 1e-3f;
+    float tensile = 0.0f;
     float sound_speed = 0.0f;        // wcsph: c0, m/s; 0 = 10 x the expected peak speed
     float artificial_viscosity = 0.05f;   // wcsph: Monaghan's alpha, [0, 1]
     DensitySum density_sum = DensitySum::RestVolume;   // wcsph only
