@@ -648,13 +648,22 @@ TEST_CASE("bad particle input gives an error naming file, key path, value and al
         {"an unknown particle key", sph_scene(R"("viscosity": 1)"),
          {"particles.viscosity: unknown key; allowed: domain, h, spacing, capacity, "
           "solver, eos, gravity, interface_tension, restitution, friction, substeps, cfl, sound_speed, "
-          "artificial_viscosity, density_sum, iterations, courant, xsph, energy_margin, speed_margin, fluids, obstacles, blocks, "
+          "artificial_viscosity, density_sum, iterations, courant, xsph, relaxation, tensile, energy_margin, speed_margin, fluids, obstacles, blocks, "
           "hoses, bursts, kill_zones"}},
         {"an unknown particle solver", sph_scene(R"("solver": "sph")"),
          {"particles.solver: \"sph\" is not a known particle solver",
-          "allowed: \"muller\", \"wcsph\" or \"dfsph\""}},
-        {"pbf is not selectable yet", sph_scene(R"("solver": "pbf")"),
-         {"particles.solver: \"pbf\" is not a known particle solver"}},
+          "allowed: \"muller\", \"wcsph\", \"dfsph\" or \"pbf\""}},
+        {"a pbf relaxation of zero", sph_scene(R"("solver": "pbf", "relaxation": 0)"),
+         {"particles.relaxation: 0 is out of range", "allowed: a number in [1e-06, 10]"}},
+        {"a pbf tensile k above 1", sph_scene(R"("solver": "pbf", "tensile": 1.5)"),
+         {"particles.tensile: 1.5 is out of range", "allowed: a number in [0, 1]"}},
+        {"a pbf relaxation for dfsph", sph_scene(R"("solver": "dfsph", "relaxation": 0.01)"),
+         {"particles.relaxation: 0.01 is read by the pbf solver only (solver is \"dfsph\")",
+          "allowed: leave relaxation out with this solver, or solver \"pbf\""}},
+        {"a pbf tensile term for muller", sph_scene(R"("tensile": 0.1)"),
+         {"particles.tensile: 0.1 is read by the pbf solver only (solver is \"muller\")"}},
+        {"pbf iterations zero", sph_scene(R"("solver": "pbf", "iterations": 0)"),
+         {"particles.iterations: 0 is out of range", "allowed: an integer in [1, 64]"}},
         {"an unknown density sum", sph_scene(R"("solver": "wcsph", "density_sum": "volume")"),
          {"particles.density_sum: \"volume\" is not a known density sum",
           "allowed: \"rest_volume\", \"number_density\" or \"mass_density\""}},
@@ -1168,6 +1177,37 @@ TEST_CASE("particles.solver dfsph reads its knobs, defaults to free slip, invisc
     CHECK(again->particles->iterations == 8);
     // A Müller scene's document does not grow the dfsph keys.
     CHECK(to_json(parse_ok(sph_scene())).find("iterations") == std::string::npos);
+    CHECK(scene_warnings(d).empty());
+}
+
+TEST_CASE("particles.solver pbf reads its knobs, defaults to free slip, inviscid and the monitor on, and round-trips",
+          "[scene][sph]") {
+    const SceneConfig d = parse_ok(sph_scene(R"("solver": "pbf")"));
+    CHECK(d.particles->solver == ParticleSolver::Pbf);
+    CHECK(d.particles->friction == 0.0f);
+    CHECK(d.particles->fluids[0].viscosity == 0.0f);
+    CHECK(d.particles->iterations == 4);
+    CHECK(d.particles->courant_number() == 1.0f);
+    CHECK(d.particles->xsph == 0.01f);
+    CHECK(d.particles->relaxation == 1e-3f);
+    CHECK(d.particles->tensile == 0.0f);
+    CHECK(d.particles->energy_margin_in_effect() == 1.05f);
+    CHECK(d.particles->speed_margin_in_effect() == 3.0f);
+    const SceneConfig k = parse_ok(
+        sph_scene(R"("solver": "pbf", "iterations": 6, "courant": 1.5, "xsph": 0.05, "relaxation": 0.01, "tensile": 0.1)"));
+    CHECK(k.particles->iterations == 6);
+    CHECK(k.particles->courant_number() == 1.5f);
+    CHECK(k.particles->xsph == 0.05f);
+    CHECK(k.particles->relaxation == 0.01f);
+    CHECK(k.particles->tensile == 0.1f);
+    const auto again = parse_scene(to_json(k), "again.json");
+    INFO(again.error());
+    REQUIRE(again);
+    CHECK(to_json(*again) == to_json(k));
+    CHECK(again->particles->tensile == 0.1f);
+    // The other solvers' documents do not grow pbf's keys.
+    CHECK(to_json(parse_ok(sph_scene(R"("solver": "dfsph")"))).find("relaxation") == std::string::npos);
+    CHECK(to_json(parse_ok(sph_scene())).find("tensile") == std::string::npos);
     CHECK(scene_warnings(d).empty());
 }
 

@@ -161,11 +161,13 @@ template <class V, class P>
 void particles_schema(V& v, P& p, const SceneConfig& scene) {
     v.keys({"domain", "h", "spacing", "capacity", "solver", "eos", "gravity", "interface_tension", "restitution",
             "friction", "substeps", "cfl", "sound_speed", "artificial_viscosity", "density_sum", "iterations", "courant", "xsph",
-            "energy_margin", "speed_margin", "fluids", "obstacles", "blocks", "hoses", "bursts", "kill_zones"});
-    // The solver first: it sets the defaults of friction and of the fluids' viscosity. pbf is
-    // in the engine but not yet checked against a reference: not selectable.
+            "relaxation", "tensile", "energy_margin", "speed_margin", "fluids", "obstacles", "blocks", "hoses", "bursts", "kill_zones"});
+    // The solver first: it sets the defaults of friction and of the fluids' viscosity.
     v.choice("solver", p.solver,
-             {{"muller", ParticleSolver::Muller}, {"wcsph", ParticleSolver::Wcsph}, {"dfsph", ParticleSolver::Dfsph}},
+             {{"muller", ParticleSolver::Muller},
+              {"wcsph", ParticleSolver::Wcsph},
+              {"dfsph", ParticleSolver::Dfsph},
+              {"pbf", ParticleSolver::Pbf}},
              "particle solver");
     if constexpr (V::kReading) {
         if (p.solver != ParticleSolver::Muller) p.friction = 0.0f;   // free slip
@@ -233,6 +235,26 @@ void particles_schema(V& v, P& p, const SceneConfig& scene) {
     // 0 in a config means the solver's default (ParticleConfig::courant_number()).
     if (p.courant != 0.0f || v.has("courant")) v.number("courant", p.courant, Bounds{0.05, 2.0});
     if (large_step || v.has("xsph")) v.number("xsph", p.xsph, Bounds{0.0, 0.5});
+    // pbf's own knobs (docs/kernels.md "PBF"): written for it, read wherever a file gives them,
+    // refused with another solver unless at their defaults (no other solver reads them).
+    const ParticleConfig defaults;
+    auto pbf_only = [&](const char* key, float value, float fallback) {
+        if constexpr (V::kChecking) {
+            if (p.solver != ParticleSolver::Pbf && value != fallback)
+                v.fail(key,
+                       v.show(key, value) + " is read by the pbf solver only (solver is \"" +
+                           particle_solver_name(p.solver) + "\")",
+                       "leave " + std::string(key) + " out with this solver, or solver \"pbf\"");
+        }
+    };
+    if (p.solver == ParticleSolver::Pbf || v.has("relaxation") || p.relaxation != defaults.relaxation) {
+        v.number("relaxation", p.relaxation, Bounds{1e-6, 10.0});
+        pbf_only("relaxation", p.relaxation, defaults.relaxation);
+    }
+    if (p.solver == ParticleSolver::Pbf || v.has("tensile") || p.tensile != defaults.tensile) {
+        v.number("tensile", p.tensile, kUnit);
+        pbf_only("tensile", p.tensile, defaults.tensile);
+    }
     // The energy and speed monitor (docs/stability.md); 0 turns a rule off, a negative value in
     // a config means the solver's default (never written).
     if (p.energy_margin >= 0.0f || v.has("energy_margin")) {

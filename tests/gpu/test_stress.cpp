@@ -74,6 +74,10 @@ TEST_CASE("stress: extreme but valid scenes run bounded or report a blow-up with
         {"dam_break_dfsph.json", {"particles.courant=2", "time.frames=30"}, "dfsph at the largest Courant number", 30},
         {"dam_break_dfsph.json", {"particles.substeps=1", "particles.iterations=1", "time.frames=30"},
          "dfsph at one substep per frame and one iteration per solve", 30},
+        {"dam_pbf.json", {"time.frames=30"}, "position-based fluids, its monitor on by default", 30},
+        {"dam_pbf.json", {"particles.courant=2", "time.frames=30"}, "pbf at the largest Courant number", 30},
+        {"dam_pbf.json", {"particles.substeps=1", "particles.iterations=1", "time.frames=30"},
+         "pbf at one substep per frame and one iteration", 30},
     }));
     INFO(c.scene << ": " << c.why);
     std::vector<std::string> set = c.set;
