@@ -163,7 +163,7 @@ TEST_CASE_METHOD(test::GpuFixture, "dfsph substeps match the double reference pa
 // acceleration, mass, fluid, density, pressure, cell, sorted index, id, slot map, the
 // monitor's sink and work) plus 8 of frame statistics, and no boundary particles; the
 // incompressible solvers their state, lists and boundary particles besides, dfsph its cached
-// gradients on top of wcsph's.
+// gradients on top of wcsph's, pbf exactly wcsph's.
 TEST_CASE_METHOD(test::GpuFixture, "each particle solver allocates only the device buffers it uses", "[sph][memory]") {
     auto bytes = [&](ParticleSolver solver, std::size_t* boundary = nullptr) {
         ParticleConfig c = dfsph_config(false, 0.0f);
@@ -178,6 +178,8 @@ TEST_CASE_METHOD(test::GpuFixture, "each particle solver allocates only the devi
     const auto [muller, cells] = bytes(ParticleSolver::Muller, &nb_muller);
     const auto [wcsph, cells_w] = bytes(ParticleSolver::Wcsph, &nb_wcsph);
     const auto [dfsph, cells_d] = bytes(ParticleSolver::Dfsph, &nb_dfsph);
+    std::size_t nb_pbf = 0;
+    const auto [pbf, cells_p] = bytes(ParticleSolver::Pbf, &nb_pbf);
     const std::size_t cap = 4096;
     INFO("muller " << muller << " B (" << double(muller) / cap << " per slot), wcsph " << wcsph << " B ("
                    << double(wcsph) / cap << "), dfsph " << dfsph << " B (" << double(dfsph) / cap << "); " << cells
@@ -194,4 +196,8 @@ TEST_CASE_METHOD(test::GpuFixture, "each particle solver allocates only the devi
     // dfsph the gradients cache, kMaxNeighbours x 8 per slot, more than wcsph.
     CHECK(wcsph >= muller + cap * 264);
     CHECK(dfsph == wcsph + cap * sph::kMaxNeighbours * 8 - 16);
+    // pbf: wcsph's state, lists and boundary particles, no gradients cache (its positions move
+    // between iterations).
+    CHECK(nb_pbf == nb_wcsph);
+    CHECK(pbf == wcsph);
 }

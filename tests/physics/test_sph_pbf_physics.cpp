@@ -111,8 +111,8 @@ PoolRun run_pool(const ParticleConfig& pc, int frames = 120) {
 // 2026-12-16) after 2 s, mean / max |rho/rho0 - 1| of the particles deeper than h:
 //   1 substep:  K 8 5.8 / 15.7 %, K 16 2.5 / 7.6 %;  2 substeps: K 4 3.1 / 10.0 %, K 8 1.45 / 4.3 %
 // with peak speeds <= 0.18 m/s over the last second. Bounds ~1.2-1.3x those, calm (peak speed
-// < 0.25 m/s), the surface where it was (> 0.21 m), the monitor silent.
-TEST_CASE("a pbf pool at rest at 1 and 2 substeps per frame stays calm near its rest density", "[sph][physics][pbf]") {
+// < 0.25 m/s), the surface where it was (> 0.21 m), the monitor silent. Four pools: ~11 s, [slow].
+TEST_CASE("a pbf pool at rest at 1 and 2 substeps per frame stays calm near its rest density", "[sph][physics][pbf][slow]") {
     const auto [substeps, iterations, mean_bound, max_bound] =
         GENERATE(table<int, int, double, double>({{1, 8, 0.07, 0.2}, {1, 16, 0.03, 0.1}, {2, 4, 0.04, 0.13}, {2, 8, 0.018, 0.06}}));
     const PoolRun r = run_pool(pbf_pool(substeps, iterations));
