@@ -95,15 +95,19 @@ json dam_front(const std::string& device, const std::vector<DamRun>& runs) {
         };
         const int frames = int(T.size()) - 1;
         const std::size_t n = sim->particle_snapshot().count;
+        // The frame's GPU time from timestamps and its dispatches (medians over the profiled
+        // frames): the cost without the host's overhead, less exposed to a loaded machine.
+        const Profile prof = sim->profile();
         const ParticleConfig& pc = *scene.particles;
         char knob_text[48] = "";
-        if (solver == ParticleSolver::Dfsph)
+        const bool large_step = solver == ParticleSolver::Dfsph || solver == ParticleSolver::Pbf;
+        if (large_step)
             std::snprintf(knob_text, sizeof knob_text, "K %d C %.2f", pc.iterations, double(pc.courant_number()));
         const std::string knobs = knob_text;
         json row{{"solver", particle_solver_name(solver)},
                  {"h", h},
-                 {"iterations", solver == ParticleSolver::Dfsph ? json(pc.iterations) : json(nullptr)},
-                 {"courant", solver == ParticleSolver::Dfsph ? json(pc.courant_number()) : json(nullptr)},
+                 {"iterations", large_step ? json(pc.iterations) : json(nullptr)},
+                 {"courant", large_step ? json(pc.courant_number()) : json(nullptr)},
                  {"mean_compression", samples > 0 ? compression / double(samples) : 0.0},
                  {"particles", n},
                  {"frames", frames},
@@ -114,18 +118,22 @@ json dam_front(const std::string& device, const std::vector<DamRun>& runs) {
                  {"error_vs_koshizuka_oka_mps_t2", at(2.0) / kKoshizukaMpsT2 - 1},
                  {"substeps_per_frame", frames > 0 ? double(substeps) / frames : 0.0},
                  {"wall_s", wall},
+                 {"median_gpu_ms_per_frame", prof.median_gpu_ms},
+                 {"median_dispatches_per_frame", prof.median_dispatches},
                  {"simulated_s_per_wall_s", frames / 60.0 / wall},
                  {"T", T},
                  {"Z", Z}};
         if (!blowup.empty()) row["blowup"] = blowup;
         std::fprintf(stderr,
                      "dam front %-6s h %.3f %s (%zu particles): Z(1) %.3f Z(2) %.3f Z(2.5) %.3f, vs M&M %+.1f %%, "
-                     "vs K&O MPS %+.1f %%, compression %.2f %%, %.1f substeps/frame, %.1f s wall, %.4f sim s / wall s%s%s\n",
+                     "vs K&O MPS %+.1f %%, compression %.2f %%, %.1f substeps/frame, %.1f s wall, %.4f sim s / wall s, "
+                     "GPU %.1f ms/frame, %.0f dispatches/frame%s%s\n",
                      particle_solver_name(solver), h, knobs.c_str(), n, at(1.0), at(2.0),
                      at(2.5), 100 * (at(2.0) / kMartinMoyceT2 - 1),
                      100 * (at(2.0) / kKoshizukaMpsT2 - 1), 100 * row["mean_compression"].get<double>(),
                      row["substeps_per_frame"].get<double>(), wall,
-                     row["simulated_s_per_wall_s"].get<double>(), blowup.empty() ? "" : "; ", blowup.c_str());
+                     row["simulated_s_per_wall_s"].get<double>(), prof.median_gpu_ms, prof.median_dispatches,
+                     blowup.empty() ? "" : "; ", blowup.c_str());
         out.push_back(row);
     }
     return out;

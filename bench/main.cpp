@@ -59,12 +59,12 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     sph->add_option("--dam-solvers", so.dam_solvers, "solvers of --dam-front")
         ->delimiter(',')
-        ->check(CLI::IsMember({"muller", "wcsph", "dfsph"}))
+        ->check(CLI::IsMember({"muller", "wcsph", "dfsph", "pbf"}))
         ->capture_default_str();
-    sph->add_option("--dam-iterations", so.dam_iterations, "dfsph iterations K swept by --dam-front (default: the scene default)")
+    sph->add_option("--dam-iterations", so.dam_iterations, "dfsph and pbf iterations K swept by --dam-front (default: the scene default)")
         ->delimiter(',')
         ->check(CLI::Range(1, 64));
-    sph->add_option("--dam-courant", so.dam_courant, "dfsph Courant numbers swept by --dam-front (default: the scene default)")
+    sph->add_option("--dam-courant", so.dam_courant, "dfsph and pbf Courant numbers swept by --dam-front (default: the scene default)")
         ->delimiter(',')
         ->check(CLI::Range(0.05, 2.0));
 

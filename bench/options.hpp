@@ -32,7 +32,7 @@ struct SphBenchOptions {
     bool dam_front = false;     // only the dam break's front against experiment at dam_h, per solver
     std::vector<double> dam_h{0.04, 0.02, 0.01};
     std::vector<std::string> dam_solvers{"dfsph", "wcsph"};
-    std::vector<int> dam_iterations;     // dfsph knobs swept by --dam-front (empty: the default)
+    std::vector<int> dam_iterations;     // dfsph and pbf knobs swept by --dam-front (empty: the default)
     std::vector<double> dam_courant;
 };
 

@@ -336,9 +336,10 @@ int run_sph_bench(const SphBenchOptions& options) {
             for (const std::string& name : o.dam_solvers)
                 for (double h : o.dam_h) {
                     const ParticleSolver solver = name == "dfsph"   ? ParticleSolver::Dfsph
+                                                  : name == "pbf"   ? ParticleSolver::Pbf
                                                   : name == "wcsph" ? ParticleSolver::Wcsph
                                                                     : ParticleSolver::Muller;
-                    if (solver != ParticleSolver::Dfsph) {
+                    if (solver != ParticleSolver::Dfsph && solver != ParticleSolver::Pbf) {
                         runs.push_back({solver, h, 0, 0.0});
                         continue;
                     }
