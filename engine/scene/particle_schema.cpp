@@ -32,6 +32,18 @@ void fluid_schema(V& v, F& f, std::size_t index, ParticleSolver solver) {
     v.number("viscosity", f.viscosity, at_least(0.0));
     v.number("surface_tension", f.surface_tension, at_least(0.0));
     v.number("interface_color", f.interface_color, kAnyNumber);
+    if constexpr (V::kChecking) {
+        // Only muller applies surface tension from a scene. wcsph and dfsph carry a surface
+        // force (docs/kernels.md "Surface tension in wcsph and dfsph") that does not yet give
+        // the Laplace pressure (docs/accuracy.md "Surface tension"): a value they would get
+        // wrong, or (pbf) ignore, is refused, not dropped.
+        if (solver != ParticleSolver::Muller && f.surface_tension > 0.0f)
+            v.fail("surface_tension",
+                   v.show("surface_tension", f.surface_tension) + " is applied by the muller solver only (solver is \"" +
+                       particle_solver_name(solver) + "\")",
+                   "0 with this solver, or solver \"muller\" (the wcsph and dfsph surface force is not validated yet: "
+                   "docs/accuracy.md \"Surface tension\")");
+    }
 }
 
 template <class V, class B>
@@ -206,6 +218,14 @@ void particles_schema(V& v, P& p, const SceneConfig& scene) {
              "equation of state");
     v.vec2("gravity", p.gravity, "[gx, gy] in m/s^2");
     v.number("interface_tension", p.interface_tension, at_least(0.0));
+    if constexpr (V::kChecking) {
+        // Interface tension between fluids is Müller 2005's, in the muller solver only.
+        if (p.solver != ParticleSolver::Muller && p.interface_tension > 0.0f)
+            v.fail("interface_tension",
+                   v.show("interface_tension", p.interface_tension) + " is applied by the muller solver only (solver is \"" +
+                       particle_solver_name(p.solver) + "\")",
+                   "0 with this solver, or solver \"muller\"");
+    }
     v.number("restitution", p.restitution, kUnit);
     v.number("friction", p.friction, kUnit);
     v.integer("substeps", p.substeps, {0, kMaxSubsteps, {}});
