@@ -681,7 +681,7 @@ TEST_CASE("bad particle input gives an error naming file, key path, value and al
          {"particles.interface_tension: 0.5 is applied by the muller solver only (solver is \"dfsph\")"}},
         {"surface tension for wcsph", R"({"particles": {"domain": [1, 0.5], "solver": "wcsph", "fluids": [{"name": "w", "surface_tension": 2}]}})",
          {"particles.fluids[0].surface_tension: 2 is applied by the muller solver only (solver is \"wcsph\")",
-          "allowed: 0 with this solver, or solver \"muller\" (the wcsph and dfsph surface force is not validated yet"}},
+          "allowed: 0 with this solver, or solver \"muller\" (the other solvers have no surface force yet"}},
         {"surface tension for dfsph", R"({"particles": {"domain": [1, 0.5], "solver": "dfsph", "fluids": [{"name": "w", "surface_tension": 0.1}]}})",
          {"particles.fluids[0].surface_tension: 0.1 is applied by the muller solver only (solver is \"dfsph\")"}},
         {"dfsph iterations zero", sph_scene(R"("solver": "dfsph", "iterations": 0)"),

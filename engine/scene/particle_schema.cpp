@@ -33,15 +33,14 @@ void fluid_schema(V& v, F& f, std::size_t index, ParticleSolver solver) {
     v.number("surface_tension", f.surface_tension, at_least(0.0));
     v.number("interface_color", f.interface_color, kAnyNumber);
     if constexpr (V::kChecking) {
-        // Only muller applies surface tension from a scene. wcsph and dfsph carry a surface
-        // force (docs/kernels.md "Surface tension in wcsph and dfsph") that does not yet give
-        // the Laplace pressure (docs/accuracy.md "Surface tension"): a value they would get
-        // wrong, or (pbf) ignore, is refused, not dropped.
+        // Only muller applies surface tension: the other solvers have no surface force yet
+        // (docs/accuracy.md "Surface tension"), so a value they would ignore is refused, not
+        // dropped.
         if (solver != ParticleSolver::Muller && f.surface_tension > 0.0f)
             v.fail("surface_tension",
                    v.show("surface_tension", f.surface_tension) + " is applied by the muller solver only (solver is \"" +
                        particle_solver_name(solver) + "\")",
-                   "0 with this solver, or solver \"muller\" (the wcsph and dfsph surface force is not validated yet: "
+                   "0 with this solver, or solver \"muller\" (the other solvers have no surface force yet: "
                    "docs/accuracy.md \"Surface tension\")");
     }
 }
