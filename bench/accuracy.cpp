@@ -25,6 +25,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -56,19 +57,21 @@ struct Knobs {
     Advection advection = Advection::SemiLagrangian;
     Interpolation interpolation = Interpolation::Linear;
     bool conserve = false;   // dye layers only (the disc)
-    // grid.pressure_tolerance (branch gridcost): a member here, one line in apply(), and its
-    // values in pressure_axis().
+    float tolerance = 0.0f;  // grid.pressure_tolerance (0: the fixed count)
+    Backtrace backtrace = Backtrace::Euler;
 };
 
 Knobs stam_knobs() {
     GridConfig g;
     apply_grid_preset(g, GridPreset::Stam2003);
-    return {g.solver, g.pressure_iterations, g.pressure_warm_start, g.diffusion_iterations, g.advection, g.interpolation, false};
+    return {g.solver, g.pressure_iterations, g.pressure_warm_start, g.diffusion_iterations, g.advection, g.interpolation, false,
+            g.pressure_tolerance, g.backtrace};
 }
 
 Knobs default_knobs() {
     const GridConfig g;
-    return {g.solver, g.pressure_iterations, g.pressure_warm_start, g.diffusion_iterations, g.advection, g.interpolation, false};
+    return {g.solver, g.pressure_iterations, g.pressure_warm_start, g.diffusion_iterations, g.advection, g.interpolation, false,
+            g.pressure_tolerance, g.backtrace};
 }
 
 void apply(const Knobs& k, GridConfig& g) {
@@ -78,13 +81,16 @@ void apply(const Knobs& k, GridConfig& g) {
     g.diffusion_iterations = k.diffusion_iterations;
     g.advection = k.advection;
     g.interpolation = k.interpolation;
+    g.pressure_tolerance = k.tolerance;
+    g.backtrace = k.backtrace;
     for (DyeLayer& l : g.layers) l.conserve = k.conserve;
 }
 
 bool same(const Knobs& a, const Knobs& b) {
     return a.solver == b.solver && a.iterations == b.iterations && a.warm == b.warm &&
            a.diffusion_iterations == b.diffusion_iterations && a.advection == b.advection &&
-           a.interpolation == b.interpolation && a.conserve == b.conserve;
+           a.interpolation == b.interpolation && a.conserve == b.conserve && a.tolerance == b.tolerance &&
+           a.backtrace == b.backtrace;
 }
 
 const char* solver_name(Solver s) {
@@ -99,13 +105,16 @@ json knobs_json(const Knobs& k) {
     return {{"solver", solver_name(k.solver)},     {"pressure_iterations", k.iterations},
             {"pressure_warm_start", k.warm},       {"diffusion_iterations", k.diffusion_iterations},
             {"advection", advection_name(k.advection)}, {"interpolation", interpolation_name(k.interpolation)},
-            {"conserve", k.conserve}};
+            {"conserve", k.conserve},              {"pressure_tolerance", k.tolerance},
+            {"backtrace", k.backtrace == Backtrace::Rk2 ? "rk2" : "euler"}};
 }
 
 std::string label(const Knobs& k) {
     return std::string(solver_name(k.solver)) + " " + std::to_string(k.iterations) + (k.warm ? " warm" : " cold") +
            " d" + std::to_string(k.diffusion_iterations) + " " + advection_name(k.advection) + " " +
-           interpolation_name(k.interpolation) + (k.conserve ? " conserve" : "");
+           interpolation_name(k.interpolation) + (k.conserve ? " conserve" : "") +
+           (k.tolerance > 0 ? " tol " + std::to_string(k.tolerance).substr(0, 6) : "") +
+           (k.backtrace == Backtrace::Rk2 ? " rk2" : "");
 }
 
 // The pressure axis: solver x iterations (V-cycles for multigrid), each cold and warm.
@@ -278,6 +287,10 @@ json run_taylor_green(gpu::Context& ctx, const gpu::Buffer& status, const CaseSe
     row["gpu_ms_per_step"] = t.gpu_ms_per_step;
     row["dispatches_per_step"] = t.dispatches_per_step;
     row["error"] = finite ? velocity_error(g, vel, ue, ve) : INFINITY;
+    if (k.tolerance > 0) {
+        // Where the last step's two solves stopped (sweeps or V-cycles).
+        row["last_step_used"] = {fluid.pressure_stop(0).used, fluid.pressure_stop(1).used};
+    }
     return row;
 }
 
@@ -546,8 +559,8 @@ bool wanted(const AccuracyBenchOptions& o, const std::string& c) {
 int run_accuracy_bench(const AccuracyBenchOptions& o) {
     if (!output_file_free(o.out, o.overwrite)) return 1;
     for (const std::string& c : o.cases)
-        if (c != "vortex" && c != "obstacle" && c != "disc" && c != "scene" && c != "layout") {
-            std::fprintf(stderr, "slosh-bench accuracy: --cases: \"%s\" is not a case; allowed: vortex, obstacle, disc, scene, layout\n",
+        if (c != "vortex" && c != "obstacle" && c != "disc" && c != "scene" && c != "layout" && c != "knobs") {
+            std::fprintf(stderr, "slosh-bench accuracy: --cases: \"%s\" is not a case; allowed: vortex, obstacle, disc, scene, layout, knobs\n",
                          c.c_str());
             return 1;
         }
@@ -623,6 +636,56 @@ int run_accuracy_bench(const AccuracyBenchOptions& o) {
                                     {"what", "Zalesak's slotted disc (L1 / mass: the error) and a Gaussian hump (s 0.06 m; hump_l2) turned once round by a rigid rotation, dye steps only; Pareto front per CFL"},
                                     {"n", n},
                                     {"rows", rows}});
+        }
+        if (wanted(o, "knobs")) {
+            // grid.pressure_tolerance (a residual stop under a cap, warm) and grid.backtrace on
+            // the velocity cases, and the RK2 back-trace on the disc: each beside the defaults.
+            std::vector<Knobs> vk{stam, default_knobs()};
+            Knobs rk2 = default_knobs();
+            rk2.backtrace = Backtrace::Rk2;
+            vk.push_back(rk2);
+            for (const auto& [solver, cap, tols] :
+                 std::vector<std::tuple<Solver, int, std::vector<float>>>{{Solver::Jacobi, 80, {1e-1f, 3e-2f, 1e-2f}},
+                                                                         {Solver::Multigrid, 4, {1e-1f, 1e-2f, 1e-3f}}})
+                for (float tol : tols) {
+                    Knobs k = default_knobs();
+                    k.solver = solver;
+                    k.iterations = cap;
+                    k.tolerance = tol;
+                    vk.push_back(k);
+                }
+            Obstacle box;
+            box.min = {0.5f, 0.5f};
+            box.max = {1.0f, 1.0f};
+            const std::vector<std::tuple<std::string, analytic::TaylorGreen, std::vector<Obstacle>>> cases{
+                {"vortex", {0.5, 1.0, 1e-3}, {}}, {"obstacle", {0.5, 0.5, 0.0}, {box}}};
+            json out = json::array();
+            for (const auto& [name, tg, obs] : cases) {
+                const CaseSetup c{name, "", o.n, o.steps, 1.0 / 60};
+                json rows = json::array();
+                for (const Knobs& k : vk) {
+                    rows.push_back(run_taylor_green(ctx, status, c, k, tg, obs));
+                    report(("knobs " + name).c_str(), k, rows.back());
+                }
+                add_ratios(rows, stam);
+                mark_front(rows);
+                out.push_back({{"case", name}, {"n", c.n}, {"steps", c.steps}, {"rows", rows}});
+            }
+            json rows = json::array();
+            for (double cfl : {0.5, 1.0})
+                for (Advection a : {Advection::SemiLagrangian, Advection::MacCormack, Advection::Bfecc})
+                    for (Backtrace b : {Backtrace::Euler, Backtrace::Rk2}) {
+                        Knobs k = stam;
+                        k.advection = a;
+                        k.backtrace = b;
+                        rows.push_back(run_disc(ctx, status, 2 * o.n, cfl, k));
+                        report("knobs disc", k, rows.back());
+                    }
+            add_ratios(rows, stam);
+            out.push_back({{"case", "disc"}, {"n", 2 * o.n}, {"rows", rows}});
+            doc["cases"].push_back({{"case", "knobs"},
+                                    {"what", "pressure_tolerance (warm, under a cap) and backtrace beside the defaults: the vortex and the obstacle at n, the disc at 2n"},
+                                    {"runs", out}});
         }
         if (wanted(o, "layout")) {
             // Stam's, the defaults, and multigrid to convergence (the floor each layout leaves).

@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
                     "answers: error against GPU ms per step, the Pareto front; the default scene's cost, Stam's against the defaults");
     accuracy->add_option("--n", ao.n, "the velocity cases' grid side N (the disc runs on 2N)")->capture_default_str();
     accuracy->add_option("--steps", ao.steps, "velocity steps per run")->check(CLI::Range(10, 100000))->capture_default_str();
-    accuracy->add_option("--cases", ao.cases, "some of: vortex, obstacle, disc, scene, layout (default: all)")->delimiter(',');
+    accuracy->add_option("--cases", ao.cases, "some of: vortex, obstacle, disc, scene, layout, knobs (default: all)")->delimiter(',');
     accuracy->add_flag("--quick", ao.quick, "a few knob values only (a smoke run)");
     accuracy->add_option("--rounds", ao.rounds, "default scene: interleaved rounds")->check(CLI::Range(1, 100))->capture_default_str();
     accuracy->add_option("--frames", ao.frames, "default scene: frames per round")->check(CLI::Range(5, 100000))->capture_default_str();
