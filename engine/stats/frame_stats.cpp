@@ -52,8 +52,9 @@ FrameStatsSystem::FrameStatsSystem(gpu::Context& ctx, const grid::GridFluid* gri
     if (grid_) {
         layers_ = grid_->layers();
         cell_area_ = double(grid_->config().h()) * double(grid_->config().h());
+        const bool mac = grid_->config().layout == GridLayout::Mac;
         grid_k_ = std::make_unique<gpu::Kernel>(ctx, "stats_grid", sizeof(GridPush), kLocal, 1,
-                                                std::vector<std::uint32_t>{std::uint32_t(layers_)});
+                                                std::vector<std::uint32_t>{std::uint32_t(layers_), mac ? 1u : 0u});
         grid_partials_ = gpu::Buffer(ctx, std::size_t(rows_for(std::size_t(grid_->cells()))) * std::size_t(layers_ + 1) * 4);
     }
     if (particles_) {

@@ -294,3 +294,41 @@ TEST_CASE("time refinement: halving mid-run keeps the frame's length and doubles
     }
     CHECK(refined->validation_messages() == 0);
 }
+
+// On the MAC layout the grid's planes hold faces (u(i,j) the east face of cell (i,j), v(i,j)
+// its north face): the peak speed is that of the cell-centred means, over the interior fluid
+// cells, against the same from each frame's snapshot.
+TEST_CASE("on the MAC layout the frame statistics' peak speed is the cell-centred speed", "[stats][gpu][mac]") {
+    SceneConfig scene = mixed_scene(false);
+    scene.particles.reset();
+    GridConfig& g = *scene.grid;
+    g.layout = GridLayout::Mac;
+    auto sim = with_stats(scene);
+    const std::vector<std::uint8_t> mask = geometry::solid_mask(g);
+    const int stride = g.width + 2;
+    bool moved = false, differs = false;
+    for (int f = 0; f < 6; ++f) {
+        INFO("frame " << f);
+        REQUIRE(sim->advance(false));
+        const GridSnapshot snap = sim->snapshot();
+        std::optional<FrameStats> s;
+        while (auto next = sim->take_frame_stats()) s = next;
+        REQUIRE(s);
+        double vmax = 0, vmax_faces = 0;
+        for (int j = 1; j <= g.height; ++j)
+            for (int i = 1; i <= g.width; ++i) {
+                const std::size_t c = std::size_t(i + stride * j);
+                if (mask[c]) continue;
+                const double u = 0.5 * (double(snap.u[c - 1]) + snap.u[c]), v = 0.5 * (double(snap.v[c - std::size_t(stride)]) + snap.v[c]);
+                vmax = std::max(vmax, std::hypot(u, v));
+                vmax_faces = std::max(vmax_faces, std::hypot(double(snap.u[c]), double(snap.v[c])));
+            }
+        INFO("GPU " << s->grid_max_speed << ", cell-centred " << vmax << ", a cell's own faces " << vmax_faces);
+        CHECK(close(s->grid_max_speed, vmax));
+        moved = moved || vmax > 0;
+        differs = differs || !close(vmax_faces, vmax);
+    }
+    CHECK(moved);
+    CHECK(differs);   // the faces' own |(u, v)| would not pass: the test tells the two apart
+    check_validation(*sim);
+}
