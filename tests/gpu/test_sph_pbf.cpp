@@ -104,12 +104,7 @@ TEST_CASE_METHOD(test::GpuFixture, "pbf substeps match the double reference part
     ref::Particles P = test::to_reference(in);
     const sph::BoundaryParticles& BP = fluid.boundary();
     REQUIRE(BP.size() > 100);
-    ref::Boundary B;
-    for (std::size_t b = 0; b < BP.size(); ++b) {
-        B.x.push_back(glm::dvec2(BP.x[b]));
-        B.v.push_back(glm::dvec2(BP.v[b]));
-        B.V.push_back(double(BP.V[b]));
-    }
+    const ref::Boundary B = test::to_reference(BP);
     ref::PbfParams params;
     params.iterations = cfg.iterations;
     params.d_lat = sph::pbf_lattice_denominator(cfg);

@@ -19,14 +19,6 @@ using namespace slosh::test;
 
 namespace {
 
-// Exact signed distance (> 0 outside), in double, written here independently of the engine's.
-double distance(const Obstacle& o, glm::dvec2 x) {
-    if (o.shape == Obstacle::Shape::Circle) return glm::length(x - glm::dvec2(o.center)) - double(o.radius);
-    const glm::dvec2 c = 0.5 * (glm::dvec2(o.min) + glm::dvec2(o.max)), e = 0.5 * (glm::dvec2(o.max) - glm::dvec2(o.min));
-    const glm::dvec2 q = glm::abs(x - c) - e;
-    return glm::length(glm::max(q, glm::dvec2(0.0))) + std::min(std::max(q.x, q.y), 0.0);
-}
-
 // A 0.5 x 0.3 m block over a box standing on the floor and a circle inside it.
 ParticleConfig overlapping(ParticleSolver solver) {
     ParticleConfig pc;

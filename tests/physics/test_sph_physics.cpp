@@ -32,14 +32,6 @@ namespace {
 
 constexpr double kG = 9.81;
 
-// Exact signed distance (> 0 outside) to an obstacle, in double.
-double distance(const Obstacle& o, glm::dvec2 x) {
-    if (o.shape == Obstacle::Shape::Circle) return glm::length(x - glm::dvec2(o.center)) - double(o.radius);
-    const glm::dvec2 c = 0.5 * (glm::dvec2(o.min) + glm::dvec2(o.max)), e = 0.5 * (glm::dvec2(o.max) - glm::dvec2(o.min));
-    const glm::dvec2 q = glm::abs(x - c) - e;
-    return glm::length(glm::max(q, glm::dvec2(0.0))) + std::min(std::max(q.x, q.y), 0.0);
-}
-
 glm::dvec2 centroid(const std::vector<P>& ps, int f) {
     glm::dvec2 c{0.0};
     double m = 0;

@@ -48,6 +48,23 @@ reference::sph::Particles to_reference(const std::vector<sph::NewParticle>& ps) 
     return p;
 }
 
+reference::sph::Boundary to_reference(const sph::BoundaryParticles& b) {
+    reference::sph::Boundary B;
+    for (std::size_t k = 0; k < b.size(); ++k) {
+        B.x.push_back(glm::dvec2(b.x[k]));
+        B.v.push_back(glm::dvec2(b.v[k]));
+        B.V.push_back(double(b.V[k]));
+    }
+    return B;
+}
+
+double distance(const Obstacle& o, glm::dvec2 x) {
+    if (o.shape == Obstacle::Shape::Circle) return glm::length(x - glm::dvec2(o.center)) - double(o.radius);
+    const glm::dvec2 c = 0.5 * (glm::dvec2(o.min) + glm::dvec2(o.max)), e = 0.5 * (glm::dvec2(o.max) - glm::dvec2(o.min));
+    const glm::dvec2 q = glm::abs(x - c) - e;
+    return glm::length(glm::max(q, glm::dvec2(0.0))) + std::min(std::max(q.x, q.y), 0.0);
+}
+
 SceneConfig scene_of(const ParticleConfig& pc, float dt) {
     SceneConfig s;
     s.name = "sph-physics";

@@ -10,6 +10,7 @@
 #include "reference/sph_reference.hpp"
 #include "slosh/scene.hpp"
 #include "slosh/simulation.hpp"
+#include "sph/boundary.hpp"
 #include "sph/emission.hpp"
 #include "sph/particle_fluid.hpp"
 
@@ -29,6 +30,13 @@ reference::sph::Particles to_reference(const sph::ParticleData& d);
 // ... or the same float inputs a float solver starts from (positions, velocities and
 // masses rounded to float first).
 reference::sph::Particles to_reference(const std::vector<sph::NewParticle>& ps);
+// The engine's boundary particles (sph/boundary.cpp, input preparation shared by every
+// solver) in double for the incompressible solvers' reference.
+reference::sph::Boundary to_reference(const sph::BoundaryParticles& b);
+
+// Exact signed distance (> 0 outside) to an obstacle in double, written independently of the
+// engine's float geometry::signed_distance.
+double distance(const Obstacle& o, glm::dvec2 x);
 
 // A scene holding only `pc`: one step per frame of `dt`, a 32-pixel image.
 SceneConfig scene_of(const ParticleConfig& pc, float dt = 1.0f / 60.0f);

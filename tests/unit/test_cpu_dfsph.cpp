@@ -89,12 +89,7 @@ TEST_CASE("the CPU dfsph baseline matches the double reference particle by parti
     bench::CpuDfsph cpu(cfg, kDomain, BP);
     cpu.add(in);
     ref::Particles P = test::to_reference(in);
-    ref::Boundary B;
-    for (std::size_t b = 0; b < BP.size(); ++b) {
-        B.x.push_back(glm::dvec2(BP.x[b]));
-        B.v.push_back(glm::dvec2(BP.v[b]));
-        B.V.push_back(double(BP.V[b]));
-    }
+    const ref::Boundary B = test::to_reference(BP);
     ref::DfsphParams params;
     params.iterations = cfg.iterations;
     params.xsph = cfg.xsph;
