@@ -160,6 +160,63 @@ TEST_CASE("a dfsph pool with the default step rule takes 3 substeps per frame wi
     CHECK(r.end.peak < 0.15);
 }
 
+// The hydrostatic column (issue 9: "bottom pressure within 2 % of rho g d, p, not p/2"): a
+// 0.4 m x 0.4 m column (20 x 20 = 400 particles) filling its tank, K = 16, the default step
+// rule (4 substeps per frame), 1.5 s from the lattice at rest. The exact hydrostatic pressure
+// at a particle is the weight above it per width, g sum_{y_j > y_i} m_j / W: rho g d with the
+// fluid's actual (slightly compressed) density, no surface estimate needed. The pressure is the
+// solver's own, p = kappa theta^2 of the density solve (the p of the consistent symmetric form
+// m_j (p_i/rho_i^2 + p_j/rho_j^2) grad W, docs/kernels.md), averaged over the last 0.5 s (30
+// frames). Bands: the first kernel radius above the floor (the rows on the floor: their pressure
+// also carries the wall's kernel deficit, measured 1.27 x, reported not bounded), the band one
+// kernel radius above the floor (the issue's "bottom"), the bulk above it up to h below the
+// surface; x farther than h from the side walls. Measured (llvmpipe, 2026-12-16): band 0.999,
+// bulk 0.997, mean |rho/rho0 - 1| 0.52 % (other K and wcsph: docs/accuracy.md "Hydrostatic").
+TEST_CASE("a dfsph column's pressure one kernel radius above the floor is within 2 % of the weight above it",
+          "[sph][physics][dfsph]") {
+    ParticleConfig pc = dfsph_pool(0);
+    pc.iterations = 16;
+    pc.blocks = {{{0.0f, 0.0f}, {0.4f, 0.4f}, 0, {0, 0}}};
+    pc.domain = {0.4f, 0.6f};
+    const double h = pc.h, width = 0.4, g = 9.81;
+    auto sim = start(scene_of(pc));
+    double ratio[3] = {0, 0, 0};   // floor rows, bottom band, bulk: mean p / hydrostatic
+    int samples[3] = {0, 0, 0};
+    std::vector<P> ps;
+    for (int f = 1; f <= 90; ++f) {
+        REQUIRE(sim->advance(false));
+        if (f <= 60) continue;
+        ps = particles(*sim);
+        std::vector<const P*> by_height;
+        for (const P& q : ps) by_height.push_back(&q);
+        std::sort(by_height.begin(), by_height.end(), [](const P* a, const P* b) { return a->x.y > b->x.y; });
+        double above = 0, top = by_height.front()->x.y;
+        for (const P* q : by_height) {   // from the top down: `above` = the mass higher than q
+            const double hydrostatic = g * above / width;
+            above += q->m;
+            if (q->x.x < h || q->x.x > width - h || q->x.y > top - h) continue;
+            const int band = q->x.y < h ? 0 : q->x.y < 2 * h ? 1 : 2;
+            ratio[band] += q->p / hydrostatic;
+            ++samples[band];
+        }
+    }
+    sim->finish();
+    for (int b = 0; b < 3; ++b) ratio[b] /= std::max(samples[b], 1);
+    const Density d = density_error(ps, pc);
+    INFO("p / (weight above per width), last 0.5 s: rows on the floor " << ratio[0] << " (" << samples[0]
+         << " samples), band h..2h " << ratio[1] << " (" << samples[1] << "), bulk " << ratio[2] << " ("
+         << samples[2] << "); mean |rho/rho0 - 1| " << d.mean << ", peak speed " << d.peak << " m/s");
+    REQUIRE(samples[1] >= 30 * 30);   // ~36 particles per frame in the band
+    CHECK_FALSE(sim->blowup());
+    // 2 %: the issue's bound. Not p/2 (that would be 0.5), not the lattice start (exactly 0 at
+    // f = 0: the column has to settle under its weight to hold this).
+    CHECK(std::abs(ratio[1] - 1.0) <= 0.02);
+    CHECK(std::abs(ratio[2] - 1.0) <= 0.02);
+    CHECK(d.mean <= 0.01);   // the issue's density bound for the same column
+    CHECK(d.peak < 0.15);    // at rest
+    check_validation(*sim);
+}
+
 // Two rest densities, 1000 and 2500 kg/m^2, side by side at the start: the heavy fluid slumps
 // under the light one (a two-fluid dam break) for 1.5 s at the default step rule. Bounds: no
 // blow-up, every particle finite, each fluid's mean compression <= 1 % at the end and the
