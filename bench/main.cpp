@@ -67,6 +67,16 @@ int main(int argc, char** argv) {
     sph->add_option("--dam-courant", so.dam_courant, "dfsph and pbf Courant numbers swept by --dam-front (default: the scene default)")
         ->delimiter(',')
         ->check(CLI::Range(0.05, 2.0));
+    sph->add_flag("--droplet", so.droplet,
+                  "only issue 9's droplet: a 2D drop's n = 2 oscillation period against Rayleigh's at each --droplet-h, per solver");
+    sph->add_option("--droplet-h", so.droplet_h, "kernel radii h of --droplet, m (the drop's R is 0.1 m)")
+        ->delimiter(',')
+        ->check(CLI::Range(0.005, 0.05))
+        ->capture_default_str();
+    sph->add_option("--droplet-solvers", so.droplet_solvers, "solvers of --droplet")
+        ->delimiter(',')
+        ->check(CLI::IsMember({"wcsph", "dfsph"}))
+        ->capture_default_str();
 
     ExchangeBenchOptions xo;
     auto* exchange = app.add_subcommand("exchange", "live export and import: bytes and ms per frame, on against off");

@@ -34,6 +34,9 @@ struct SphBenchOptions {
     std::vector<std::string> dam_solvers{"dfsph", "wcsph"};
     std::vector<int> dam_iterations;     // dfsph and pbf knobs swept by --dam-front (empty: the default)
     std::vector<double> dam_courant;
+    bool droplet = false;       // only issue 9's droplet: the n = 2 period against Rayleigh's at droplet_h, per solver
+    std::vector<double> droplet_h{0.02, 0.0133, 0.01};
+    std::vector<std::string> droplet_solvers{"dfsph", "wcsph"};
 };
 
 struct ExchangeBenchOptions {

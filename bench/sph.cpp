@@ -9,12 +9,15 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 
 #include "bench/common.hpp"
 #include "bench/dam_front.hpp"
+#include "bench/droplet.hpp"
 #include "bench/options.hpp"
 #include "gpu/context.hpp"
+#include "gpu/status.hpp"
 #include "slosh/simulation.hpp"
 #include "bench/cpu_sph.hpp"
 #include "sph/emission.hpp"
@@ -324,6 +327,52 @@ int run_sph_bench(const SphBenchOptions& options) {
         doc["cpu_max_particles"] = o.cpu_max_particles;
         doc["config"] = "dam break: 0.5 x 0.6 m water column in a 1.6 x 0.8 m tank, spacing h/2, clamped EOS, "
                         "k 800, mu 0.01 rho0 h sqrt(k), " + std::to_string(kSubsteps) + " substeps per step at the adaptive bound for h";
+        if (o.droplet) {
+            doc["kind"] = "sph-droplet";
+            const DropletRun base;
+            doc["config"] = "a 2D drop of equivalent radius R in zero gravity, started as the ellipse of semi-axes R (1 + eps), "
+                            "R / (1 + eps) at rest, spacing h/2, XSPH and artificial viscosity off; the deformation "
+                            "(Ixx - Iyy) / (Ixx + Iyy) about the centre of mass, its period from the zero crossings";
+            doc["parameters"] = {{"R", base.R}, {"sigma", base.sigma}, {"mu", base.mu}, {"eps", base.eps},
+                                 {"rho0", 1000.0}, {"periods", base.periods}, {"wcsph_c0", base.c0}};
+            doc["reference"] = "Rayleigh 1879, the inviscid liquid cylinder: omega^2 = n (n^2 - 1) sigma / (rho0 R^3), n = 2";
+            auto ctx_r = gpu::Context::create({o.device, validation_from_env()});
+            if (!ctx_r) throw std::runtime_error(ctx_r.error());
+            gpu::Context& ctx = **ctx_r;
+            gpu::Buffer status(ctx, sizeof(gpu::StatusHeader), gpu::Memory::Readback);
+            doc["runs"] = json::array();
+            for (const std::string& name : o.droplet_solvers)
+                for (double h : o.droplet_h) {
+                    DropletRun run;
+                    run.solver = name == "wcsph" ? ParticleSolver::Wcsph : ParticleSolver::Dfsph;
+                    run.h = h;
+                    const DropletResult r = run_droplet(ctx, status, run);
+                    const double error = r.period > 0 ? r.period / r.period_rayleigh - 1 : 0.0;
+                    std::fprintf(stderr,
+                                 "droplet %-6s h %.4f R/h %.1f (%d particles): T %.4f s against Rayleigh's %.4f s (%+.1f %%), "
+                                 "%d zero crossings, amplitude ratio per half period %.3f, %d substeps of %.2e s, %.1f s wall%s\n",
+                                 name.c_str(), h, run.R / h, r.particles, r.period, r.period_rayleigh, 100 * error,
+                                 r.crossings, r.decay, r.substeps, r.dt, r.wall_s, r.finite ? "" : ", NOT FINITE");
+                    doc["runs"].push_back({{"solver", name},
+                                           {"h", h},
+                                           {"R_over_h", run.R / h},
+                                           {"particles", r.particles},
+                                           {"dt", r.dt},
+                                           {"substeps", r.substeps},
+                                           {"wall_s", r.wall_s},
+                                           {"period_rayleigh", r.period_rayleigh},
+                                           {"period", r.crossings >= 2 ? json(r.period) : json(nullptr)},
+                                           {"period_error", r.crossings >= 2 ? json(error) : json(nullptr)},
+                                           {"zero_crossings", r.crossings},
+                                           {"amplitude_ratio_per_half_period", r.decay},
+                                           {"max_speed", r.max_speed},
+                                           {"finite", r.finite},
+                                           {"t", r.t},
+                                           {"deformation", r.deformation}});
+                }
+            write_json(o.out, doc);
+            return 0;
+        }
         if (o.dam_front) {
             doc["kind"] = "sph-dam-front";
             doc["config"] = "dam break: column 0.4 x 0.8 m in a 1.6 x 1.0 m tank, spacing h/2, free slip, inviscid, 24 "

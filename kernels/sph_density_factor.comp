@@ -10,9 +10,11 @@
 // the exported density rho0 theta and pressure kappa theta^2 (the density solve's kappa); and
 // the warm start of the divergence solve: v += dt a_p(kappa_v / 2) (not with extra = 1: the
 // lists rebuilt at the start of a frame, after the host's writes, change no velocity).
+// With surface tension, also the normal n_i = h g^f (sph_solver.glsl) into pred.
 #include "common.glsl"
 #include "sph_types.glsl"
 layout(local_size_x_id = 0) in;
+layout(constant_id = 2) const bool SURFACE = false;   // some fluid has surface tension
 layout(push_constant) uniform Push { SPH_HEADER } pc;
 #include "sph.glsl"
 #include "sph_solver.glsl"
@@ -53,6 +55,7 @@ void main() {
     float D = dot(gf + pc.sys.wall_factor * gb, gf + gb) / rho0_i + V0_i * sum;
     D = max(D, pc.sys.d_floor);
     pc.sys.theta.v[i] = theta;
+    if (SURFACE) pc.sys.pred.v[i] = pc.sys.h * gf;
     pc.sys.factor.v[i] = D;
     pc.sys.density.v[i] = rho0_i * theta;
     pc.sys.pressure.v[i] = pc.sys.kappa.v[i] * theta * theta;

@@ -2,7 +2,9 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
 // DFSPH, step 1 of a substep ("compute_forces"): the non-pressure accelerations (gravity and,
-// when a fluid has viscosity, Morris 1997's physical viscosity) and the warm start of the
+// when a fluid has viscosity, Morris 1997's physical viscosity; with surface tension Akinci et
+// al. 2013's cohesion and curvature terms, sph_solver.glsl, the normals in pred from
+// sph_density_factor.comp) and the warm start of the
 // density solve (half the previous substep's kappa, Bender & Koschier 2015):
 //     v* = v + dt (g + a_visc + a_p(kappa / 2)).
 // The lists, theta and the cached gradients are those built at the end of the previous
@@ -13,6 +15,7 @@
 #include "sph_types.glsl"
 layout(local_size_x_id = 0) in;
 layout(constant_id = 2) const bool VISCOSITY = false;
+layout(constant_id = 3) const bool SURFACE = false;   // some fluid has surface tension
 layout(push_constant) uniform Push { SPH_HEADER } pc;
 #include "sph.glsl"
 #include "sph_solver.glsl"
@@ -27,9 +30,16 @@ void main() {
     float work = 0.0;
     float mu_i = VISCOSITY ? pc.sys.fluids.f[pc.sys.fluid.v[i]].viscosity : 0.0;
     float rho_i = rho0_i * pc.sys.theta.v[i];
+    vec2 ni = SURFACE ? pc.sys.pred.v[i] : vec2(0.0);
+    float theta_i = pc.sys.theta.v[i];
     FLUID_BEGIN(i, j, k)
         vec2 g = pc.sys.nbr_grad.v[k];
         ap += pc.sys.volume.v[j] * (ki + 0.5 * pc.sys.kappa.v[j]) * g;
+        if (SURFACE) {
+            vec2 d = xi - pc.sys.pos.v[j];
+            float r = length(d);
+            if (r > 0.0) a += surface_pair(i, j, d, r, ni, theta_i);
+        }
         if (VISCOSITY) {
             float mu_j = pc.sys.fluids.f[pc.sys.fluid.v[j]].viscosity;
             if (mu_i + mu_j > 0.0) {

@@ -39,6 +39,26 @@ vec2 grad_k(vec2 d) {
 
 float rest_density(uint i) { return pc.sys.fluids.f[pc.sys.fluid.v[i]].rest_density; }
 
+// --- surface tension (Akinci, Akinci & Teschner 2013; docs/kernels.md "Surface tension in
+// wcsph and dfsph") ----------------------------------------------------------------------------
+// The normal n_i = h sum_j V0_j gradW_ij over the fluid neighbours (pointing into the fluid,
+// 0 inside it), computed in the density pass into pred; per fluid pair the cohesion and the
+// curvature term, both antisymmetric, scaled by K_ij = 2 / (theta_i + theta_j):
+//   a_i += -K_ij m_j [ g^c_ij c(r / h) x_ij / r + g^k_ij (n_i - n_j) ]
+// with g^c = gamma C_norm / h^2 (the 2D-normalised cohesion kernel's factor) and g^k =
+// gamma / h^2 per fluid (engine/sph/kernels.hpp surface_gamma), the pair's mean of the two.
+float cohesion_shape(float q) {
+    if (q <= 0.0 || q > 1.0) return 0.0;
+    float a = (1.0 - q) * q, a3 = a * a * a;
+    return q > 0.5 ? a3 : 2.0 * a3 - 1.0 / 64.0;
+}
+vec2 surface_pair(uint i, uint j, vec2 d, float r, vec2 ni, float theta_i) {
+    Fluid fi = pc.sys.fluids.f[pc.sys.fluid.v[i]], fj = pc.sys.fluids.f[pc.sys.fluid.v[j]];
+    float K = 2.0 / (theta_i + pc.sys.theta.v[j]);
+    float gc = 0.5 * (fi.cohesion + fj.cohesion), gk = 0.5 * (fi.curvature + fj.curvature);
+    return (-K * pc.sys.mass.v[j]) * ((gc * cohesion_shape(r / pc.sys.h) / r) * d + gk * (ni - pc.sys.pred.v[j]));
+}
+
 // --- neighbour lists (sph_find_neighbours.comp): fluid entries first, then boundary ----------
 //     FLUID_BEGIN(i, j, k) ... j: the neighbour's slot, k: its list entry ... FLUID_END
 //     BOUNDARY_BEGIN(i, b, k) ... b: the boundary particle ... BOUNDARY_END

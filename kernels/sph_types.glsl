@@ -6,7 +6,10 @@ layout(buffer_reference, std430, buffer_reference_align = 8) buffer Vec2s { vec2
 
 struct Fluid {
     float rest_density, stiffness, viscosity, surface_tension;
-    float interface_color, pad0, pad1, pad2;
+    float interface_color;
+    float cohesion;    // dfsph, wcsph: gamma C_norm / h^2 (sph_solver.glsl "surface tension")
+    float curvature;   // dfsph, wcsph: gamma / h^2
+    float pad2;
     vec4 color;   // linear RGB
 };
 layout(buffer_reference, std430, buffer_reference_align = 16) buffer Fluids { Fluid f[]; };
@@ -35,7 +38,8 @@ layout(buffer_reference, std430, buffer_reference_align = 16) buffer SphSystem {
     Floats factor;    // dfsph: the diagonal D_i; pbf: lambda_i
     Floats dkappa;    // dfsph: this iteration's change of kappa
     Vec2s aux;        // scratch vec2 (XSPH output, pbf's ping-pong positions)
-    Vec2s pred;       // pbf: the positions at the start of the substep
+    Vec2s pred;       // pbf: the positions at the start of the substep; dfsph, wcsph with surface
+                      // tension: the normal n_i = h sum_j V0_j gradW_ij (sph_solver.glsl)
     Vec2s dv_wall;    // velocity change from boundary particles this substep (friction)
     Floats sink;      // energy of particles removed by kill zones this step (monitor)
     Floats work;      // work done on the particle by moving obstacles this step (monitor)

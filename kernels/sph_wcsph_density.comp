@@ -9,10 +9,12 @@
 //   2 mass density:   theta_i = (m_i W(0) + sum_j m_j W_ij) / rho0_i + sum_b V_b W_ib
 // and Tait's equation of state with the speed of sound c0 (Monaghan 1994; Becker & Teschner
 // 2007), clamped at 0: p = max(B (theta^7 - 1), 0), B = rho0 c0^2 / 7; kappa = p / theta^2.
+// With surface tension, also the normal n_i = h sum_j V0_j gradW_ij (sph_solver.glsl) into pred.
 #include "common.glsl"
 #include "sph_types.glsl"
 layout(local_size_x_id = 0) in;
 layout(constant_id = 2) const uint DENSITY_SUM = 0u;
+layout(constant_id = 3) const bool SURFACE = false;   // some fluid has surface tension
 layout(push_constant) uniform Push { SPH_HEADER } pc;
 #include "sph.glsl"
 #include "sph_solver.glsl"
@@ -43,6 +45,13 @@ void main() {
     BOUNDARY_BEGIN(i, b, k)
         theta += pc.sys.bvol.v[b] * W_k(length(xi - pc.sys.bpos.v[b]));
     BOUNDARY_END
+    if (SURFACE) {
+        vec2 n = vec2(0.0);
+        FLUID_BEGIN(i, j, k)
+            n += pc.sys.volume.v[j] * grad_k(xi - pc.sys.pos.v[j]);
+        FLUID_END
+        pc.sys.pred.v[i] = pc.sys.h * n;
+    }
     float rho0 = rest_density(i);
     float t2 = theta * theta, t4 = t2 * t2;
     float p = max(rho0 * pc.sys.c0 * pc.sys.c0 / 7.0 * (t4 * t2 * theta - 1.0), 0.0);

@@ -13,12 +13,15 @@
 // smoothing length hs = h/2):
 //   mu_ij = hs v_ij.x_ij / (r^2 + 0.01 hs^2),  Pi_ij = -alpha c0 mu_ij / rho_bar_ij,
 //   a_i -= sum_j m_j Pi_ij gradW_ij   (not against boundary particles: free slip),
-// and, with viscosity, Morris 1997. dv_wall = dt times the boundary part (friction).
+// and, with viscosity, Morris 1997; with surface tension Akinci et al. 2013's cohesion and
+// curvature terms (sph_solver.glsl "surface tension", the normals in pred).
+// dv_wall = dt times the boundary part (friction).
 #include "common.glsl"
 #include "sph_types.glsl"
 layout(local_size_x_id = 0) in;
 layout(constant_id = 2) const bool VISCOSITY = false;
 layout(constant_id = 3) const uint DENSITY_SUM = 0u;   // as sph_wcsph_density.comp
+layout(constant_id = 4) const bool SURFACE = false;    // some fluid has surface tension
 layout(push_constant) uniform Push { SPH_HEADER } pc;
 #include "sph.glsl"
 #include "sph_solver.glsl"
@@ -34,6 +37,8 @@ void main() {
     float vi2 = pc.sys.volume.v[i] * pc.sys.volume.v[i];   // number density: V0_i^2
     float ki_m = ki / (rho0_i * rho0_i);                    // mass density: p_i / rho_i^2
     vec2 ap = vec2(0.0), a = pc.sys.gravity;
+    vec2 ni = SURFACE ? pc.sys.pred.v[i] : vec2(0.0);
+    float theta_i = pc.sys.theta.v[i];
     FLUID_BEGIN(i, j, k)
         vec2 d = xi - pc.sys.pos.v[j];
         float r = length(d);
@@ -61,6 +66,7 @@ void main() {
                 if (mu_i + mu_j > 0.0)
                     a += (pc.sys.mass.v[j] * (mu_i + mu_j) / (rho_i * rho_j) * dot(d, g) / (r * r + pc.sys.eta2)) * vij;
             }
+            if (SURFACE) a += surface_pair(i, j, d, r, ni, theta_i);
         }
     FLUID_END
     vec2 aw = vec2(0.0);

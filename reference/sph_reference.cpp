@@ -519,6 +519,70 @@ DfsphState dfsph_start(const ParticleConfig& cfg, const Particles& p) {
     return s;
 }
 
+double akinci_cohesion(double q) {
+    if (q <= 0.0 || q > 1.0) return 0.0;
+    const double c = std::pow(1.0 - q, 3) * std::pow(q, 3);
+    return 2.0 * q > 1.0 ? c : 2.0 * c - 1.0 / 64.0;
+}
+
+namespace {
+// int_0^1 c(q) q^k dq, composite Simpson on [0, 1/2] and [1/2, 1] (c is smooth on each).
+double cohesion_moment(int k) {
+    const int n = 2000;
+    double sum = 0.0;
+    for (double lo : {0.0, 0.5})
+        for (int m = 0; m <= n; ++m) {
+            const double q = lo + 0.5 * m / n;
+            const double w = (m == 0 || m == n) ? 1.0 : (m % 2 ? 4.0 : 2.0);
+            sum += w * akinci_cohesion(q) * std::pow(q, k);
+        }
+    return sum * (0.5 / n) / 3.0;
+}
+double cohesion_norm() { return 1.0 / (2.0 * std::numbers::pi * cohesion_moment(1)); }
+}  // namespace
+
+double akinci_gamma(double sigma, double rho0, double h, double calibration) {
+    return 3.0 * sigma / (rho0 * rho0 * h * h * cohesion_norm() * cohesion_moment(3)) / calibration;
+}
+
+std::vector<glm::dvec2> akinci_normals(const SolverKernel& K, const Particles& p, const std::vector<double>& V0) {
+    const std::size_t n = p.size();
+    std::vector<glm::dvec2> c(n, glm::dvec2(0.0));
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!live(p, i)) continue;
+        for (std::size_t j = 0; j < n; ++j)
+            if (j != i && live(p, j)) c[i] += V0[j] * K.grad(p.x[i] - p.x[j]);
+        c[i] *= K.h;
+    }
+    return c;
+}
+
+std::vector<glm::dvec2> surface_tension(const ParticleConfig& cfg, const SolverKernel& K, const Particles& p,
+                                        const std::vector<double>& V0, const std::vector<double>& theta,
+                                        double calibration) {
+    const std::size_t n = p.size();
+    const std::vector<glm::dvec2> nrm = akinci_normals(K, p, V0);
+    const double norm = cohesion_norm(), h2 = K.h * K.h;
+    std::vector<double> gamma(cfg.fluids.size());
+    for (std::size_t f = 0; f < gamma.size(); ++f)
+        gamma[f] = akinci_gamma(double(cfg.fluids[f].surface_tension), double(cfg.fluids[f].rest_density), K.h,
+                                calibration);
+    std::vector<glm::dvec2> a(n, glm::dvec2(0.0));
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!live(p, i)) continue;
+        for (std::size_t j = 0; j < n; ++j) {
+            if (j == i || !live(p, j)) continue;
+            const glm::dvec2 d = p.x[i] - p.x[j];
+            const double r = glm::length(d);
+            if (r <= 0.0 || r >= K.h) continue;
+            const double g = 0.5 * (gamma[std::size_t(p.fluid[i])] + gamma[std::size_t(p.fluid[j])]);
+            const double Kij = 2.0 / (theta[i] + theta[j]);
+            a[i] -= Kij * p.m[j] * g * (norm / h2 * akinci_cohesion(r / K.h) * d / r + (nrm[i] - nrm[j]) / h2);
+        }
+    }
+    return a;
+}
+
 void dfsph_substep(const ParticleConfig& cfg, glm::dvec2 domain, const Boundary& B, const DfsphParams& P,
                    Particles& p, DfsphState& s, double dt) {
     const SolverKernel K{double(cfg.h), cfg.kernel == ParticleKernel::Wendland};
@@ -546,6 +610,11 @@ void dfsph_substep(const ParticleConfig& cfg, glm::dvec2 domain, const Boundary&
             a[i] += p.m[j] * (mu_i + mu_j) / (rho_i * rho_j) * glm::dot(d, s.gf[i][q]) / (glm::dot(d, d) + eta2) *
                     (p.v[i] - p.v[j]);
         }
+    }
+    // Surface tension where a fluid has it.
+    if (std::any_of(cfg.fluids.begin(), cfg.fluids.end(), [](const FluidType& f) { return f.surface_tension > 0; })) {
+        const std::vector<glm::dvec2> st = surface_tension(cfg, K, p, s.V0, s.theta, P.surface_calibration);
+        for (std::size_t i = 0; i < n; ++i) a[i] += st[i];
     }
     for (std::size_t i = 0; i < n; ++i) p.v[i] += dt * a[i];
 

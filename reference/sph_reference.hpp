@@ -98,6 +98,7 @@ struct Boundary {
 
 struct DfsphParams {
     int iterations = 4;          // of each solve
+    double surface_calibration = 1.0;   // surface tension's (engine/sph/kernels.hpp kSurfaceCalibration)
     double omega = 0.5;          // Jacobi relaxation
     double wall_factor = 1.0;    // gamma
     double theta_free = 0.95;    // below it the divergence solve only keeps expansion free
@@ -116,9 +117,23 @@ struct DfsphState {
     bool valid = false;          // false: rebuild at the next substep (after an import or edit)
 };
 
+// --- Surface tension of dfsph and wcsph (Akinci, Akinci & Teschner 2013; docs/kernels.md
+// "Surface tension in wcsph and dfsph") -------------------------------------------------------
+// Brute force in double: the normals n_i = h sum_{j != i} V0_j gradW_ij (fluid only), and
+//   a_i = -sum_{j != i, r < h} K_ij m_j [ gamma_ij C(r) x_ij / r + gamma_ij (n_i - n_j) / h^2 ],
+// K_ij = 2 / (theta_i + theta_j), C(r) = c(r/h) / (h^2 2 pi int_0^1 c(q) q dq) with Akinci's
+// spline c, gamma of a fluid 3 sigma / (rho0^2 h^2 I3) / calibration, I3 = h^-2 int_0^h r^3 C,
+// gamma_ij the mean of the pair's.
+double akinci_cohesion(double q);                        // c(q)
+double akinci_gamma(double sigma, double rho0, double h, double calibration);
+std::vector<glm::dvec2> akinci_normals(const SolverKernel& K, const Particles& p, const std::vector<double>& V0);
+std::vector<glm::dvec2> surface_tension(const ParticleConfig& cfg, const SolverKernel& K, const Particles& p,
+                                        const std::vector<double>& V0, const std::vector<double>& theta,
+                                        double calibration);
+
 // V0 = m / rho0, theta 1, kappa 0, lists invalid.
 DfsphState dfsph_start(const ParticleConfig& cfg, const Particles& p);
-// One substep of dt: (rebuild if invalid) -> v* = v + dt (g + a_visc) with the density
+// One substep of dt: (rebuild if invalid) -> v* = v + dt (g + a_visc + a_st) with the density
 // solve's warm start -> K density iterations -> x += dt v, the solid clamp -> lists, theta,
 // D at the new positions, the divergence solve's warm start -> K divergence iterations ->
 // XSPH, Coulomb friction. Sets p.rho = rho0 theta, p.p = kappa theta^2, p.a = (v1 - v0) / dt.

@@ -70,6 +70,35 @@ double lattice_volume(ParticleKernel type, double spacing, double h) {
     return 1.0 / sum;
 }
 
+double cohesion_shape(double q) {
+    if (q <= 0 || q > 1) return 0;
+    const double a = (1 - q) * q, a3 = a * a * a;
+    return q > 0.5 ? a3 : 2 * a3 - 1.0 / 64.0;
+}
+
+namespace {
+// int_0^1 c(q) q^k dq by Gauss-Legendre on [0, 1/2] and [1/2, 1], where c is a polynomial of
+// degree 6 (exact with 5 points for degree <= 9).
+double cohesion_integral(int k) {
+    static const double x[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831, 0.9061798459386640};
+    static const double w[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
+                                0.2369268850561891};
+    double sum = 0;
+    for (double lo : {0.0, 0.5})
+        for (int n = 0; n < 5; ++n) {
+            const double q = lo + 0.25 * (1 + x[n]);
+            sum += 0.25 * w[n] * cohesion_shape(q) * std::pow(q, k);
+        }
+    return sum;
+}
+}  // namespace
+
+double cohesion_norm() { return 1.0 / (2 * kPi * cohesion_integral(1)); }
+double cohesion_moment3() { return cohesion_norm() * cohesion_integral(3); }
+double surface_gamma(double sigma, double rho0, double h) {
+    return 3 * sigma / (rho0 * rho0 * h * h * cohesion_moment3()) / kSurfaceCalibration;
+}
+
 double lattice_mass(const ParticleConfig& cfg, int fluid) {
     const double rho0 = double(cfg.fluids[std::size_t(fluid)].rest_density);
     if (cfg.solver == ParticleSolver::Muller) return lattice_mass(rho0, double(cfg.lattice()), double(cfg.h));

@@ -33,6 +33,26 @@ double lattice_volume(ParticleKernel type, double spacing, double h);
 // the lattice volume of its kernel (muller: the poly6 lattice mass above).
 double lattice_mass(const ParticleConfig& cfg, int fluid);
 
+// Surface tension of dfsph and wcsph (Akinci, Akinci & Teschner 2013; docs/kernels.md
+// "Surface tension in wcsph and dfsph"). The cohesion kernel, normalised in 2D so that
+// its integral over the disc of radius h is 1: C(r) = cohesion_norm() / h^2 * c(r / h) with
+//     c(q) = (1 - q)^3 q^3 for 1/2 < q <= 1,  2 (1 - q)^3 q^3 - 1/64 for 0 < q <= 1/2.
+double cohesion_shape(double q);
+double cohesion_norm();                       // 1 / (2 pi int_0^1 c(q) q dq) = 54.58...
+// Akinci's curvature term as a 2D pair force F_ij = -gamma m_i m_j (n_i - n_j) / h^2 (the
+// paper's -gamma m_i (n_i - n_j) has no consistent units; with one mass the two agree up to a
+// constant), n_i = h sum_j V0_j gradW_ij. The pair coefficient gamma of a fluid of surface
+// tension sigma and rest density rho0 (2D, sigma in N, the Laplace pressure sigma / R): a
+// sharp flat surface of a fluid of uniform density rho0 with a central pair force F(r)
+// (> 0 repulsive) has sigma = -(rho0^2 / (3 m^2)) int_0^inf r^3 F(r) dr, so the cohesion
+// F = -gamma m_i m_j C(r) alone gives sigma = rho0^2 gamma h^2 I3 / 3, and
+//     gamma = 3 sigma / (rho0^2 h^2 I3) / kSurfaceCalibration,  I3 = cohesion_norm() int q^3 c,
+// where kSurfaceCalibration is what the curvature term and the discrete particles add
+// (measured on static drops, docs/accuracy.md "Surface tension").
+double cohesion_moment3();                    // I3 = 0.0628...
+inline constexpr double kSurfaceCalibration = 14.0;
+double surface_gamma(double sigma, double rho0, double h);
+
 // PBF's lattice denominator: Σ_{j != 0} w V0² |W'(r_j)|² over the lattice (w = 1 / m of fluid
 // 0), the scale of the constraint relaxation eps.
 double pbf_lattice_denominator(const ParticleConfig& cfg);

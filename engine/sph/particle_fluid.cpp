@@ -193,7 +193,13 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
 
     std::vector<FluidBlock> fluids;
     for (const FluidType& f : cfg.fluids)
-        fluids.push_back({f.rest_density, f.stiffness, f.viscosity, f.surface_tension, f.interface_color, {},
+        fluids.push_back({f.rest_density, f.stiffness, f.viscosity, f.surface_tension, f.interface_color,
+                          solver ? float(surface_gamma(f.surface_tension, f.rest_density, cfg.h) * cohesion_norm() /
+                                         (double(cfg.h) * cfg.h))
+                                 : 0.0f,
+                          solver ? float(surface_gamma(f.surface_tension, f.rest_density, cfg.h) / (double(cfg.h) * cfg.h))
+                                 : 0.0f,
+                          0.0f,
                           {render::linear_from_srgb(f.color.x), render::linear_from_srgb(f.color.y),
                            render::linear_from_srgb(f.color.z), 1.0f}});
     fluids_ = device(fluids.size() * sizeof(FluidBlock));
@@ -308,10 +314,10 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
         advect_ = kernel("sph_advect", sizeof(SphPush));
         filter_ = kernel("sph_filter_velocity", sizeof(SphPush));
         if (cfg.solver == ParticleSolver::Dfsph) {
-            dfsph_forces_ = kernel("sph_dfsph_forces", sizeof(SphPush), {viscous ? 1u : 0u});
+            dfsph_forces_ = kernel("sph_dfsph_forces", sizeof(SphPush), {viscous ? 1u : 0u, surface ? 1u : 0u});
             dfsph_solve_ = kernel("sph_dfsph_solve", sizeof(FlagsPush));
             apply_pressure_ = kernel("sph_apply_pressure", sizeof(SphPush));
-            density_factor_ = kernel("sph_density_factor", sizeof(SphPush));
+            density_factor_ = kernel("sph_density_factor", sizeof(SphPush), {surface ? 1u : 0u});
         } else if (cfg.solver == ParticleSolver::Pbf) {
             pbf_predict_ = kernel("sph_pbf_predict", sizeof(SphPush), {viscous ? 1u : 0u});
             pbf_solve_ = kernel("sph_pbf_solve", sizeof(PositionsPush));
@@ -319,8 +325,8 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
             pbf_update_ = kernel("sph_pbf_update", sizeof(PositionsPush));
         } else {
             const auto sum = std::uint32_t(cfg.density_sum);   // 0 rest volume, 1 number, 2 mass density
-            wcsph_density_ = kernel("sph_wcsph_density", sizeof(SphPush), {sum});
-            wcsph_forces_ = kernel("sph_wcsph_forces", sizeof(SphPush), {viscous ? 1u : 0u, sum});
+            wcsph_density_ = kernel("sph_wcsph_density", sizeof(SphPush), {sum, surface ? 1u : 0u});
+            wcsph_forces_ = kernel("sph_wcsph_forces", sizeof(SphPush), {viscous ? 1u : 0u, sum, surface ? 1u : 0u});
         }
     }
     scratch_stats_ = device(status_bytes());

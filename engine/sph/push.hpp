@@ -36,7 +36,10 @@ static_assert(offsetof(SystemBlock, domain) == 144 && offsetof(SystemBlock, volu
 
 struct FluidBlock {   // std430 Fluid
     float rest_density, stiffness, viscosity, surface_tension;
-    float interface_color, pad[3];
+    float interface_color;
+    float cohesion;    // dfsph, wcsph: gamma C_norm / h^2 (kernels/sph_solver.glsl "surface tension")
+    float curvature;   // dfsph, wcsph: gamma / h^2
+    float pad;
     float color[4];
 };
 static_assert(sizeof(FluidBlock) == 48);

@@ -71,16 +71,33 @@ void ParticleFluid::record_clear_step(gpu::Recorder& rec) {
     rec.fill(work_, 0);
 }
 
+namespace {
+// The energy rule's margin: the configuration's, except that its default is off where a fluid
+// has surface tension (the surface energy the cohesion turns into motion, and the cohesion's
+// work in the bulk, are not in the budget; docs/stability.md).
+float energy_margin(const ParticleConfig& cfg) {
+    if (cfg.energy_margin < 0.0f)
+        for (const FluidType& f : cfg.fluids)
+            if (f.surface_tension > 0.0f) return 0.0f;
+    return cfg.energy_margin_in_effect();
+}
+}  // namespace
+
 void ParticleFluid::record_monitor(gpu::Recorder& rec, std::uint32_t mode, int step, double e_in) {
     (void)step;
     SphPush s = push(rec);
     rec.dispatch(*sum_energy_, groups() * 256, 1, s);
     const double g = glm::length(glm::dvec2(cfg_.gravity));
     const double h = cfg_.h;
-    MonitorPush m{push(rec), mode, groups(), float(e_in), cfg_.energy_margin_in_effect(), 0.0f,
+    MonitorPush m{push(rec), mode, groups(), float(e_in), energy_margin(cfg_), 0.0f,
                   float(1e-4 * (g * double(h_domain_) + v_src_ * v_src_ + h * h))};
+    // Surface tension drives flow at up to the capillary wave speed of the shortest resolved
+    // wave, c^2 = 2 pi sigma / (rho0 h) (docs/stability.md): it joins the sources and gravity.
+    double capillary = 0;
+    for (const FluidType& f : cfg_.fluids)
+        capillary = std::max(capillary, 2.0 * 3.141592653589793 * double(f.surface_tension) / (double(f.rest_density) * h));
     if (cfg_.speed_margin_in_effect() > 0)
-        m.speed_bound = float(cfg_.speed_margin_in_effect() * std::sqrt(v_src_ * v_src_ + 2.0 * g * double(h_domain_)));
+        m.speed_bound = float(cfg_.speed_margin_in_effect() * std::sqrt(v_src_ * v_src_ + 2.0 * g * double(h_domain_) + capillary));
     rec.dispatch(*check_energy_, 256, 1, m);
     if (mode == 3) record_clear_step(rec);
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "sph/kernels.hpp"
 
@@ -40,8 +41,15 @@ double solver_dt(const ParticleConfig& cfg, double max_speed, double max_accel, 
         dt = speed > 0 ? double(cfg.courant_number()) * s / speed : 1e30;
     }
     const double self = lattice_volume(cfg.kernel, s, h) * SmoothingKernel(cfg.kernel, h).W(0.0);
-    for (const FluidType& f : cfg.fluids)
+    for (const FluidType& f : cfg.fluids) {
         if (f.viscosity > 0) dt = std::min(dt, 0.125 * h * h * double(f.rest_density) * self / double(f.viscosity));
+        // Capillary waves of the lattice's wavelength (Brackbill et al. 1992, eq. 61, with the
+        // spacing as the grid size), dt < sqrt(rho s^3 / (2 pi sigma)), times 0.2: the
+        // cohesion's pair springs (Akinci et al. 2013) ring faster than the shortest wave
+        // (their frequency sqrt(|a_coh| / h) ~ 5x; docs/stability.md).
+        if (f.surface_tension > 0)
+            dt = std::min(dt, 0.2 * std::sqrt(double(f.rest_density) * s * s * s / (2.0 * std::numbers::pi * double(f.surface_tension))));
+    }
     return dt;
 }
 

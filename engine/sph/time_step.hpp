@@ -23,6 +23,8 @@ namespace slosh::sph {
 // viscosity (ρ_self = ρ0 V0 W(0), the smallest density a particle can have):
 //   dfsph, pbf: C s / max(|v|max, sqrt(|g| D))                 (C = cfg.courant_number())
 //   wcsph:      min(0.2 h / (c0 + |v|max), 0.25 sqrt(h / |a|max))
+// and, where a fluid has surface tension sigma, the capillary rule 0.2 sqrt(rho0 s³ / (2 π sigma))
+// (Brackbill et al. 1992's, 5x stricter for the cohesion's pair springs).
 double solver_dt(const ParticleConfig& cfg, double max_speed, double max_accel, double depth, double c0);
 
 // wcsph's speed of sound: cfg.sound_speed, or 10 x the expected peak speed
