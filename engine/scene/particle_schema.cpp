@@ -33,14 +33,14 @@ void fluid_schema(V& v, F& f, std::size_t index, ParticleSolver solver) {
     v.number("surface_tension", f.surface_tension, at_least(0.0));
     v.number("interface_color", f.interface_color, kAnyNumber);
     if constexpr (V::kChecking) {
-        // Only muller applies surface tension: the other solvers have no surface force yet
-        // (docs/accuracy.md "Surface tension"), so a value they would ignore is refused, not
-        // dropped.
-        if (solver != ParticleSolver::Muller && f.surface_tension > 0.0f)
+        // muller, wcsph and dfsph apply surface tension (Müller 2003's colour field; Akinci et al.
+        // 2013's cohesion and curvature, docs/kernels.md); pbf has no surface force, so a value
+        // it would ignore is refused, not dropped.
+        if (solver == ParticleSolver::Pbf && f.surface_tension > 0.0f)
             v.fail("surface_tension",
-                   v.show("surface_tension", f.surface_tension) + " is applied by the muller solver only (solver is \"" +
+                   v.show("surface_tension", f.surface_tension) + " is applied by the muller, wcsph and dfsph solvers only (solver is \"" +
                        particle_solver_name(solver) + "\")",
-                   "0 with this solver, or solver \"muller\" (the other solvers have no surface force yet: "
+                   "0 with this solver, or solver \"muller\", \"wcsph\" or \"dfsph\" (pbf has no surface force: "
                    "docs/accuracy.md \"Surface tension\")");
     }
 }

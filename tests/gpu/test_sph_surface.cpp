@@ -102,6 +102,28 @@ TEST_CASE("the cohesion kernel's constants match the reference", "[sph][surface]
     CHECK(std::abs(sum - 1) < 1e-8);
 }
 
+// A scene gets surface tension where a solver applies it: muller, wcsph and dfsph take a
+// fluid's surface_tension; pbf refuses it, and interface_tension stays muller's (refused by
+// the others) rather than ignored (tests/test_scene.cpp has the file form).
+TEST_CASE("surface tension is accepted by muller, wcsph and dfsph and refused by pbf", "[scene][sph][surface]") {
+    auto scene = [](ParticleSolver solver, float sigma, float interface) {
+        ParticleConfig pc = surface_config(solver, sigma, 0.0f);
+        pc.interface_tension = interface;
+        return test::scene_of(pc);
+    };
+    for (ParticleSolver solver : {ParticleSolver::Muller, ParticleSolver::Wcsph, ParticleSolver::Dfsph})
+        CHECK(validate(scene(solver, 2.0f, 0.0f)));
+    const Result<bool> pbf = validate(scene(ParticleSolver::Pbf, 2.0f, 0.0f));
+    REQUIRE_FALSE(pbf);
+    CHECK_THAT(pbf.error(), Catch::Contains("particles.fluids[0].surface_tension: 2 is applied by the muller, wcsph and "
+                                            "dfsph solvers only (solver is \"pbf\")"));
+    for (ParticleSolver solver : {ParticleSolver::Wcsph, ParticleSolver::Dfsph, ParticleSolver::Pbf}) {
+        const Result<bool> interface = validate(scene(solver, 0.0f, 2.0f));
+        REQUIRE_FALSE(interface);
+        CHECK_THAT(interface.error(), Catch::Contains("particles.interface_tension: 2 is applied by the muller solver only"));
+    }
+}
+
 // One forces pass with and without surface tension from the same particles: the difference
 // is the surface force's acceleration (the other terms are the same float sums), against the
 // reference's. The normals (pred) against the reference's too. Float against double over ~10
