@@ -450,12 +450,12 @@ DropPressure settled_drop(gpu::Context& ctx, ParticleSolver solver, double h, do
 }  // namespace
 
 // The Laplace pressure: lattice discs of R = 0.1 and 0.15 m at h = 0.02 (R/h = 5 and 7.5),
-// sigma 2, mu 2, settled 0.4 s in zero gravity, then averaged over 0.1 s. The mechanical
-// pressure inside against sigma / R (measured, llvmpipe 2026-12-16: 0.87 and 1.02 of it in
-// wcsph, 0.88 and 1.05 in dfsph; the bound is 20 %). The solver's own pressure carries the
-// cohesion's internal pressure on top (about 0.6 sigma / h: 4x sigma / R at R/h = 5), which
-// the interior's cohesion virial accounts for (1.17x the continuum estimate
-// -(pi/2) gamma rho0^2 int r^2 C dr, asserted within 25 %).
+// sigma 2, mu 2, settled 0.3 s in zero gravity, then averaged over 0.05 s. The mechanical
+// pressure inside against sigma / R (measured, llvmpipe 2026-12-16: 1.00 and 0.93 of it in
+// wcsph, 0.91 and 1.00 in dfsph; with 0.4 s + 0.1 s 0.87, 1.02, 0.88, 1.05; the bound is 20 %).
+// The solver's own pressure carries the cohesion's internal pressure on top (about
+// 0.63 sigma / h: 4x sigma / R at R/h = 5), which the interior's cohesion virial accounts for
+// (1.17x the continuum estimate -(pi/2) gamma rho0^2 int r^2 C dr, asserted within 25 %).
 TEST_CASE_METHOD(test::GpuFixture, "a settled drop holds the Laplace pressure sigma over R", "[sph][surface][slow]") {
     const ParticleSolver solver = GENERATE(ParticleSolver::Wcsph, ParticleSolver::Dfsph);
     const double h = 0.02, sigma = 2.0;
@@ -467,7 +467,7 @@ TEST_CASE_METHOD(test::GpuFixture, "a settled drop holds the Laplace pressure si
     }
     const double internal = -(std::numbers::pi / 2) * sph::surface_gamma(sigma, 1000.0, h) * 1e6 * h * q2;
     for (double R : {0.1, 0.15}) {
-        const DropPressure D = settled_drop(*ctx, solver, h, R, sigma, 2.0, 20.0, 0.4, 0.1, [&](const auto& f) { run(f); });
+        const DropPressure D = settled_drop(*ctx, solver, h, R, sigma, 2.0, 20.0, 0.3, 0.05, [&](const auto& f) { run(f); });
         CHECK(first_bad_tag() == gpu::kNoTag);
         const double laplace = sigma / D.radius;
         INFO(particle_solver_name(solver) << ", R " << R << " (R/h " << R / h << ", " << D.particles
@@ -481,18 +481,24 @@ TEST_CASE_METHOD(test::GpuFixture, "a settled drop holds the Laplace pressure si
     }
 }
 
-TEST_CASE_METHOD(test::GpuFixture, "droplet measure", "[.droplet]") {
-    for (ParticleSolver solver : {ParticleSolver::Dfsph, ParticleSolver::Wcsph}) {
-        bench::DropletRun r;
-        r.solver = solver;
-        r.h = 0.02;
-        r.periods = 2.0;
-        const bench::DropletResult D = bench::run_droplet(*ctx, status, r);
-        std::string series;
-        for (std::size_t k = 0; k < D.t.size(); k += 4) series += std::to_string(D.deformation[k]) + " ";
-        WARN(particle_solver_name(solver) << " n " << D.particles << " dt " << D.dt << " substeps " << D.substeps
-                                          << " wall " << D.wall_s << " T_R " << D.period_rayleigh << " T "
-                                          << D.period << " crossings " << D.crossings << " decay " << D.decay
-                                          << " vmax " << D.max_speed << " finite " << D.finite << "\n" << series);
-    }
+// Issue 9's droplet, cheap: dfsph at R/h = 5 (318 particles), sigma 10, mu 0.05, started as
+// an ellipse of semi-axes 1.1 R and R / 1.1, for 1.5 Rayleigh periods (T_R = 0.818 s). The
+// deformation must oscillate (at least 3 zero crossings) and its period be within 25 % of
+// Rayleigh's (measured, llvmpipe 2026-12-16: -4 % from the 3 crossings of 1.5 periods; the
+// estimate moves with the window, -17 % over 2 periods and -20 % over 3, where the later, smaller
+// swings come faster; the bench's 3-period figures at finer resolutions are in docs/accuracy.md
+// "Surface tension": -0.6 % at R/h 7.5, +7.9 % at 10).
+TEST_CASE_METHOD(test::GpuFixture, "a 2D drop oscillates in the n = 2 mode near Rayleigh's period",
+                 "[sph][surface][dfsph][slow]") {
+    bench::DropletRun r;
+    r.solver = ParticleSolver::Dfsph;
+    r.h = 0.02;
+    r.periods = 1.5;
+    const bench::DropletResult D = bench::run_droplet(*ctx, status, r);
+    INFO(D.particles << " particles, " << D.substeps << " substeps of " << D.dt << " s: T " << D.period
+                     << " s against Rayleigh's " << D.period_rayleigh << " s, " << D.crossings
+                     << " zero crossings, start deformation " << D.amplitude0 << ", decay " << D.decay);
+    CHECK(D.finite);
+    CHECK(D.crossings >= 3);
+    CHECK(std::abs(D.period / D.period_rayleigh - 1) < 0.25);
 }
