@@ -293,7 +293,7 @@ double drop_dt(const ParticleConfig& c) {
 // without clumping (no particle pair closer than 0.3 s). The pair forces are antisymmetric:
 // |sum m v| stays at float rounding of sum m |v|.
 TEST_CASE_METHOD(test::GpuFixture, "a square blob in zero gravity relaxes to a disc with its momentum conserved",
-                 "[sph][surface]") {
+                 "[sph][surface][slow]") {
     const ParticleSolver solver = GENERATE(ParticleSolver::Wcsph, ParticleSolver::Dfsph);
     ParticleConfig cfg = drop_config(solver, 0.02, 10.0, 3.0);
     cfg.blocks = {{{0.22f, 0.22f}, {0.38f, 0.38f}, 0, {0, 0}}};
