@@ -203,7 +203,7 @@ TEST_CASE("bad input gives an error naming file, key path, value and allowed ran
         {"an unknown top-level key", R"({"gird": {}})",
          {"gird: unknown key; allowed: name, seed, time, render, grid"}},
         {"an unknown layer key", grid_scene(R"("layers": [{"name": "a", "colour": [1, 0, 0]}])"),
-         {"grid.layers[0].colour: unknown key; allowed: name, color, diffusion, initial, conserve"}},
+         {"grid.layers[0].colour: unknown key; allowed: name, color, diffusion, initial, conserve, advection, interpolation"}},
         {"a non-finite number", R"({"time": {"dt": 1e999}})",
          {"time.dt: 1e999 is not a finite number", "allowed: a finite number"}},
         {"a non-finite number in an array", grid_scene(R"("obstacles": [{"type": "circle", "center": [0.1, -1e999]}])"),

@@ -232,6 +232,9 @@ TEST_CASE("validate and the JSON path give the same message for every class of r
         {"the monotone cubic on the MAC layout", false,
          [](SceneConfig& s) { s.grid->layout = GridLayout::Mac; s.grid->interpolation = Interpolation::MonotoneCubic; },
          "grid.interpolation: \"monotone_cubic\" with \"layout\": \"mac\"; allowed: \"linear\" with \"layout\": \"mac\" (the staggered advection is bilinear only), or \"layout\": \"collocated\""},
+        {"a layer's monotone cubic on the MAC layout", false,
+         [](SceneConfig& s) { s.grid->layout = GridLayout::Mac; s.grid->layers[2].interpolation = Interpolation::MonotoneCubic; },
+         "grid.layers[2].interpolation: \"monotone_cubic\" with \"layout\": \"mac\"; allowed: \"linear\" with \"layout\": \"mac\" (the staggered advection is bilinear only), or \"layout\": \"collocated\""},
         {"a pbf dt its viscosity cannot reach", true,
          [](SceneConfig& s) { s.time.dt = 1.0f; s.particles->solver = ParticleSolver::Pbf; s.particles->fluids[0].viscosity = 1e5f; },
          "time.dt: 1 needs at least 1100506 particle substeps per step (pbf's step rule allows 9.08674e-07 s at rest, h 0.04); allowed: at most 1000 substeps (kMaxSubsteps): lower dt or the viscosity, or raise h or courant"},
@@ -287,6 +290,14 @@ TEST_CASE("validate names values JSON cannot spell and falls back to the scene's
     s = grid_base();
     s.grid->interpolation = static_cast<Interpolation>(4);
     CHECK(validate_error(s) == "code.json: grid.interpolation: 4 is not a known interpolation; allowed: \"linear\" or \"monotone_cubic\"");
+    s = grid_base();
+    s.grid->layers[3].advection = static_cast<Advection>(5);
+    CHECK(validate_error(s) == "code.json: grid.layers[3].advection: 5 is not a known advection scheme; allowed: "
+                               "\"semi_lagrangian\", \"maccormack\" or \"bfecc\"");
+    s = grid_base();
+    s.grid->layers[0].interpolation = static_cast<Interpolation>(3);
+    CHECK(validate_error(s) ==
+          "code.json: grid.layers[0].interpolation: 3 is not a known interpolation; allowed: \"linear\" or \"monotone_cubic\"");
     // Without a source, messages name the scene.
     s = particle_base();
     s.source.clear();
@@ -360,6 +371,64 @@ TEST_CASE("grid.layout reads, writes back only when mac, and refuses unknown lay
     REQUIRE(!bad.ok());
     CHECK_THAT(bad.error(), Catch::Contains("bad.json: grid.layout") && Catch::Contains("\"staggered\"") &&
                                 Catch::Contains("\"collocated\"") && Catch::Contains("\"mac\""));
+}
+
+TEST_CASE("grid.layers[i].advection and .interpolation default to the grid's, write back only when set, and refuse unknown names",
+          "[scene][validate][per_layer]") {
+    SceneConfig s = grid_base();
+    s.grid->advection = Advection::SemiLagrangian;
+    CHECK(s.grid->advection_of_layer(1) == Advection::SemiLagrangian);
+    CHECK(s.grid->interpolation_of_layer(1) == Interpolation::Linear);
+    CHECK_THAT(to_json(s), !Catch::Contains("\"interpolation\": \"monotone_cubic\""));
+    const auto unset = parse_scene(to_json(s), "unset.json");
+    REQUIRE(unset.ok());
+    for (const DyeLayer& l : unset->grid->layers) CHECK_FALSE((l.advection || l.interpolation));
+    // A sharp conserved liquid beside cheap smoke, and a cubic ink: read, checked, written back.
+    s.grid->layers[1].advection = Advection::Bfecc;
+    s.grid->layers[1].conserve = true;
+    s.grid->layers[3].interpolation = Interpolation::MonotoneCubic;
+    REQUIRE(validate(s).ok());
+    CHECK(s.grid->advection_of_layer(1) == Advection::Bfecc);
+    CHECK(s.grid->advection_of_layer(3) == Advection::SemiLagrangian);
+    CHECK(s.grid->interpolation_of_layer(3) == Interpolation::MonotoneCubic);
+    const std::string text = to_json(s);
+    const auto back = parse_scene(text, "mixed.json");
+    INFO(text << back.error());
+    REQUIRE(back.ok());
+    const std::vector<DyeLayer>& layers = back->grid->layers;
+    CHECK(layers[1].advection == std::optional<Advection>(Advection::Bfecc));
+    CHECK_FALSE(layers[1].interpolation.has_value());
+    CHECK(layers[3].interpolation == std::optional<Interpolation>(Interpolation::MonotoneCubic));
+    CHECK_FALSE(layers[3].advection.has_value());
+    CHECK_FALSE((layers[0].advection || layers[0].interpolation || layers[2].advection || layers[2].interpolation));
+    // A layer that names the grid's own scheme keeps it (written back, not dropped).
+    const auto same = parse_scene(
+        R"({"grid": {"size": [8, 8], "advection": "bfecc", "layers": [{"name": "a", "advection": "bfecc"}, {"name": "b"}]}})",
+        "same.json");
+    REQUIRE(same.ok());
+    CHECK(same->grid->layers[0].advection == std::optional<Advection>(Advection::Bfecc));
+    CHECK(to_json(*same).find("\"advection\": \"bfecc\"") != to_json(*same).rfind("\"advection\": \"bfecc\""));
+    // Unknown names: the file, the key, the value and what is allowed.
+    const auto bad = parse_scene(R"({"grid": {"size": [8, 8], "layers": [{"name": "a"}, {"name": "b", "advection": "weno"}]}})",
+                                 "bad.json");
+    REQUIRE_FALSE(bad.ok());
+    CHECK(bad.error() == "bad.json: grid.layers[1].advection: \"weno\" is not a known advection scheme; allowed: "
+                         "\"semi_lagrangian\", \"maccormack\" or \"bfecc\"");
+    const auto bad_cubic = parse_scene(R"({"grid": {"size": [8, 8], "layers": [{"name": "a", "interpolation": "cubic"}]}})",
+                                       "bad.json");
+    REQUIRE_FALSE(bad_cubic.ok());
+    CHECK(bad_cubic.error() ==
+          "bad.json: grid.layers[0].interpolation: \"cubic\" is not a known interpolation; allowed: \"linear\" or \"monotone_cubic\"");
+    // The MAC layout refuses a layer's cubic as it refuses the grid's; its linear is fine.
+    const auto mac = parse_scene(
+        R"({"grid": {"size": [8, 8], "layout": "mac", "layers": [{"name": "a", "interpolation": "monotone_cubic"}]}})", "mac.json");
+    REQUIRE_FALSE(mac.ok());
+    CHECK_THAT(mac.error(), Catch::StartsWith("mac.json: grid.layers[0].interpolation: \"monotone_cubic\" with \"layout\": \"mac\""));
+    const auto mac_ok = parse_scene(
+        R"({"grid": {"size": [8, 8], "layout": "mac", "layers": [{"name": "a", "interpolation": "linear", "advection": "maccormack"}]}})",
+        "mac.json");
+    INFO(mac_ok.error());
+    CHECK(mac_ok.ok());
 }
 
 TEST_CASE("particle_domain, neighbour_grid and block_particle_count", "[scene][validate]") {

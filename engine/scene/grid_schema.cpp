@@ -11,15 +11,52 @@ namespace {
 constexpr const char* kInitialAllowed =
     "the path of a float32 .npy file of shape (H+2, W+2) as --dump writes it (relative to the scene file)";
 
-template <class V, class L>
-void layer_schema(V& v, L& layer) {
-    v.keys({"name", "color", "diffusion", "initial", "conserve"});
+using SchemeNames = std::initializer_list<std::pair<std::string_view, Advection>>;
+using InterpolationNames = std::initializer_list<std::pair<std::string_view, Interpolation>>;
+const SchemeNames kSchemes = {
+    {"semi_lagrangian", Advection::SemiLagrangian}, {"maccormack", Advection::MacCormack}, {"bfecc", Advection::Bfecc}};
+const InterpolationNames kInterpolations = {{"linear", Interpolation::Linear},
+                                           {"monotone_cubic", Interpolation::MonotoneCubic}};
+
+// A choice that may be unset (std::optional): written and checked only when set; read over
+// `fallback` (the value it stands in for), then kept.
+template <class V, class O, class E>
+void optional_choice(V& v, std::string_view key, O& opt, E fallback,
+                     std::initializer_list<std::pair<std::string_view, E>> names, std::string_view noun) {
+    if (!opt && !v.has(key)) return;
+    if constexpr (std::is_const_v<O>) {
+        v.choice(key, *opt, names, noun);
+    } else {
+        E e = opt.value_or(fallback);
+        v.choice(key, e, names, noun);
+        opt = e;
+    }
+}
+
+// The staggered kernels (kernels/mac_advect.comp) interpolate bilinearly only.
+template <class V>
+void check_mac_interpolation(const V& v, std::string_view key, Interpolation interpolation, GridLayout layout) {
+    if constexpr (V::kChecking) {
+        if (layout == GridLayout::Mac && interpolation == Interpolation::MonotoneCubic)
+            v.fail(key, v.show(key, std::string("\"monotone_cubic\"")) + " with \"layout\": \"mac\"",
+                   "\"linear\" with \"layout\": \"mac\" (the staggered advection is bilinear only), or "
+                   "\"layout\": \"collocated\"");
+    }
+}
+
+template <class V, class L, class G>
+void layer_schema(V& v, L& layer, const G& g) {
+    v.keys({"name", "color", "diffusion", "initial", "conserve", "advection", "interpolation"});
     v.text("name", layer.name, "a non-empty string unique among the layers", Need::Required);
     v.color("color", layer.color);
     v.number("diffusion", layer.diffusion, at_least(0.0));
     if (!layer.initial.empty() || v.has("initial"))
         v.text("initial", layer.initial, kInitialAllowed);
     v.boolean("conserve", layer.conserve);
+    // The grid's scheme and interpolant unless the layer sets its own; written back only when set.
+    optional_choice(v, "advection", layer.advection, g.advection, kSchemes, "advection scheme");
+    optional_choice(v, "interpolation", layer.interpolation, g.interpolation, kInterpolations, "interpolation");
+    if (layer.interpolation) check_mac_interpolation(v, "interpolation", *layer.interpolation, g.layout);
 }
 
 RefSpec layer_refs(const GridConfig& g) { return {"layer", "grid.layers", names_of(g.layers), true}; }
@@ -96,38 +133,21 @@ void grid_schema(V& v, G& g) {
     v.boolean("pressure_warm_start", g.pressure_warm_start);
     // 0 (off) or a relative residual in (0, 1).
     v.number("pressure_tolerance", g.pressure_tolerance, Bounds{0.0, 1.0, false, true});
-    const std::initializer_list<std::pair<std::string_view, Advection>> schemes = {
-        {"semi_lagrangian", Advection::SemiLagrangian}, {"maccormack", Advection::MacCormack}, {"bfecc", Advection::Bfecc}};
-    v.choice("advection", g.advection, schemes, "advection scheme");
-    // Written and checked only when set; read into the dye's scheme, then kept.
-    if (g.velocity_advection || v.has("velocity_advection")) {
-        if constexpr (std::is_const_v<G>) {
-            v.choice("velocity_advection", *g.velocity_advection, schemes, "advection scheme");
-        } else {
-            Advection a = g.advection;
-            v.choice("velocity_advection", a, schemes, "advection scheme");
-            g.velocity_advection = a;
-        }
-    }
-    v.choice("interpolation", g.interpolation,
-             {{"linear", Interpolation::Linear}, {"monotone_cubic", Interpolation::MonotoneCubic}}, "interpolation");
+    v.choice("advection", g.advection, kSchemes, "advection scheme");
+    // Read into the dye's scheme, then kept; written and checked only when set.
+    optional_choice(v, "velocity_advection", g.velocity_advection, g.advection, kSchemes, "advection scheme");
+    v.choice("interpolation", g.interpolation, kInterpolations, "interpolation");
     v.choice("backtrace", g.backtrace, {{"euler", Backtrace::Euler}, {"rk2", Backtrace::Rk2}}, "back-trace");
     // Written only when not Stam's collocated default, so that existing scenes write as before.
     if (g.layout != GridLayout::Collocated || v.has("layout"))
         v.choice("layout", g.layout, {{"collocated", GridLayout::Collocated}, {"mac", GridLayout::Mac}}, "grid layout");
-    if constexpr (V::kChecking) {
-        // The staggered kernels (kernels/mac_advect.comp) interpolate bilinearly only.
-        if (g.layout == GridLayout::Mac && g.interpolation == Interpolation::MonotoneCubic)
-            v.fail("interpolation", v.show("interpolation", std::string("\"monotone_cubic\"")) + " with \"layout\": \"mac\"",
-                   "\"linear\" with \"layout\": \"mac\" (the staggered advection is bilinear only), or "
-                   "\"layout\": \"collocated\"");
-    }
+    check_mac_interpolation(v, "interpolation", g.interpolation, g.layout);
     // Initial velocity planes, loaded when the simulation is created (a --dump resumed).
     if (!g.initial_u.empty() || v.has("initial_u")) v.text("initial_u", g.initial_u, kInitialAllowed);
     if (!g.initial_v.empty() || v.has("initial_v")) v.text("initial_v", g.initial_v, kInitialAllowed);
     // Layers before the sources, so sources may refer to them by name.
     v.list("layers", g.layers, kMaxDyeLayers, list_of("layer objects", kMaxDyeLayers),
-           [](auto& c, auto& layer, std::size_t) { layer_schema(c, layer); });
+           [&](auto& c, auto& layer, std::size_t) { layer_schema(c, layer, g); });
     if constexpr (V::kChecking) check_names(v, "layers", g.layers, "layers");
     obstacles_schema(v, g.obstacles);
     v.list("emitters", g.emitters, kMaxListEntries, list_of("emitter objects"),

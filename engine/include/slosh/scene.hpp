@@ -87,6 +87,11 @@ struct DyeLayer {
     // Keep the layer's total through each advection (a global rescale after the pass); sources,
     // takes, deposits and diffusion still change it.
     bool conserve = false;
+    // This layer's advection scheme and interpolant where they differ from the grid's
+    // (grid.advection, grid.interpolation; e.g. cheap semi-Lagrangian smoke beside a sharp
+    // BFECC liquid dye); unset = the grid's. Layers that share both advect in one dispatch.
+    std::optional<Advection> advection;
+    std::optional<Interpolation> interpolation;
 };
 
 struct Obstacle {
@@ -148,6 +153,11 @@ struct GridConfig {
     Backtrace backtrace = Backtrace::Euler;                // every field's
     GridLayout layout = GridLayout::Collocated;            // of the velocity
     Advection advection_of_velocity() const { return velocity_advection.value_or(advection); }
+    // Dye layer l's scheme and interpolant: its own (DyeLayer::advection, ::interpolation) or the grid's.
+    Advection advection_of_layer(std::size_t l) const { return layers[l].advection.value_or(advection); }
+    Interpolation interpolation_of_layer(std::size_t l) const {
+        return layers[l].interpolation.value_or(interpolation);
+    }
     // .npy files (as DyeLayer::initial) the velocity planes start from; "" = 0.
     std::string initial_u, initial_v;
     std::vector<DyeLayer> layers;
