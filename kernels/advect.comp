@@ -2,7 +2,8 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
 // Stam's advect: semi-Lagrangian back-trace through (u, v), bilinear interpolation over
-// the fluid taps (solid taps dropped, weights renormalised), every plane of a field.
+// the fluid taps (solid taps dropped, weights renormalised), every plane of a group (`map`:
+// common.glsl group_plane, the same in dst and src).
 #include "common.glsl"
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
 layout(constant_id = 2) const uint PLANES = 1u;
@@ -12,6 +13,7 @@ layout(push_constant) uniform Push {
     Floats src;
     Floats velocity;   // (u, v) planes that trace the cells back
     float dt;
+    uint map;
 } pc;
 #include "grid.glsl"
 
@@ -31,7 +33,7 @@ void main() {
     float w11 = is_solid(c11) ? 0.0 : f.x * f.y;
     float wsum = w00 + w10 + w01 + w11;
     [[unroll]] for (uint p = 0u; p < PLANES; ++p) {
-        int b = int(p) * cells();
+        int b = group_plane(pc.map, p) * cells();
         float value = pc.src.v[b + c];
         if (wsum >= 1e-6)
             value = (w00 * pc.src.v[b + c00] + w10 * pc.src.v[b + c10] + w01 * pc.src.v[b + c01] +

@@ -10,7 +10,8 @@
 // of the trace, sampled bilinearly over the fluid taps), A^R forward. The
 // clamp is to the four bilinear taps of src around the back trace. Near solids (a solid tap
 // in either 2x2 the stage reads) the stage falls back: to A(src) for MACCORMACK and
-// BFECC_FINAL, to src for BFECC_MID. The cubic interpolant falls back to bilinear (renormalised
+// BFECC_FINAL, to src for BFECC_MID. A dispatch advects one group of planes (the layers that
+// share a scheme and interpolant); each buffer has its plane map (common.glsl group_plane). The cubic interpolant falls back to bilinear (renormalised
 // over the fluid taps, as advect.comp) when one of its 16 taps is solid.
 #include "common.glsl"
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
@@ -25,6 +26,7 @@ layout(push_constant) uniform Push {
     Floats aux;        // A(phi^n), or the BFECC_MID field (unused by FORWARD)
     Floats velocity;   // (u, v) planes that trace the cells
     float dt;
+    uint src_map, dst_map, aux_map;   // plane p of the group in each buffer (common.glsl group_plane)
 } pc;
 #include "grid.glsl"
 
@@ -132,30 +134,30 @@ void main() {
     Taps ahead = back;
     if (STAGE == STAGE_MACCORMACK || STAGE == STAGE_BFECC_MID) ahead = taps_at(trace(ij, c, 1.0));
     [[unroll]] for (uint p = 0u; p < PLANES; ++p) {
-        int b = int(p) * cells();
+        int b = group_plane(pc.src_map, p) * cells(), ba = group_plane(pc.aux_map, p) * cells();
         float phi = pc.src.v[b + c];
         float value;
         if (STAGE == STAGE_FORWARD) {
             value = interpolate(pc.src, b, back, phi);
         } else if (STAGE == STAGE_MACCORMACK) {
-            float forward = pc.aux.v[b + c];
+            float forward = pc.aux.v[ba + c];
             value = forward;
             if (back.fluid4 && ahead.fluid4) {
                 vec2 range = tap_range(pc.src, b, back);
-                value = clamp(forward + 0.5 * (phi - interpolate(pc.aux, b, ahead, forward)), range.x, range.y);
+                value = clamp(forward + 0.5 * (phi - interpolate(pc.aux, ba, ahead, forward)), range.x, range.y);
             }
         } else if (STAGE == STAGE_BFECC_MID) {
             value = phi;
-            if (ahead.fluid4) value = phi + 0.5 * (phi - interpolate(pc.aux, b, ahead, pc.aux.v[b + c]));
+            if (ahead.fluid4) value = phi + 0.5 * (phi - interpolate(pc.aux, ba, ahead, pc.aux.v[ba + c]));
         } else {
             if (back.fluid4) {
                 vec2 range = tap_range(pc.src, b, back);
-                value = clamp(interpolate(pc.aux, b, back, pc.aux.v[b + c]), range.x, range.y);
+                value = clamp(interpolate(pc.aux, ba, back, pc.aux.v[ba + c]), range.x, range.y);
             } else {
                 value = interpolate(pc.src, b, back, phi);
             }
         }
-        pc.dst.v[b + c] = value;
+        pc.dst.v[group_plane(pc.dst_map, p) * cells() + c] = value;
         check_finite(value);
     }
 }

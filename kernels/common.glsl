@@ -19,6 +19,10 @@ layout(buffer_reference, std430, buffer_reference_align = 4) buffer Status {
     uint pad0, pad1;
 };
 
+// The advection kernels' plane maps (engine/grid/push.hpp kIdentityPlanes): plane p of a
+// group of planes advected alike is plane (map >> 4p) & 15 of a buffer.
+int group_plane(uint map, uint p) { return int((map >> (4u * p)) & 15u); }
+
 // The first members of every grid kernel's push constants (mirrored by
 // engine/grid/push.hpp GridHeader).
 #define GRID_HEADER Uints solid; Status status; int W; int H; float h; uint tag;

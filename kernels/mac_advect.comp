@@ -4,8 +4,9 @@
 // Advection on the staggered (MAC) layout (docs/kernels.md "MAC layout"), one stage of
 // advect_hq.comp's schemes per dispatch (FORWARD, MACCORMACK, BFECC_MID, BFECC_FINAL; the
 // semi-Lagrangian step is FORWARD alone), bilinear only.
-//   FACES 0: a cell-centred field (dye layers) traced from the cell centres;
-//   FACES 1: the u, v face planes (self-advection), each traced from its own face.
+//   FACES 0: a cell-centred field (dye layers) traced from the cell centres, one group of planes
+//            per dispatch (each buffer's plane map: common.glsl group_plane);
+//   FACES 1: the u, v face planes (self-advection), each traced from its own face (maps unused).
 // The velocity at a point is each face plane sampled bilinearly at the point (mac.glsl's
 // offsets; the face range clamped, taps inside solids dropped, weights renormalised; the faces
 // on a solid's boundary hold 0 and count). A face plane is sampled the same way; a cell field as
@@ -24,7 +25,7 @@ layout(push_constant) uniform Push {
     Floats aux;        // A(phi^n), or the BFECC_MID field (unused by FORWARD)
     Floats velocity;   // u, v face planes that trace the points
     float dt;
-    uint pad;
+    uint src_map, dst_map, aux_map;   // FACES 0: plane p of the group in each buffer
 } pc;
 #include "grid.glsl"
 #include "mac.glsl"
@@ -100,23 +101,23 @@ vec2 trace(vec2 g, vec2 vel, float dir) {
     return clamp_domain(g + dir * (pc.dt * vel / pc.h));
 }
 
-// The stage's value at point k of plane base, given its back and ahead taps.
-float stage_value(int base, int k, Taps back, Taps ahead) {
+// The stage's value at point k of src plane base (aux plane abase), given its back and ahead taps.
+float stage_value(int base, int abase, int k, Taps back, Taps ahead) {
     float phi = pc.src.v[base + k];
     if (STAGE == STAGE_FORWARD) return interpolate(pc.src, base, back, phi);
     if (STAGE == STAGE_MACCORMACK) {
-        float forward = pc.aux.v[base + k];
+        float forward = pc.aux.v[abase + k];
         if (!(back.fluid4 && ahead.fluid4)) return forward;
         vec2 range = tap_range(pc.src, base, back);
-        return clamp(forward + 0.5 * (phi - interpolate(pc.aux, base, ahead, forward)), range.x, range.y);
+        return clamp(forward + 0.5 * (phi - interpolate(pc.aux, abase, ahead, forward)), range.x, range.y);
     }
     if (STAGE == STAGE_BFECC_MID) {
         if (!ahead.fluid4) return phi;
-        return phi + 0.5 * (phi - interpolate(pc.aux, base, ahead, pc.aux.v[base + k]));
+        return phi + 0.5 * (phi - interpolate(pc.aux, abase, ahead, pc.aux.v[abase + k]));
     }
     if (!back.fluid4) return interpolate(pc.src, base, back, phi);
     vec2 range = tap_range(pc.src, base, back);
-    return clamp(interpolate(pc.aux, base, back, pc.aux.v[base + k]), range.x, range.y);
+    return clamp(interpolate(pc.aux, abase, back, pc.aux.v[abase + k]), range.x, range.y);
 }
 
 const bool AHEAD = STAGE == STAGE_MACCORMACK || STAGE == STAGE_BFECC_MID;
@@ -135,7 +136,7 @@ void main() {
                 Taps back = taps_face(trace(g, vel, -1.0), axis);
                 Taps ahead = back;
                 if (AHEAD) ahead = taps_face(trace(g, vel, 1.0), axis);
-                value = stage_value(base, c, back, ahead);
+                value = stage_value(base, base, c, back, ahead);
             }
             pc.dst.v[base + c] = value;
             check_finite(value);
@@ -149,9 +150,8 @@ void main() {
     Taps ahead = back;
     if (AHEAD) ahead = taps_cell(trace(g, vel, 1.0));
     [[unroll]] for (uint p = 0u; p < PLANES; ++p) {
-        int base = int(p) * cells();
-        float value = stage_value(base, c, back, ahead);
-        pc.dst.v[base + c] = value;
+        float value = stage_value(group_plane(pc.src_map, p) * cells(), group_plane(pc.aux_map, p) * cells(), c, back, ahead);
+        pc.dst.v[group_plane(pc.dst_map, p) * cells() + c] = value;
         check_finite(value);
     }
 }

@@ -452,10 +452,12 @@ void GridSolver<T>::step() {
         vel_step(g_, u, v, T(cfg_.viscosity), dt_, cfg_.diffusion_iterations,
                  cfg_.pressure_iterations, cfg_.solver, cfg_.pressure_warm_start ? &pressure[0] : nullptr,
                  cfg_.pressure_warm_start ? &pressure[1] : nullptr, AdvectScheme{cfg_.advection_of_velocity(), cfg_.interpolation, cfg_.backtrace});
-    // 3. Density step per layer, advected by the new velocity.
+    // 3. Density step per layer, advected by the new velocity with the layer's own scheme and
+    //    interpolant (grid.layers[i].advection, .interpolation; the grid's when unset).
     for (std::size_t l = 0; l < dye.size(); ++l)
-        dens_step(g_, dye[l], u, v, T(cfg_.layers[l].diffusion), dt_, cfg_.diffusion_iterations,
-                  cfg_.solver, moving_, AdvectScheme{cfg_.advection, cfg_.interpolation, cfg_.backtrace}, cfg_.layers[l].conserve);
+        dens_step(g_, dye[l], u, v, T(cfg_.layers[l].diffusion), dt_, cfg_.diffusion_iterations, cfg_.solver, moving_,
+                  AdvectScheme{cfg_.advection_of_layer(l), cfg_.interpolation_of_layer(l), cfg_.backtrace},
+                  cfg_.layers[l].conserve);
     ++steps_;
     t_ = T(steps_) * dt_;
 }

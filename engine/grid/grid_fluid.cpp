@@ -21,10 +21,11 @@ bool any_diffusion(const GridConfig& cfg) {
     return std::any_of(cfg.layers.begin(), cfg.layers.end(), [](const DyeLayer& l) { return l.diffusion > 0; });
 }
 
-// Stam's semi-Lagrangian bilinear Euler advect (advect.comp): the default and the reference mode.
-bool stam_advection(const GridConfig& cfg, Advection scheme) {
-    return scheme == Advection::SemiLagrangian && cfg.interpolation == Interpolation::Linear &&
-           cfg.backtrace == Backtrace::Euler;
+// The dye layers that advect with MacCormack or BFECC: their planes need the scratch buffer.
+std::size_t sharp_layers(const GridConfig& cfg) {
+    std::size_t n = 0;
+    for (std::size_t l = 0; l < cfg.layers.size(); ++l) n += cfg.advection_of_layer(l) != Advection::SemiLagrangian;
+    return n;
 }
 
 std::uint32_t conserve_mask(const GridConfig& cfg) {
@@ -52,9 +53,16 @@ frame::MemoryNeed GridFluid::memory_need(const GridConfig& g) {
     const std::size_t cells = std::size_t(g.width + 2) * std::size_t(g.height + 2);
     std::size_t planes = 1;   // solid mask
     if (g.has_velocity() || any_diffusion(g)) planes += 1;   // the solver sweeps' flags
-    if (g.has_velocity()) planes += 2 * 3 + 2 + 1 + (g.pressure_warm_start ? 2 : 0);
+    const bool jacobi = g.solver == Solver::Jacobi;   // Jacobi diffusion: a third buffer of every plane
+    if (g.has_velocity()) {
+        const bool third = (jacobi && g.viscosity > 0) || g.advection_of_velocity() != Advection::SemiLagrangian;
+        planes += 2 * (third ? 3 : 2) + 2 + 1 + (g.pressure_warm_start ? 2 : 0);
+    }
     if (g.has_velocity() && g.layout == GridLayout::Mac && g.viscosity > 0) planes += 2;   // face flags
-    planes += g.layers.size() * 3;
+    // The dye: two buffers of every layer, and a third of every layer (Jacobi diffusion) or of
+    // the MacCormack/BFECC layers only (their scratch).
+    planes += g.layers.size() * 2 +
+              ((jacobi && any_diffusion(g)) ? g.layers.size() : (g.has_velocity() ? sharp_layers(g) : 0));
     std::size_t bytes = planes * cells * sizeof(float);
     if (g.has_velocity() && g.solver == Solver::Multigrid) bytes += Multigrid::device_bytes(g.width, g.height);
     if (g.has_velocity() && conserve_mask(g) != 0) bytes += conserve_rows(g) * 2 * g.layers.size() * sizeof(float);
@@ -106,16 +114,22 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
     }
 
     if (cfg.has_velocity()) {
-        velocity_ = make_field(2, cfg.viscosity > 0, true, mac() ? kScalar : (kU | (kV << 2)), 0,
-                               cfg.advection_of_velocity(), mac());
-        pressure_fields_[0] = make_field(1, false, false, kScalar);
-        if (cfg.pressure_warm_start) pressure_fields_[1] = make_field(1, false, false, kScalar);
-        divergence_field_ = make_field(1, false, false, kScalar);
+        const Scheme velocity{cfg.advection_of_velocity(), cfg.interpolation};
+        velocity_ = make_field(2, cfg.viscosity > 0, {velocity, velocity}, mac() ? kScalar : (kU | (kV << 2)), 0, mac());
+        pressure_fields_[0] = make_field(1, false, {}, kScalar);
+        if (cfg.pressure_warm_start) pressure_fields_[1] = make_field(1, false, {}, kScalar);
+        divergence_field_ = make_field(1, false, {}, kScalar);
         divergence_field_.buffers.resize(1);
     }
-    if (!cfg.layers.empty())
-        dye_ = make_field(int(cfg.layers.size()), any_diffusion(cfg), cfg.has_velocity(), kScalar,
-                          cfg.has_velocity() ? conserve_mask(cfg) : 0, cfg.advection);
+    if (!cfg.layers.empty()) {
+        // Each layer's own scheme and interpolant (grid.layers[i].advection, .interpolation).
+        std::vector<Scheme> schemes;
+        if (cfg.has_velocity())
+            for (std::size_t l = 0; l < cfg.layers.size(); ++l)
+                schemes.push_back({cfg.advection_of_layer(l), cfg.interpolation_of_layer(l)});
+        dye_ = make_field(int(cfg.layers.size()), any_diffusion(cfg), schemes, kScalar,
+                          cfg.has_velocity() ? conserve_mask(cfg) : 0);
+    }
 
     std::vector<glm::vec3> colors;
     for (const DyeLayer& l : cfg.layers) colors.push_back(l.color);
@@ -155,38 +169,53 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
 
 GridFluid::~GridFluid() = default;
 
-GridFluid::Field GridFluid::make_field(int planes, bool diffuses, bool advects, std::uint32_t kinds,
-                                       std::uint32_t conserve, Advection scheme, bool faces) {
+GridFluid::Field GridFluid::make_field(int planes, bool diffuses, const std::vector<Scheme>& schemes,
+                                       std::uint32_t kinds, std::uint32_t conserve, bool faces) {
     Field f;
     f.planes = planes;
-    f.scheme = scheme;
+    const bool advects = !schemes.empty();
     std::vector<std::uint32_t> constants{std::uint32_t(planes), kinds};
     if (faces) constants.push_back(1u);   // diffuse.comp FACE_FLAGS
     if (diffuses) f.diffuse = std::make_unique<gpu::Kernel>(ctx_, "diffuse", sizeof(DiffusePush), kLocal, kLocal, constants);
-    const bool stam = stam_advection(cfg_, scheme) && !mac();
-    if (advects && stam)
-        f.advect = std::make_unique<gpu::Kernel>(ctx_, "advect", sizeof(AdvectPush), kLocal, kLocal,
-                                                 std::vector<std::uint32_t>{std::uint32_t(planes)});
-    if (advects && mac()) {
-        // Every scheme's stages on the staggered layout (bilinear only: the schema refuses cubic).
-        const std::uint32_t rk2 = cfg_.backtrace == Backtrace::Rk2 ? 1u : 0u;
-        std::vector<AdvectStage> used{kForward};
-        if (scheme == Advection::MacCormack) used.push_back(kMacCormack);
-        if (scheme == Advection::Bfecc) used.insert(used.end(), {kBfeccMid, kBfeccFinal});
-        for (AdvectStage st : used)
-            f.stages[st] = std::make_unique<gpu::Kernel>(
-                ctx_, "mac_advect", sizeof(AdvectHqPush), kLocal, kLocal,
-                std::vector<std::uint32_t>{std::uint32_t(planes), faces ? 1u : 0u, st, rk2});
+    // The planes that share a scheme and interpolant, in order of their first plane; the
+    // sharp groups' planes follow each other in the scratch buffer.
+    int scratch = 0;
+    for (int p = 0; p < int(schemes.size()); ++p) {
+        auto same = [&](const AdvectGroup& g) { return g.scheme == schemes[std::size_t(p)]; };
+        auto it = std::find_if(f.groups.begin(), f.groups.end(), same);
+        if (it == f.groups.end()) {
+            f.groups.emplace_back();
+            it = std::prev(f.groups.end());
+            it->scheme = schemes[std::size_t(p)];
+        }
+        it->map |= std::uint32_t(p) << (4 * it->planes);
+        ++it->planes;
     }
-    if (advects && !stam && !mac()) {
-        const std::uint32_t cubic = cfg_.interpolation == Interpolation::MonotoneCubic ? 1u : 0u;
-        const std::uint32_t rk2 = cfg_.backtrace == Backtrace::Rk2 ? 1u : 0u;
+    const std::uint32_t rk2 = cfg_.backtrace == Backtrace::Rk2 ? 1u : 0u;
+    for (AdvectGroup& g : f.groups) {
+        if (g.planes == planes) g.map = kIdentityPlanes;   // every plane, in order
+        if (g.sharp()) {
+            g.scratch_first = scratch;
+            scratch += g.planes;
+        }
+        const auto n = std::uint32_t(g.planes);
+        // Stam's semi-Lagrangian bilinear Euler advect (advect.comp): the default and the reference mode.
+        const bool stam = !mac() && g.scheme == Scheme{} && cfg_.backtrace == Backtrace::Euler;
+        if (stam) {
+            g.advect = std::make_unique<gpu::Kernel>(ctx_, "advect", sizeof(AdvectPush), kLocal, kLocal,
+                                                     std::vector<std::uint32_t>{n});
+            continue;
+        }
         std::vector<AdvectStage> used{kForward};
-        if (scheme == Advection::MacCormack) used.push_back(kMacCormack);
-        if (scheme == Advection::Bfecc) used.insert(used.end(), {kBfeccMid, kBfeccFinal});
+        if (g.scheme.advection == Advection::MacCormack) used.push_back(kMacCormack);
+        if (g.scheme.advection == Advection::Bfecc) used.insert(used.end(), {kBfeccMid, kBfeccFinal});
+        // The staggered layout's stages are bilinear only (the schema refuses cubic there).
+        const std::uint32_t cubic = g.scheme.interpolation == Interpolation::MonotoneCubic ? 1u : 0u;
         for (AdvectStage st : used)
-            f.stages[st] = std::make_unique<gpu::Kernel>(ctx_, "advect_hq", sizeof(AdvectHqPush), kLocal, kLocal,
-                                                         std::vector<std::uint32_t>{std::uint32_t(planes), cubic, st, rk2});
+            g.stages[st] = mac() ? std::make_unique<gpu::Kernel>(ctx_, "mac_advect", sizeof(AdvectHqPush), kLocal, kLocal,
+                                                                 std::vector<std::uint32_t>{n, faces ? 1u : 0u, st, rk2})
+                                 : std::make_unique<gpu::Kernel>(ctx_, "advect_hq", sizeof(AdvectHqPush), kLocal, kLocal,
+                                                                 std::vector<std::uint32_t>{n, cubic, st, rk2});
     }
     if (advects && conserve != 0) {
         f.conserve = conserve;
@@ -195,12 +224,18 @@ GridFluid::Field GridFluid::make_field(int planes, bool diffuses, bool advects, 
         f.conserve_scale = std::make_unique<gpu::Kernel>(ctx_, "conserve_scale", sizeof(ConserveScalePush), 256, 1, c);
         f.partials.emplace(ctx_, conserve_rows(cfg_) * 2 * std::size_t(planes) * sizeof(float));
     }
-    // Jacobi diffusion needs x0 and two iterates, MacCormack and BFECC phi^n and two
-    // intermediates; everything else ping-pongs between two.
-    const bool three = (diffuses && cfg_.solver == Solver::Jacobi) ||
-                       (advects && scheme != Advection::SemiLagrangian);
-    const std::size_t bytes = std::size_t(planes) * std::size_t(cells()) * sizeof(float);
-    for (int k = 0; k < (three ? 3 : 2); ++k) f.buffers.emplace_back(ctx_, bytes);
+    // Jacobi diffusion needs x0 and two iterates (three buffers of every plane), MacCormack and
+    // BFECC phi^n, the result and one intermediate (a third buffer of their groups' planes
+    // only); everything else ping-pongs between two.
+    const std::size_t plane_bytes = std::size_t(cells()) * sizeof(float);
+    const std::size_t bytes = std::size_t(planes) * plane_bytes;
+    for (int k = 0; k < 2; ++k) f.buffers.emplace_back(ctx_, bytes);
+    if (diffuses && cfg_.solver == Solver::Jacobi) {
+        f.buffers.emplace_back(ctx_, bytes);
+    } else if (scratch > 0) {
+        f.buffers.emplace_back(ctx_, std::size_t(scratch) * plane_bytes);
+        f.compact_scratch = scratch < planes;
+    }
     ctx_.run_now([&](VkCommandBuffer cmd) {
         for (const gpu::Buffer& b : f.buffers) vkCmdFillBuffer(cmd, b.handle(), 0, VK_WHOLE_SIZE, 0);
     });
@@ -585,33 +620,44 @@ GridFluid::PressureStop GridFluid::pressure_stop(int projection) const {
 
 void GridFluid::record_advect(gpu::Recorder& rec, Field& f, const Field& by) {
     const auto W = std::uint32_t(cfg_.width), H = std::uint32_t(cfg_.height);
-    const int n = int(f.buffers.size());
-    const int src = f.cur, a = (src + 1) % n, b = (src + 2) % n;
+    // phi^n in src; every group's result in a; the sharp groups' intermediate in the scratch
+    // buffer (all planes with Jacobi diffusion, else only theirs, compact: see make_field).
+    const int src = f.cur;
+    int a = 1 - src, scratch = 2;
+    if (!f.compact_scratch && f.buffers.size() == 3) a = (src + 1) % 3, scratch = (src + 2) % 3;
     auto address = [&](int k) { return f.buffers[std::size_t(k)].address(); };
     // Self-advection traces with the field itself (its current buffer, phi^n in every stage),
     // as Stam's advect(u, u0, u0, v0).
     const VkDeviceAddress velocity = by.current().address();
-    if (f.advect) {
-        AdvectPush p{header(rec), address(a), address(src), velocity, dt_};
-        rec.dispatch(*f.advect, W, H, p);
-        f.cur = a;
-    } else {
-        auto stage = [&](AdvectStage st, int dst, int aux) {
-            AdvectHqPush p{header(rec), address(dst), address(src), address(aux), velocity, dt_, 0};
-            rec.dispatch(*f.stages[st], W, H, p);
+    for (const AdvectGroup& g : f.groups) {
+        if (g.advect) {
+            rec.dispatch(*g.advect, W, H, AdvectPush{header(rec), address(a), address(src), velocity, dt_, g.map});
+            continue;
+        }
+        // The group's planes in the scratch buffer: its own compact run, or where they lie.
+        const VkDeviceAddress scratch_at =
+            f.compact_scratch ? address(scratch) + std::size_t(g.scratch_first) * std::size_t(cells()) * sizeof(float)
+                              : (f.buffers.size() == 3 ? address(scratch) : 0);
+        const std::uint32_t scratch_map = f.compact_scratch ? kIdentityPlanes : g.map;
+        enum Where { Result, Scratch };
+        auto stage = [&](AdvectStage st, Where dst, Where aux) {
+            AdvectHqPush p{header(rec), dst == Result ? address(a) : scratch_at, address(src),
+                           aux == Result ? address(a) : scratch_at, velocity, dt_, g.map,
+                           dst == Result ? g.map : scratch_map, aux == Result ? g.map : scratch_map};
+            rec.dispatch(*g.stages[st], W, H, p);
         };
-        stage(kForward, a, src);                     // A = A(phi^n)
-        if (f.scheme == Advection::MacCormack) {
-            stage(kMacCormack, b, a);                // B = limited MacCormack
-            f.cur = b;
-        } else if (f.scheme == Advection::Bfecc) {
-            stage(kBfeccMid, b, a);                  // B = phi~
-            stage(kBfeccFinal, a, b);                // A = limited A(phi~)
-            f.cur = a;
+        if (g.scheme.advection == Advection::MacCormack) {
+            stage(kForward, Scratch, Result);    // S = A(phi^n) (aux unused)
+            stage(kMacCormack, Result, Scratch); // A = limited MacCormack
+        } else if (g.scheme.advection == Advection::Bfecc) {
+            stage(kForward, Result, Result);     // A = A(phi^n)
+            stage(kBfeccMid, Scratch, Result);   // S = phi~
+            stage(kBfeccFinal, Result, Scratch); // A = limited A(phi~)
         } else {
-            f.cur = a;                               // semi-Lagrangian: cubic or RK2
+            stage(kForward, Result, Result);     // semi-Lagrangian: cubic or RK2
         }
     }
+    if (!f.groups.empty()) f.cur = a;
     if (f.conserve != 0) {
         const auto threads = std::uint32_t(conserve_threads(cfg_));
         const auto rows = std::uint32_t(conserve_rows(cfg_));

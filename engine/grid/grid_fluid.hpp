@@ -127,14 +127,35 @@ private:
     // One field (one or more planes of (W+2)*(H+2) floats) with the buffers its passes
     // ping-pong between, and its pipeline variants (plane count and kinds specialised).
     // buffers[cur] holds the field; the others are scratch.
+    // How a plane is advected: the scheme and the interpolant (grid.advection and
+    // grid.interpolation, or a dye layer's own).
+    struct Scheme {
+        Advection advection = Advection::SemiLagrangian;
+        Interpolation interpolation = Interpolation::Linear;
+        bool operator==(const Scheme&) const = default;
+    };
+    // The planes of a field that advect alike: one dispatch per stage for all of them. Plane p
+    // of the group is plane (map >> 4p) & 15 of the field (the kernels' plane maps); a field
+    // with one scheme is one group, map kIdentityPlanes.
+    struct AdvectGroup {
+        Scheme scheme;
+        int planes = 0;
+        std::uint32_t map = 0;
+        int scratch_first = 0;   // MacCormack, BFECC: its planes' first in a compact scratch buffer
+        std::unique_ptr<gpu::Kernel> advect;   // Stam's advect.comp, or null
+        // The stages of advect_hq.comp (mac_advect.comp) the scheme uses (AdvectStage order; null otherwise).
+        std::array<std::unique_ptr<gpu::Kernel>, 4> stages;
+        bool sharp() const { return scheme.advection != Advection::SemiLagrangian; }
+    };
     struct Field {
         int planes = 0;
-        Advection scheme = Advection::SemiLagrangian;   // how it is advected, when it is
-        std::vector<gpu::Buffer> buffers;   // 2, or 3 for Jacobi diffusion
+        // buffers[0], [1] hold every plane; [2], when there is one, every plane too with Jacobi
+        // diffusion, else only the MacCormack/BFECC groups' planes (their scratch, compact).
+        std::vector<gpu::Buffer> buffers;
+        bool compact_scratch = false;
         int cur = 0;
-        std::unique_ptr<gpu::Kernel> diffuse, advect;   // null when the field never does that
-        // The stages of advect_hq.comp the scheme uses (AdvectStage order; null otherwise).
-        std::array<std::unique_ptr<gpu::Kernel>, 4> stages;
+        std::unique_ptr<gpu::Kernel> diffuse;   // null when the field never diffuses
+        std::vector<AdvectGroup> groups;        // empty when the field never advects
         // The conservative correction: planes in `conserve` (bit per plane) keep their total.
         std::uint32_t conserve = 0;
         std::unique_ptr<gpu::Kernel> conserve_sum, conserve_scale;
@@ -177,10 +198,11 @@ private:
     void record_advect(gpu::Recorder& rec, Field& f, const Field& by);
     GridHeader header(const gpu::Recorder& rec) const;
     std::array<float, 8> dye_coefficients() const;
-    // `faces`: the MAC velocity (mac_advect.comp's face mode, the face flags' diffusion); a
-    // field that advects under the MAC layout always uses mac_advect.comp.
-    Field make_field(int planes, bool diffuses, bool advects, std::uint32_t kinds, std::uint32_t conserve = 0,
-                     Advection scheme = Advection::SemiLagrangian, bool faces = false);
+    // `schemes`: each plane's (empty: the field never advects). `faces`: the MAC velocity
+    // (mac_advect.comp's face mode, the face flags' diffusion); a field that advects under the
+    // MAC layout always uses mac_advect.comp.
+    Field make_field(int planes, bool diffuses, const std::vector<Scheme>& schemes, std::uint32_t kinds,
+                     std::uint32_t conserve = 0, bool faces = false);
     template <class Self>
     static auto& field_of(Self& self, FieldId id);
     const Field& field(FieldId id) const;

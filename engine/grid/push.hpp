@@ -76,12 +76,17 @@ struct SubtractGradientPush {
 };
 static_assert(sizeof(SubtractGradientPush) == 48);
 
+// A group of planes advected alike: plane p of the group is plane (map >> 4p) & 15 of the
+// buffer (kernels/common.glsl group_plane); kIdentityPlanes: plane p.
+inline constexpr std::uint32_t kIdentityPlanes = 0x76543210u;
+
 struct AdvectPush {
     GridHeader g;
     VkDeviceAddress dst, src, velocity;
     float dt;
+    std::uint32_t map;   // of dst and src
 };
-static_assert(offsetof(AdvectPush, dt) == 56);
+static_assert(offsetof(AdvectPush, dt) == 56 && offsetof(AdvectPush, map) == 60 && sizeof(AdvectPush) == 64);
 
 // advect_hq.comp: one stage of the sharper schemes.
 enum AdvectStage : std::uint32_t { kForward = 0, kMacCormack = 1, kBfeccMid = 2, kBfeccFinal = 3 };
@@ -89,9 +94,9 @@ struct AdvectHqPush {
     GridHeader g;
     VkDeviceAddress dst, src, aux, velocity;
     float dt;
-    std::uint32_t pad;
+    std::uint32_t src_map, dst_map, aux_map;   // each buffer's plane map (kIdentityPlanes: plane p)
 };
-static_assert(offsetof(AdvectHqPush, dt) == 64 && sizeof(AdvectHqPush) == 72);
+static_assert(offsetof(AdvectHqPush, dt) == 64 && offsetof(AdvectHqPush, aux_map) == 76 && sizeof(AdvectHqPush) == 80);
 
 struct ConserveSumPush {
     GridHeader g;

@@ -110,6 +110,60 @@ TEST_CASE("memory is allocated only for what the scene names", "[passes][grid]")
     CHECK((*defaults)->device_bytes() == cells + 2 * 3 * cells + 2 * 2 * cells + cells + 2 * 3 * cells + cells + 176);
 }
 
+TEST_CASE("a scheme per dye layer: one scheme costs the dispatches it always did, a mixed scene one group per scheme, and only the sharp layers get a scratch plane",
+          "[passes][grid][per_layer]") {
+    SceneConfig scene;
+    GridConfig cfg;
+    apply_grid_preset(cfg, GridPreset::Stam2003);
+    cfg.width = cfg.height = 32;
+    cfg.layers = {{"a", {1, 1, 1}, 0.0f}, {"b", {1, 0, 0}, 0.0f}, {"c", {0, 0, 1}, 0.0f}};
+    cfg.layers[1].conserve = true;
+    cfg.emitters = {dormant_force()};
+    // The dispatches of one step's dye advection (the frame profile's "advect_dye") and the
+    // device bytes.
+    auto measure = [&](const GridConfig& g) {
+        scene.grid = g;
+        auto sim = Simulation::create(scene, {.validation = true, .profile = true, .render_width = 8, .render_height = 8});
+        REQUIRE(sim);
+        for (int f = 0; f < 3; ++f) (*sim)->advance(false);
+        (*sim)->finish();
+        CHECK((*sim)->validation_messages() == 0);
+        double dispatches = -1;
+        for (const PassProfile& p : (*sim)->profile().passes)
+            if (p.name == "advect_dye") dispatches = p.median_dispatches / scene.time.steps_per_frame;
+        return std::make_pair(dispatches, (*sim)->device_bytes());
+    };
+    const std::size_t plane = 34 * 34 * 4;
+    // grid.advection "bfecc" for every layer: 3 stages + the conservative correction's 2.
+    GridConfig bfecc = cfg;
+    bfecc.advection = Advection::Bfecc;
+    const auto [uniform, uniform_bytes] = measure(bfecc);
+    CHECK(uniform == 5);
+    // The same scheme given per layer over a semi-Lagrangian grid: the same dispatches.
+    GridConfig per_layer = cfg;
+    for (DyeLayer& l : per_layer.layers) l.advection = Advection::Bfecc;
+    const auto [spelled, spelled_bytes] = measure(per_layer);
+    CHECK(spelled == uniform);
+    // Stam's grid: 1 dispatch + 2; a second layer on its own scheme adds its group's stages.
+    const auto [stam, stam_bytes] = measure(cfg);
+    CHECK(stam == 3);
+    GridConfig mixed = cfg;
+    mixed.layers[1].advection = Advection::Bfecc;
+    const auto [two, two_bytes] = measure(mixed);
+    CHECK(two == 1 + 3 + 2);
+    mixed.layers[2].advection = Advection::MacCormack;
+    mixed.layers[2].interpolation = Interpolation::MonotoneCubic;
+    const auto [three, three_bytes] = measure(mixed);
+    CHECK(three == 1 + 3 + 2 + 2);
+    // Memory: the dye's two buffers hold 3 planes each; the scratch holds only the sharp layers'
+    // planes (1, then 2), the velocity has no third buffer (semi-Lagrangian) in every scene but
+    // the first two.
+    CHECK(two_bytes == stam_bytes + plane);
+    CHECK(three_bytes == stam_bytes + 2 * plane);
+    CHECK(spelled_bytes == uniform_bytes - 2 * plane);   // velocity semi-Lagrangian: no third buffer of 2 planes
+    CHECK(uniform_bytes == stam_bytes + 3 * plane + 2 * plane);
+}
+
 TEST_CASE("the same scene gives identical frames", "[determinism][grid]") {
     auto dyes = load_scene(std::filesystem::path(SLOSH_SOURCE_DIR) / "scenes" / "dyes.json");
     REQUIRE(dyes);
