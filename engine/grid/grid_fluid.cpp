@@ -15,6 +15,7 @@ namespace slosh::grid {
 
 namespace {
 constexpr std::uint32_t kLocal = 16;   // 16x16 workgroups for every grid kernel
+static_assert(kMaxDyeLayers <= 8, "the advection kernels' plane maps hold 8 planes of 4 bits (push.hpp kIdentityPlanes)");
 constexpr std::size_t kControlBytes = 2 * 4 * sizeof(std::uint32_t);   // the stop's words, per projection 4
 
 bool any_diffusion(const GridConfig& cfg) {
