@@ -3,7 +3,7 @@
 #extension GL_EXT_control_flow_attributes : require
 // Advection on the staggered (MAC) layout (docs/kernels.md "MAC layout"), one stage of
 // advect_hq.comp's schemes per dispatch (FORWARD, MACCORMACK, BFECC_MID, BFECC_FINAL; the
-// semi-Lagrangian step is FORWARD alone), bilinear only.
+// semi-Lagrangian step is FORWARD alone), bilinear or monotone cubic (CUBIC).
 //   FACES 0: a cell-centred field (dye layers) traced from the cell centres;
 //   FACES 1: the u, v face planes (self-advection), each traced from its own face.
 // The velocity at a point is each face plane sampled bilinearly at the point (mac.glsl's
@@ -11,12 +11,19 @@
 // on a solid's boundary hold 0 and count). A face plane is sampled the same way; a cell field as
 // advect.comp (solid cells dropped). Solid faces are written 0. Near solids (a tap that is not
 // fluid in either 2x2 the stage reads) the stage falls back as advect_hq.comp's.
+// CUBIC: the advected plane (never the tracing velocity) is sampled by advect_hq.comp's
+// monotone cubic (Fritsch-Carlson limited Hermite, rows then the column) over the 4x4 taps
+// around the point on that plane's own lattice: the cell centres for dye, the u or v faces for
+// the face planes. It falls back to the bilinear above when the 4x4 leaves the lattice (cells
+// [0, W+1] x [0, H+1]; faces [0, W] x [0, H]) or one tap is dropped (a solid cell; a face
+// inside the solids). The limiter's clamp stays the 2x2 bilinear taps' range.
 #include "common.glsl"
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
 layout(constant_id = 2) const uint PLANES = 1u;
 layout(constant_id = 3) const uint FACES = 0u;
 layout(constant_id = 4) const uint STAGE = 0u;
 layout(constant_id = 5) const uint RK2 = 0u;     // 1: midpoint back-trace, 0: Euler
+layout(constant_id = 6) const uint CUBIC = 0u;   // 1: monotone cubic, 0: bilinear
 layout(push_constant) uniform Push {
     GRID_HEADER
     Floats dst;
@@ -36,14 +43,17 @@ const uint STAGE_BFECC_FINAL = 3u;
 
 struct Taps {
     int c00;     // storage index of the lower-left tap
+    vec2 f;      // the point's fraction past it
     vec4 w;      // (00, 10, 01, 11), dropped taps 0
     float wsum;
     bool fluid4; // all four taps fluid (cells) or fluid faces
+    bool cubic;  // the 4x4 monotone cubic applies
 };
 
 // Face plane `axis` at grid point p: its index-space point, clamped to the face range
 // [0, W] x [1, H] (u) or [1, W] x [0, H] (v), lower-left tap at most one short of the top.
-Taps taps_face(vec2 p, int axis) {
+// `cubic`: whether the point may take the monotone cubic (never for the tracing velocity).
+Taps taps_face(vec2 p, int axis, bool cubic) {
     vec2 q = p - (axis == 0 ? vec2(0.5, 0.0) : vec2(0.0, 0.5));
     vec2 lo = axis == 0 ? vec2(0.0, 1.0) : vec2(1.0, 0.0);
     vec2 hi = vec2(pc.W, pc.H);
@@ -52,11 +62,19 @@ Taps taps_face(vec2 p, int axis) {
     vec2 f = q - vec2(i0);
     Taps t;
     t.c00 = idx(i0);
+    t.f = f;
     int c10 = t.c00 + 1, c01 = t.c00 + stride(), c11 = c01 + 1;
     t.w = vec4(face_inside(t.c00, axis) ? 0.0 : (1.0 - f.x) * (1.0 - f.y), face_inside(c10, axis) ? 0.0 : f.x * (1.0 - f.y),
                face_inside(c01, axis) ? 0.0 : (1.0 - f.x) * f.y, face_inside(c11, axis) ? 0.0 : f.x * f.y);
     t.wsum = t.w.x + t.w.y + t.w.z + t.w.w;
     t.fluid4 = !(face_solid(t.c00, axis) || face_solid(c10, axis) || face_solid(c01, axis) || face_solid(c11, axis));
+    t.cubic = false;
+    if (CUBIC != 0u && cubic && i0.x >= 1 && i0.y >= 1 && i0.x + 2 <= pc.W && i0.y + 2 <= pc.H) {
+        bool kept = true;
+        [[unroll]] for (int dj = -1; dj <= 2; ++dj)
+            [[unroll]] for (int di = -1; di <= 2; ++di) kept = kept && !face_inside(idx(i0 + ivec2(di, dj)), axis);
+        t.cubic = kept;
+    }
     return t;
 }
 
@@ -66,16 +84,46 @@ Taps taps_cell(vec2 p) {
     vec2 f = p - vec2(i0);
     Taps t;
     t.c00 = idx(i0);
+    t.f = f;
     int c10 = t.c00 + 1, c01 = t.c00 + stride(), c11 = c01 + 1;
     bool s00 = is_solid(t.c00), s10 = is_solid(c10), s01 = is_solid(c01), s11 = is_solid(c11);
     t.w = vec4(s00 ? 0.0 : (1.0 - f.x) * (1.0 - f.y), s10 ? 0.0 : f.x * (1.0 - f.y), s01 ? 0.0 : (1.0 - f.x) * f.y,
                s11 ? 0.0 : f.x * f.y);
     t.wsum = t.w.x + t.w.y + t.w.z + t.w.w;
     t.fluid4 = !(s00 || s10 || s01 || s11);
+    t.cubic = false;
+    if (CUBIC != 0u && i0.x >= 1 && i0.y >= 1 && i0.x + 2 <= pc.W + 1 && i0.y + 2 <= pc.H + 1) {
+        bool fluid = true;
+        [[unroll]] for (int dj = -1; dj <= 2; ++dj)
+            [[unroll]] for (int di = -1; di <= 2; ++di) fluid = fluid && !is_solid(idx(i0 + ivec2(di, dj)));
+        t.cubic = fluid;
+    }
     return t;
 }
 
+// advect_hq.comp's Fritsch-Carlson slope: 0 at an extremum, else the central slope capped at 3x
+// each side's difference.
+float limited_slope(float left, float right) {
+    if (!(left * right > 0.0)) return 0.0;
+    float m = min(abs(left + right) * 0.5, 3.0 * min(abs(left), abs(right)));
+    return right > 0.0 ? m : -m;
+}
+
+float hermite(float f0, float f1, float f2, float f3, float t) {
+    float m1 = limited_slope(f1 - f0, f2 - f1), m2 = limited_slope(f2 - f1, f3 - f2);
+    float t2 = t * t, t3 = t2 * t;
+    return (2.0 * t3 - 3.0 * t2 + 1.0) * f1 + (t3 - 2.0 * t2 + t) * m1 + (3.0 * t2 - 2.0 * t3) * f2 + (t3 - t2) * m2;
+}
+
 float interpolate(Floats x, int base, Taps t, float fallback) {
+    if (t.cubic) {
+        float row[4];
+        [[unroll]] for (int k = 0; k < 4; ++k) {
+            int r = base + t.c00 + (k - 1) * stride() - 1;
+            row[k] = hermite(x.v[r], x.v[r + 1], x.v[r + 2], x.v[r + 3], t.f.x);
+        }
+        return hermite(row[0], row[1], row[2], row[3], t.f.y);
+    }
     if (t.wsum < 1e-6) return fallback;
     int c00 = base + t.c00, c01 = c00 + stride();
     return (t.w.x * x.v[c00] + t.w.y * x.v[c00 + 1] + t.w.z * x.v[c01] + t.w.w * x.v[c01 + 1]) / t.wsum;
@@ -88,8 +136,8 @@ vec2 tap_range(Floats x, int base, Taps t) {
 }
 
 vec2 velocity_at(vec2 p, vec2 fallback) {
-    return vec2(interpolate(pc.velocity, 0, taps_face(p, 0), fallback.x),
-                interpolate(pc.velocity, cells(), taps_face(p, 1), fallback.y));
+    return vec2(interpolate(pc.velocity, 0, taps_face(p, 0, false), fallback.x),
+                interpolate(pc.velocity, cells(), taps_face(p, 1, false), fallback.y));
 }
 
 vec2 clamp_domain(vec2 p) { return clamp(p, vec2(0.5), vec2(pc.W, pc.H) + 0.5); }
@@ -132,9 +180,9 @@ void main() {
             if (!face_solid(c, axis)) {
                 vec2 g = vec2(ij) + (axis == 0 ? vec2(0.5, 0.0) : vec2(0.0, 0.5));
                 vec2 vel = velocity_at(g, vec2(0.0));
-                Taps back = taps_face(trace(g, vel, -1.0), axis);
+                Taps back = taps_face(trace(g, vel, -1.0), axis, true);
                 Taps ahead = back;
-                if (AHEAD) ahead = taps_face(trace(g, vel, 1.0), axis);
+                if (AHEAD) ahead = taps_face(trace(g, vel, 1.0), axis, true);
                 value = stage_value(base, c, back, ahead);
             }
             pc.dst.v[base + c] = value;

@@ -91,18 +91,33 @@ void mac_diffuse(const Grid<T>& g, int axis, Plane<T>& x, const Plane<T>& x0, T 
 namespace {
 
 // The bilinear taps a point reads: lower-left (i0, j0), weights (dropped taps 0), and whether
-// all four are fluid.
+// all four are fluid; and whether the monotone cubic's 4x4 taps (i0 - 1 .. i0 + 2, the same
+// for j) are all kept, with the fraction (s, r) past (i0, j0) it reads.
 template <class T>
 struct Taps {
     int i0 = 0, j0 = 0;
+    T s = 0, r = 0;
     T w[4] = {0, 0, 0, 0};   // (i0, j0), (i0+1, j0), (i0, j0+1), (i0+1, j0+1)
     T wsum = 0;
     bool fluid4 = false;
+    bool cubic = false;
 };
 
-// Face plane `axis` at the point (x, y) in cell units.
+// Whether the 4x4 around (i0, j0) lies in the lattice [lo, hi_i] x [lo, hi_j] and `dropped`
+// drops none of its taps.
+template <class Dropped>
+bool cubic_taps(int i0, int j0, int lo, int hi_i, int hi_j, Dropped dropped) {
+    if (i0 - 1 < lo || j0 - 1 < lo || i0 + 2 > hi_i || j0 + 2 > hi_j) return false;
+    for (int j = j0 - 1; j <= j0 + 2; ++j)
+        for (int i = i0 - 1; i <= i0 + 2; ++i)
+            if (dropped(i, j)) return false;
+    return true;
+}
+
+// Face plane `axis` at the point (x, y) in cell units; `cubic`: the 4x4 on the faces
+// [0, W] x [0, H] when no tap is inside the solids (never for the tracing velocity).
 template <class T>
-Taps<T> face_taps(const Grid<T>& g, int axis, T x, T y) {
+Taps<T> face_taps(const Grid<T>& g, int axis, T x, T y, bool cubic = false) {
     T qx = x - (axis == 0 ? T(0.5) : T(0)), qy = y - (axis == 1 ? T(0.5) : T(0));
     qx = std::clamp(qx, axis == 0 ? T(0) : T(1), T(g.W));
     qy = std::clamp(qy, axis == 1 ? T(0) : T(1), T(g.H));
@@ -110,26 +125,34 @@ Taps<T> face_taps(const Grid<T>& g, int axis, T x, T y) {
     t.i0 = std::min(int(std::floor(qx)), g.W - 1);
     t.j0 = std::min(int(std::floor(qy)), g.H - 1);
     const T s = qx - T(t.i0), r = qy - T(t.j0);
+    t.s = s;
+    t.r = r;
     const T w[4] = {(1 - s) * (1 - r), s * (1 - r), (1 - s) * r, s * r};
+    auto inside = [&](int i, int j) {
+        const int i2 = axis == 0 ? i + 1 : i, j2 = axis == 0 ? j : j + 1;
+        return g.is_solid(i, j) && g.is_solid(i2, j2);
+    };
     t.fluid4 = true;
     for (int k = 0; k < 4; ++k) {
         const int i = t.i0 + (k & 1), j = t.j0 + (k >> 1);
-        const int i2 = axis == 0 ? i + 1 : i, j2 = axis == 0 ? j : j + 1;
-        const bool inside = g.is_solid(i, j) && g.is_solid(i2, j2);
-        t.w[k] = inside ? T(0) : w[k];
+        t.w[k] = inside(i, j) ? T(0) : w[k];
         t.wsum += t.w[k];
         t.fluid4 = t.fluid4 && !mac_face_solid(g, axis, i, j);
     }
+    t.cubic = cubic && cubic_taps(t.i0, t.j0, 0, g.W, g.H, inside);
     return t;
 }
 
-// A cell-centred plane at (x, y), already in [0.5, W + 0.5] x [0.5, H + 0.5]: solid cells dropped.
+// A cell-centred plane at (x, y), already in [0.5, W + 0.5] x [0.5, H + 0.5]: solid cells
+// dropped; `cubic`: the 4x4 on the cells [0, W + 1] x [0, H + 1] when all 16 are fluid.
 template <class T>
-Taps<T> cell_taps(const Grid<T>& g, T x, T y) {
+Taps<T> cell_taps(const Grid<T>& g, T x, T y, bool cubic) {
     Taps<T> t;
     t.i0 = int(std::floor(x));
     t.j0 = int(std::floor(y));
     const T s = x - T(t.i0), r = y - T(t.j0);
+    t.s = s;
+    t.r = r;
     const T w[4] = {(1 - s) * (1 - r), s * (1 - r), (1 - s) * r, s * r};
     t.fluid4 = true;
     for (int k = 0; k < 4; ++k) {
@@ -138,11 +161,22 @@ Taps<T> cell_taps(const Grid<T>& g, T x, T y) {
         t.wsum += t.w[k];
         t.fluid4 = t.fluid4 && !solid;
     }
+    t.cubic = cubic && cubic_taps(t.i0, t.j0, 0, g.W + 1, g.H + 1, [&](int i, int j) { return g.is_solid(i, j); });
     return t;
 }
 
+// The monotone cubic over the 4x4 taps when they are kept, else bilinear over the kept taps
+// (renormalised), `fallback` where none is.
 template <class T>
 T interpolate(const Grid<T>& g, const Plane<T>& x, const Taps<T>& t, T fallback) {
+    if (t.cubic) {
+        T column[4];
+        for (int k = 0; k < 4; ++k) {
+            auto at = [&](int di) { return x[std::size_t(g.idx(t.i0 + di, t.j0 - 1 + k))]; };
+            column[k] = monotone_hermite(at(-1), at(0), at(1), at(2), t.s);
+        }
+        return monotone_hermite(column[0], column[1], column[2], column[3], t.r);
+    }
     if (t.wsum < T(1e-6)) return fallback;
     T value = 0;
     for (int k = 0; k < 4; ++k) value += t.w[k] * x[std::size_t(g.idx(t.i0 + (k & 1), t.j0 + (k >> 1)))];
@@ -252,14 +286,16 @@ std::pair<T, T> mac_velocity_at(const Grid<T>& g, const Plane<T>& u, const Plane
 template <class T>
 void mac_advect_scalar(const Grid<T>& g, Plane<T>& dst, const Plane<T>& src, const Plane<T>& u, const Plane<T>& v,
                        T dt, const AdvectScheme& scheme) {
-    advect_points(g, dst, src, u, v, dt, scheme, -1, [&](T x, T y) { return cell_taps(g, x, y); });
+    const bool cubic = scheme.interpolation == Interpolation::MonotoneCubic;
+    advect_points(g, dst, src, u, v, dt, scheme, -1, [&](T x, T y) { return cell_taps(g, x, y, cubic); });
 }
 
 template <class T>
 void mac_advect_velocity(const Grid<T>& g, Plane<T>& u, Plane<T>& v, T dt, const AdvectScheme& scheme) {
     const Plane<T> u0 = u, v0 = v;   // both traced with the old faces
-    advect_points(g, u, u0, u0, v0, dt, scheme, 0, [&](T x, T y) { return face_taps(g, 0, x, y); });
-    advect_points(g, v, v0, u0, v0, dt, scheme, 1, [&](T x, T y) { return face_taps(g, 1, x, y); });
+    const bool cubic = scheme.interpolation == Interpolation::MonotoneCubic;
+    advect_points(g, u, u0, u0, v0, dt, scheme, 0, [&](T x, T y) { return face_taps(g, 0, x, y, cubic); });
+    advect_points(g, v, v0, u0, v0, dt, scheme, 1, [&](T x, T y) { return face_taps(g, 1, x, y, cubic); });
 }
 
 template <class T>

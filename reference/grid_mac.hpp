@@ -43,8 +43,12 @@ template <class T>
 std::pair<T, T> mac_velocity_at(const Grid<T>& g, const Plane<T>& u, const Plane<T>& v, T x, T y,
                                 std::pair<T, T> fallback = {T(0), T(0)});
 
-// Advection with MAC velocity (u, v) by one of grid_reference.hpp's schemes (bilinear only):
-// a cell-centred plane (dye) traced from the cell centres, or the face planes themselves.
+// Advection with MAC velocity (u, v) by one of grid_reference.hpp's schemes, bilinear or
+// monotone cubic (the advected plane only; the trace's velocity is mac_velocity_at's bilinear):
+// a cell-centred plane (dye) traced from the cell centres, or the face planes themselves. The
+// cubic reads the 4x4 taps on the plane's own lattice (cells [0, W+1] x [0, H+1], faces
+// [0, W] x [0, H]) and falls back to the bilinear when they leave it or one is dropped (a solid
+// cell, a face inside the solids).
 template <class T>
 void mac_advect_scalar(const Grid<T>& g, Plane<T>& dst, const Plane<T>& src, const Plane<T>& u, const Plane<T>& v,
                        T dt, const AdvectScheme& scheme = {});

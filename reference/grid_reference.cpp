@@ -230,6 +230,11 @@ T sample(const Grid<T>& g, const Plane<T>& src, T x, T y, Interpolation interpol
 }
 
 template <class T>
+T monotone_hermite(T f0, T f1, T f2, T f3, T t) {
+    return hermite(f0, f1, f2, f3, t);
+}
+
+template <class T>
 void advect(const Grid<T>& g, Plane<T>& dst, const Plane<T>& src, const Plane<T>& u,
             const Plane<T>& v, T dt, const AdvectScheme& scheme) {
     if (scheme.advection == Advection::SemiLagrangian && scheme.interpolation == Interpolation::Linear &&
@@ -487,6 +492,7 @@ T fluid_sum(const Grid<T>& g, const Plane<T>& x) {
     template void advect<T>(const Grid<T>&, Plane<T>&, const Plane<T>&, const Plane<T>&,       \
                             const Plane<T>&, T, const AdvectScheme&);                         \
     template T sample<T>(const Grid<T>&, const Plane<T>&, T, T, Interpolation);               \
+    template T monotone_hermite<T>(T, T, T, T, T);                                            \
     template void conserve_total<T>(const Grid<T>&, Plane<T>&, T);                            \
     template void divergence<T>(const Grid<T>&, const Plane<T>&, const Plane<T>&, Plane<T>&);  \
     template void pressure_solve<T>(const Grid<T>&, const Plane<T>&, Plane<T>&, int, Solver, bool);  \

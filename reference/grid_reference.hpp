@@ -60,6 +60,12 @@ void advect(const Grid<T>& g, Plane<T>& dst, const Plane<T>& src, const Plane<T>
 template <class T>
 T sample(const Grid<T>& g, const Plane<T>& src, T x, T y, Interpolation interpolation);
 
+// The monotone cubic's 1D piece (docs/kernels.md "Monotone cubic"): the Hermite cubic between
+// f1 (t = 0) and f2 (t = 1) with Fritsch-Carlson limited slopes from f0 and f3. sample() above
+// and the MAC reference (grid_mac.hpp) apply it along rows, then down the column.
+template <class T>
+T monotone_hermite(T f0, T f1, T f2, T f3, T t);
+
 // The conservative correction: x scaled so that its fluid sum is `total` (when both the sum
 // and the total are > 0; otherwise x is left as it is).
 template <class T>

@@ -229,9 +229,6 @@ TEST_CASE("validate and the JSON path give the same message for every class of r
         {"a dfsph dt its viscosity cannot reach", true,
          [](SceneConfig& s) { s.time.dt = 1.0f; s.particles->solver = ParticleSolver::Dfsph; s.particles->fluids[0].viscosity = 1e5f; },
          "time.dt: 1 needs at least 1100506 particle substeps per step (dfsph's step rule allows 9.08674e-07 s at rest, h 0.04); allowed: at most 1000 substeps (kMaxSubsteps): lower dt or the viscosity, or raise h or courant"},
-        {"the monotone cubic on the MAC layout", false,
-         [](SceneConfig& s) { s.grid->layout = GridLayout::Mac; s.grid->interpolation = Interpolation::MonotoneCubic; },
-         "grid.interpolation: \"monotone_cubic\" with \"layout\": \"mac\"; allowed: \"linear\" with \"layout\": \"mac\" (the staggered advection is bilinear only), or \"layout\": \"collocated\""},
         {"a pbf dt its viscosity cannot reach", true,
          [](SceneConfig& s) { s.time.dt = 1.0f; s.particles->solver = ParticleSolver::Pbf; s.particles->fluids[0].viscosity = 1e5f; },
          "time.dt: 1 needs at least 1100506 particle substeps per step (pbf's step rule allows 9.08674e-07 s at rest, h 0.04); allowed: at most 1000 substeps (kMaxSubsteps): lower dt or the viscosity, or raise h or courant"},
@@ -345,7 +342,7 @@ TEST_CASE("to_json writes a scene that parses back to the same scene", "[scene][
     CHECK_THAT(to_json(grid_base()), Catch::Contains("\"radius\": 0.05") && Catch::Contains("\"diffusion\": 1e-05"));
 }
 
-TEST_CASE("grid.layout reads, writes back only when mac, and refuses unknown layouts", "[scene][validate]") {
+TEST_CASE("grid.layout reads, writes back only when mac, takes either interpolant, and refuses unknown layouts", "[scene][validate]") {
     SceneConfig s = grid_base();
     CHECK(s.grid->layout == GridLayout::Collocated);
     CHECK_THAT(to_json(s), !Catch::Contains("\"layout\""));   // Stam's scenes write as before
@@ -356,6 +353,12 @@ TEST_CASE("grid.layout reads, writes back only when mac, and refuses unknown lay
     INFO(back.error());
     REQUIRE(back.ok());
     CHECK(back->grid->layout == GridLayout::Mac);
+    // Every interpolant works on both layouts (kernels/mac_advect.comp's CUBIC).
+    s.grid->interpolation = Interpolation::MonotoneCubic;
+    const auto cubic = parse_scene(to_json(s), "mac_cubic.json");
+    INFO(cubic.error());
+    REQUIRE(cubic.ok());
+    CHECK(cubic->grid->interpolation == Interpolation::MonotoneCubic);
     const auto bad = parse_scene(R"({ "grid": { "size": [8, 8], "layout": "staggered" } })", "bad.json");
     REQUIRE(!bad.ok());
     CHECK_THAT(bad.error(), Catch::Contains("bad.json: grid.layout") && Catch::Contains("\"staggered\"") &&

@@ -168,15 +168,16 @@ GridFluid::Field GridFluid::make_field(int planes, bool diffuses, bool advects, 
         f.advect = std::make_unique<gpu::Kernel>(ctx_, "advect", sizeof(AdvectPush), kLocal, kLocal,
                                                  std::vector<std::uint32_t>{std::uint32_t(planes)});
     if (advects && mac()) {
-        // Every scheme's stages on the staggered layout (bilinear only: the schema refuses cubic).
+        // Every scheme's stages on the staggered layout, bilinear or monotone cubic.
         const std::uint32_t rk2 = cfg_.backtrace == Backtrace::Rk2 ? 1u : 0u;
+        const std::uint32_t cubic = cfg_.interpolation == Interpolation::MonotoneCubic ? 1u : 0u;
         std::vector<AdvectStage> used{kForward};
         if (scheme == Advection::MacCormack) used.push_back(kMacCormack);
         if (scheme == Advection::Bfecc) used.insert(used.end(), {kBfeccMid, kBfeccFinal});
         for (AdvectStage st : used)
             f.stages[st] = std::make_unique<gpu::Kernel>(
                 ctx_, "mac_advect", sizeof(AdvectHqPush), kLocal, kLocal,
-                std::vector<std::uint32_t>{std::uint32_t(planes), faces ? 1u : 0u, st, rk2});
+                std::vector<std::uint32_t>{std::uint32_t(planes), faces ? 1u : 0u, st, rk2, cubic});
     }
     if (advects && !stam && !mac()) {
         const std::uint32_t cubic = cfg_.interpolation == Interpolation::MonotoneCubic ? 1u : 0u;

@@ -115,13 +115,6 @@ void grid_schema(V& v, G& g) {
     // Written only when not Stam's collocated default, so that existing scenes write as before.
     if (g.layout != GridLayout::Collocated || v.has("layout"))
         v.choice("layout", g.layout, {{"collocated", GridLayout::Collocated}, {"mac", GridLayout::Mac}}, "grid layout");
-    if constexpr (V::kChecking) {
-        // The staggered kernels (kernels/mac_advect.comp) interpolate bilinearly only.
-        if (g.layout == GridLayout::Mac && g.interpolation == Interpolation::MonotoneCubic)
-            v.fail("interpolation", v.show("interpolation", std::string("\"monotone_cubic\"")) + " with \"layout\": \"mac\"",
-                   "\"linear\" with \"layout\": \"mac\" (the staggered advection is bilinear only), or "
-                   "\"layout\": \"collocated\"");
-    }
     // Initial velocity planes, loaded when the simulation is created (a --dump resumed).
     if (!g.initial_u.empty() || v.has("initial_u")) v.text("initial_u", g.initial_u, kInitialAllowed);
     if (!g.initial_v.empty() || v.has("initial_v")) v.text("initial_v", g.initial_v, kInitialAllowed);

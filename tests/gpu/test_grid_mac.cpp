@@ -176,12 +176,14 @@ TEST_CASE_METHOD(test::GpuFixture, "mac advection of the faces and of the dye ma
                  "[kernels][grid][mac][advection]") {
     const Advection scheme = GENERATE(Advection::SemiLagrangian, Advection::MacCormack, Advection::Bfecc);
     const Backtrace trace = GENERATE(Backtrace::Euler, Backtrace::Rk2);
-    INFO("scheme " << int(scheme) << ", back-trace " << int(trace));
+    const Interpolation interp = GENERATE(Interpolation::Linear, Interpolation::MonotoneCubic);
+    INFO("scheme " << int(scheme) << ", back-trace " << int(trace) << ", interpolation " << int(interp));
     Setup s(Solver::Jacobi);
     s.cfg.width = 23;   // odd sizes
     s.cfg.height = 19;
     s.cfg.advection = scheme;
     s.cfg.backtrace = trace;
+    s.cfg.interpolation = interp;
     s.cfg.layers[1].conserve = true;
     s.regrid();
     grid::GridFluid fluid(*ctx, s.cfg, s.dt, {});
@@ -200,7 +202,7 @@ TEST_CASE_METHOD(test::GpuFixture, "mac advection of the faces and of the dye ma
     });
     const std::vector<float> dye = fluid.download(grid::FieldId::Dye);
     const std::vector<float> vel = fluid.download(grid::FieldId::Velocity);
-    const reference::AdvectScheme as{scheme, Interpolation::Linear, trace};
+    const reference::AdvectScheme as{scheme, interp, trace};
     for (int l = 0; l < 2; ++l) {
         Plane<double> ref;
         reference::mac_advect_scalar(s.g, ref, dye0[std::size_t(l)], u0, v0, double(s.dt), as);
@@ -214,6 +216,16 @@ TEST_CASE_METHOD(test::GpuFixture, "mac advection of the faces and of the dye ma
     REQUIRE(moved > 0.1 * vmax);
     CHECK(max_diff(vel, 0, u) < 1e-5 * vmax);
     CHECK(max_diff(vel, 1, v) < 1e-5 * vmax);
+    if (interp == Interpolation::MonotoneCubic) {
+        // The cubic is really taken (not the bilinear fallback everywhere): it moves the faces
+        // and the dye away from the bilinear answer by far more than the tolerance above.
+        Plane<double> ul = u0, vl = v0, dl;
+        reference::mac_advect_velocity(s.g, ul, vl, double(s.dt), {scheme, Interpolation::Linear, trace});
+        reference::mac_advect_scalar(s.g, dl, dye0[0], u0, v0, double(s.dt), {scheme, Interpolation::Linear, trace});
+        CHECK(max_diff(vel, 0, ul) > 1e-2 * vmax);
+        CHECK(max_diff(vel, 1, vl) > 1e-2 * vmax);
+        CHECK(max_diff(dye, 0, dl) > 1e-2);
+    }
 }
 
 TEST_CASE_METHOD(test::GpuFixture, "mac sources add velocity to the faces and dye to the cells as the reference",
