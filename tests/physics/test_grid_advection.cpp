@@ -52,10 +52,12 @@ struct RotationResult {
 };
 
 // One full turn (omega = 2 pi rad/s, T = 1 s) of the slotted disc on n^2 cells of a 1 m box, at
-// CFL `cfl` measured at r = 0.5 m: u = -omega (y - 0.5), v = omega (x - 0.5) at the cell centres.
+// CFL `cfl` measured at r = 0.5 m: u = -omega (y - 0.5), v = omega (x - 0.5) at the cell centres
+// (at the faces with the MAC layout).
 RotationResult rotate_once(test::GpuFixture& fx, int n, double cfl, Advection a, Interpolation i, bool conserve,
-                           Backtrace trace = Backtrace::Euler) {
+                           Backtrace trace = Backtrace::Euler, GridLayout layout = GridLayout::Collocated) {
     GridConfig cfg;
+    cfg.layout = layout;
     cfg.backtrace = trace;
     cfg.width = cfg.height = n;
     cfg.emitters = {dormant_force()};
@@ -67,8 +69,10 @@ RotationResult rotate_once(test::GpuFixture& fx, int n, double cfl, Advection a,
     const double omega = 2 * std::numbers::pi, h = 1.0 / n;
     const int steps = int(std::ceil(omega * 0.5 / (cfl * h)));   // dt = 1 s / steps <= cfl h / (omega 0.5 m)
     const double dt = 1.0 / steps;
-    const Plane<double> u = analytic::sample(g, [&](glm::dvec2 p) { return -omega * (p.y - 0.5); });
-    const Plane<double> v = analytic::sample(g, [&](glm::dvec2 p) { return omega * (p.x - 0.5); });
+    auto fu = [&](glm::dvec2 p) { return -omega * (p.y - 0.5); };
+    auto fv = [&](glm::dvec2 p) { return omega * (p.x - 0.5); };
+    const auto [u, v] = layout == GridLayout::Mac ? analytic::sample_faces(g, fu, fv)
+                                                  : std::pair{analytic::sample(g, fu), analytic::sample(g, fv)};
     const Plane<double> phi0 = analytic::sample(g, [&](glm::dvec2 p) { return in_slotted_disc(p) ? 1.0 : 0.0; });
     grid::GridFluid fluid(*fx.ctx, cfg, float(dt), {});
     fluid.upload(grid::FieldId::Velocity, to_float({&u, &v}));
@@ -191,6 +195,44 @@ TEST_CASE_METHOD(test::GpuFixture, "the RK2 back-trace keeps a rotating shape on
     // measured), the midpoint's 1 + (omega dt)^4 / 4 none: what is left is the bilinear
     // interpolant's own error (+2.3 % measured).
     CHECK(std::abs(rk2.loss) < 0.5 * euler.loss);
+}
+
+TEST_CASE_METHOD(test::GpuFixture, "on the MAC layout the monotone cubic keeps a rotating slotted disc sharper than bilinear, as on the collocated",
+                 "[physics][grid][advection][mac]") {
+    // One turn of the slotted disc, semi-Lagrangian on 64^2 at CFL 0.5 (403 steps), each
+    // interpolant on each layout. The rotation is linear, so both layouts' traces see the exact
+    // velocity away from the walls (the MAC faces' bilinear mean at a cell centre is exact too):
+    // the MAC dye must come out as the collocated one where it stays clear of the walls, and the
+    // cubic's gain over bilinear with it. ~3 s on lavapipe.
+    const int n = 64;
+    auto turn = [&](Interpolation i, GridLayout l) {
+        return rotate_once(*this, n, 0.5, Advection::SemiLagrangian, i, false, Backtrace::Euler, l);
+    };
+    const RotationResult mac_lin = turn(Interpolation::Linear, GridLayout::Mac);
+    const RotationResult mac_cub = turn(Interpolation::MonotoneCubic, GridLayout::Mac);
+    const RotationResult col_lin = turn(Interpolation::Linear, GridLayout::Collocated);
+    const RotationResult col_cub = turn(Interpolation::MonotoneCubic, GridLayout::Collocated);
+    std::ostringstream summary;
+    for (const auto& [name, r] : {std::pair{"mac/linear", mac_lin}, std::pair{"mac/monotone_cubic", mac_cub},
+                                  std::pair{"collocated/linear", col_lin}, std::pair{"collocated/monotone_cubic", col_cub}})
+        summary << name << ": L1 " << r.l1 << ", band " << r.band << " cells, slot fill " << r.slot << ", loss " << r.loss
+                << ", range [" << r.lo << ", " << r.hi << "]\n";
+    INFO(summary.str());
+    // Sharper on MAC: the cubic's L1 error is 0.73 of bilinear's, its smeared band 0.37 of it and
+    // its peak 0.98 against 0.43 (measured; bounds 0.8, 0.45, 0.9 and 0.5). At 64^2 the Euler
+    // trace's inward drift is most of what is left of the L1.
+    CHECK(mac_cub.l1 < 0.8 * mac_lin.l1);
+    CHECK(mac_cub.band < 0.45 * mac_lin.band);
+    CHECK(mac_cub.hi > 0.9);
+    CHECK(mac_lin.hi < 0.5);
+    // The limiter: no value outside the initial [0, 1] (float rounding only).
+    CHECK(mac_cub.lo > -1e-6);
+    CHECK(mac_cub.hi < 1.0 + 1e-6);
+    // The layouts agree: the cubic's dye to float rounding (the same L1 to 6 digits measured);
+    // bilinear's smeared tail reaches the lid, where the MAC wall faces hold no normal flow and
+    // the collocated wall cells do: 1.3 % apart in L1 (measured; bound 3 %).
+    CHECK(std::abs(mac_cub.l1 - col_cub.l1) < 1e-3 * col_cub.l1);
+    CHECK(std::abs(mac_lin.l1 - col_lin.l1) < 0.03 * col_lin.l1);
 }
 
 TEST_CASE_METHOD(test::GpuFixture, "the limiter keeps every value within its back trace's neighbourhood", "[physics][grid][advection]") {

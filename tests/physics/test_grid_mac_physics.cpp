@@ -14,26 +14,11 @@
 
 using namespace slosh;
 using reference::Plane;
+using analytic::sample_faces;
 using test::plane_of;
 using test::to_float;
 
 namespace {
-
-// f at every face position (u(i, j) at (i h, (j - 1/2) h), v(i, j) at ((i - 1/2) h, j h)), the
-// solid faces 0.
-template <class FU, class FV>
-std::pair<Plane<double>, Plane<double>> sample_faces(const reference::Grid<double>& g, FU fu, FV fv) {
-    const auto n = std::size_t(g.cells());
-    Plane<double> u(n, 0.0), v(n, 0.0);
-    for (int j = 0; j < g.H + 2; ++j)
-        for (int i = 0; i < g.W + 2; ++i) {
-            const auto c = std::size_t(g.idx(i, j));
-            u[c] = fu(glm::dvec2(i * g.h, (j - 0.5) * g.h));
-            v[c] = fv(glm::dvec2((i - 0.5) * g.h, j * g.h));
-        }
-    reference::mac_zero_solid_faces(g, u, v);
-    return {u, v};
-}
 
 // Relative L2 over the fluid faces.
 double face_error(const reference::Grid<double>& g, const std::vector<float>& vel, const Plane<double>& u,

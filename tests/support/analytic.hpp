@@ -4,9 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include <glm/vec2.hpp>
 
+#include "reference/grid_mac.hpp"
 #include "reference/grid_reference.hpp"
 
 namespace slosh::analytic {
@@ -58,6 +60,23 @@ reference::Plane<T> sample(const reference::Grid<T>& g, F&& f) {
         for (int i = 1; i <= g.W; ++i)
             if (!g.is_solid(i, j)) x[g.idx(i, j)] = T(f(cell_centre(g, i, j)));
     return x;
+}
+
+// The MAC layout's faces (reference/grid_mac.hpp): fu at every u face (u(i, j) at (i h, (j − ½)h)),
+// fv at every v face (((i − ½)h, j h)), the solid faces 0.
+template <class FU, class FV>
+std::pair<reference::Plane<double>, reference::Plane<double>> sample_faces(const reference::Grid<double>& g, FU&& fu,
+                                                                           FV&& fv) {
+    const auto n = std::size_t(g.cells());
+    reference::Plane<double> u(n, 0.0), v(n, 0.0);
+    for (int j = 0; j < g.H + 2; ++j)
+        for (int i = 0; i < g.W + 2; ++i) {
+            const auto c = std::size_t(g.idx(i, j));
+            u[c] = fu(glm::dvec2(i * g.h, (j - 0.5) * g.h));
+            v[c] = fv(glm::dvec2((i - 0.5) * g.h, j * g.h));
+        }
+    reference::mac_zero_solid_faces(g, u, v);
+    return {u, v};
 }
 
 // sqrt(Σ (x − f)²) over fluid cells.
