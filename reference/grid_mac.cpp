@@ -329,6 +329,20 @@ void mac_vel_step(const Grid<T>& g, Plane<T>& u, Plane<T>& v, T viscosity, T dt,
 }
 
 template <class T>
+void mac_dens_step(const Grid<T>& g, Plane<T>& x, const Plane<T>& u, const Plane<T>& v, T diffusion, T dt,
+                   int diffusion_iterations, Solver solver, bool moving, const AdvectScheme& scheme, bool conserve) {
+    const T a = diffusion * dt / (g.h * g.h);
+    if (a != 0) {
+        const Plane<T> x0 = x;
+        diffuse(g, PlaneKind::Scalar, x, x0, a, diffusion_iterations, solver);
+    }
+    if (!moving) return;
+    const Plane<T> x0 = x;
+    mac_advect_scalar(g, x, x0, u, v, dt, scheme);
+    if (conserve) conserve_total(g, x, fluid_sum(g, x0));
+}
+
+template <class T>
 T mac_face_norm(const Grid<T>& g, const Plane<T>& u, const Plane<T>& v) {
     T sum = 0;
     for (int j = 0; j < g.H + 2; ++j)
@@ -355,6 +369,8 @@ T mac_face_norm(const Grid<T>& g, const Plane<T>& u, const Plane<T>& v) {
     template void mac_add_velocity_source<T>(const Grid<T>&, Plane<T>&, Plane<T>&, glm::dvec2, T, glm::dvec2);    \
     template void mac_vel_step<T>(const Grid<T>&, Plane<T>&, Plane<T>&, T, T, int, int, Solver, Plane<T>*,        \
                                   Plane<T>*, const AdvectScheme&);                                                \
+    template void mac_dens_step<T>(const Grid<T>&, Plane<T>&, const Plane<T>&, const Plane<T>&, T, T, int, Solver,  \
+                                   bool, const AdvectScheme&, bool);                                              \
     template T mac_face_norm<T>(const Grid<T>&, const Plane<T>&, const Plane<T>&);
 
 SLOSH_MAC_INSTANTIATE(float)

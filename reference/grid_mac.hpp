@@ -66,6 +66,14 @@ void mac_vel_step(const Grid<T>& g, Plane<T>& u, Plane<T>& v, T viscosity, T dt,
                   int pressure_iterations, Solver solver, Plane<T>* warm_first = nullptr,
                   Plane<T>* warm_second = nullptr, const AdvectScheme& scheme = {});
 
+// Stam's dens_step on the MAC layout for one dye plane: diffuse (the cell Laplacian,
+// grid_reference.hpp's diffuse; skipped when diffusion is 0), then, when `moving`, advect by the
+// faces (mac_advect_scalar) and, when `conserve`, rescale to the pre-advection fluid sum.
+template <class T>
+void mac_dens_step(const Grid<T>& g, Plane<T>& x, const Plane<T>& u, const Plane<T>& v, T diffusion, T dt,
+                   int diffusion_iterations, Solver solver, bool moving, const AdvectScheme& scheme = {},
+                   bool conserve = false);
+
 // The kinetic energy's sum of squares over the fluid faces (u^2 + v^2), for decay checks.
 template <class T>
 T mac_face_norm(const Grid<T>& g, const Plane<T>& u, const Plane<T>& v);

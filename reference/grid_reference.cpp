@@ -2,6 +2,7 @@
 // with the boundary rule, solvers and step order of docs/kernels.md. Plain loops on purpose:
 // this is what the GPU kernels are checked against, cell by cell.
 #include "reference/grid_reference.hpp"
+#include "reference/grid_mac.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -432,7 +433,9 @@ template <class T>
 void GridSolver<T>::add_sources(glm::vec2 pos, float radius, int layer, T amount,
                                 glm::dvec2 velocity) {
     if (layer >= 0) add_source(g_, dye[std::size_t(layer)], glm::dvec2(pos), T(radius), amount);
-    if (moving_) {
+    if (moving_ && cfg_.layout == GridLayout::Mac) {
+        mac_add_velocity_source(g_, u, v, glm::dvec2(pos), T(radius), velocity);
+    } else if (moving_) {
         add_source(g_, u, glm::dvec2(pos), T(radius), T(velocity.x));
         add_source(g_, v, glm::dvec2(pos), T(radius), T(velocity.y));
     }
@@ -453,13 +456,14 @@ void GridSolver<T>::step() {
                     glm::dvec2(T(e.force.x) * dt_, T(e.force.y) * dt_));
     }
     // 2. Velocity step, only when the scene can move fluid.
+    const bool mac = cfg_.layout == GridLayout::Mac;
     if (moving_)
-        vel_step(g_, u, v, T(cfg_.viscosity), dt_, cfg_.diffusion_iterations,
+        (mac ? mac_vel_step<T> : vel_step<T>)(g_, u, v, T(cfg_.viscosity), dt_, cfg_.diffusion_iterations,
                  cfg_.pressure_iterations, cfg_.solver, cfg_.pressure_warm_start ? &pressure[0] : nullptr,
                  cfg_.pressure_warm_start ? &pressure[1] : nullptr, AdvectScheme{cfg_.advection_of_velocity(), cfg_.interpolation, cfg_.backtrace});
     // 3. Density step per layer, advected by the new velocity.
     for (std::size_t l = 0; l < dye.size(); ++l)
-        dens_step(g_, dye[l], u, v, T(cfg_.layers[l].diffusion), dt_, cfg_.diffusion_iterations,
+        (mac ? mac_dens_step<T> : dens_step<T>)(g_, dye[l], u, v, T(cfg_.layers[l].diffusion), dt_, cfg_.diffusion_iterations,
                   cfg_.solver, moving_, AdvectScheme{cfg_.advection, cfg_.interpolation, cfg_.backtrace}, cfg_.layers[l].conserve);
     ++steps_;
     t_ = T(steps_) * dt_;

@@ -116,7 +116,9 @@ void dens_step(const Grid<T>& g, Plane<T>& x, const Plane<T>& u, const Plane<T>&
                const AdvectScheme& scheme = {}, bool conserve = false);
 
 // A whole Stam step on a scene's grid (sources, velocity step, density step) as
-// docs/kernels.md "The steps" orders it. Holds its own fields.
+// docs/kernels.md "The steps" orders it. Holds its own fields. With "layout": "mac" u and v
+// hold the faces (grid_mac.hpp) and the step is grid_mac.hpp's: face sources, mac_vel_step,
+// mac_dens_step per layer.
 template <class T>
 class GridSolver {
 public:

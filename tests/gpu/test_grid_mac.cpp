@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include "support/gpu_fixture.hpp"
@@ -284,6 +285,67 @@ TEST_CASE_METHOD(test::GpuFixture, "mac velocity steps match the reference mac_v
     REQUIRE(reference::mac_face_norm(s.g, u, v) > 0.5);
     CHECK(max_diff(vel, 0, u) < 1e-4);
     CHECK(max_diff(vel, 1, v) < 1e-4);
+}
+
+TEST_CASE_METHOD(test::GpuFixture, "mac whole scene steps match the reference GridSolver: dye layers, emitters, splats, obstacles, every scheme",
+                 "[kernels][grid][mac]") {
+    // tests/gpu/test_grid_kernels.cpp's whole-step comparisons on the staggered layout: face
+    // viscosity, a diffusing layer and a conserved one, an emitter of dye and force from step 0,
+    // a splat of dye and velocity landing on step 4, the box and the circle; 10 steps.
+    struct Case {
+        Solver solver;
+        bool warm;                           // grid.pressure_warm_start
+        Advection dye;
+        std::optional<Advection> velocity;   // grid.velocity_advection
+        Interpolation interp;
+        Backtrace trace;
+    };
+    const Case c = GENERATE(Case{Solver::Jacobi, false, Advection::SemiLagrangian, {}, Interpolation::Linear, Backtrace::Euler},
+                            Case{Solver::RedBlackGaussSeidel, true, Advection::SemiLagrangian, {}, Interpolation::MonotoneCubic,
+                                 Backtrace::Euler},
+                            Case{Solver::RedBlackGaussSeidel, false, Advection::MacCormack, {}, Interpolation::MonotoneCubic,
+                                 Backtrace::Rk2},
+                            Case{Solver::Jacobi, true, Advection::Bfecc, Advection::SemiLagrangian, Interpolation::Linear,
+                                 Backtrace::Rk2},
+                            Case{Solver::RedBlackGaussSeidel, false, Advection::Bfecc, {}, Interpolation::MonotoneCubic,
+                                 Backtrace::Euler});
+    INFO("solver " << int(c.solver) << ", warm " << c.warm << ", dye " << int(c.dye) << ", velocity "
+                   << int(c.velocity.value_or(c.dye)) << ", interpolation " << int(c.interp) << ", back-trace " << int(c.trace));
+    Setup s(c.solver);
+    s.cfg.pressure_warm_start = c.warm;
+    s.cfg.advection = c.dye;
+    s.cfg.velocity_advection = c.velocity;
+    s.cfg.interpolation = c.interp;
+    s.cfg.backtrace = c.trace;
+    s.cfg.layers[1].conserve = true;
+    s.cfg.emitters[0].layer = 0;
+    s.cfg.emitters[0].rate = 4.0f;
+    s.cfg.emitters[0].force = {6.0f, 2.0f};
+    Splat splat;
+    splat.time = 0.2f;   // step 4 (t = 0.2 = 4 dt exactly in double and float*double)
+    splat.position = {0.7f, 0.3f};
+    splat.radius = 0.08f;
+    splat.layer = 1;
+    splat.amount = 2.0f;
+    splat.velocity = {-3.0f, 1.5f};
+    s.cfg.splats = {splat};
+    grid::GridFluid fluid(*ctx, s.cfg, s.dt, {});
+    reference::GridSolver<double> ref(s.cfg, double(s.dt));
+    const int steps = 10;
+    run([&](gpu::Recorder& rec) {
+        for (int k = 0; k < steps; ++k) fluid.record_step(rec, double(k) * double(s.dt), k);
+    });
+    for (int k = 0; k < steps; ++k) ref.step();
+    const std::vector<float> dye = fluid.download(grid::FieldId::Dye);
+    const std::vector<float> vel = fluid.download(grid::FieldId::Velocity);
+    const double peak = std::max(max_abs(s.g, ref.u), max_abs(s.g, ref.v));
+    REQUIRE(peak > 0.1);   // the flow is real
+    REQUIRE(max_abs(s.g, ref.dye[1]) > 0.1);   // the splat landed
+    // 10 steps of float arithmetic through every pass: 1e-5 of the field's scale (measured: at
+    // most 4e-7 on the faces, 1.1e-6 on the dye).
+    CHECK(max_diff(vel, 0, ref.u) < 1e-5 * std::max(1.0, peak));
+    CHECK(max_diff(vel, 1, ref.v) < 1e-5 * std::max(1.0, peak));
+    for (int l = 0; l < 2; ++l) CHECK(max_diff(dye, l, ref.dye[std::size_t(l)]) < 1e-5);
 }
 
 TEST_CASE_METHOD(test::GpuFixture, "mac whole steps are deterministic and keep every solid face at 0", "[kernels][grid][mac]") {
