@@ -15,9 +15,10 @@
 //             round by a prescribed rigid rotation (the velocity is not stepped: only the dye
 //             knobs act). Error: L1 of the disc / its mass; relative L2 of the hump.
 //   layout    vortex and obstacle on both grid.layout values (Stam's collocated, the staggered
-//             MAC), Stam's knobs, the defaults and multigrid to convergence, at N/2, N and 2N
-//             with dt scaled with h over the same time span: the error, its order as h
-//             halves, and the divergence each layout leaves (its own discrete divergence).
+//             MAC), Stam's knobs, the defaults, multigrid to convergence and the monotone
+//             cubic, at N/2, N and 2N with dt scaled with h over the same time span: the
+//             error, its order as h halves, and the divergence each layout leaves (its own
+//             discrete divergence).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -688,11 +689,16 @@ int run_accuracy_bench(const AccuracyBenchOptions& o) {
                                     {"runs", out}});
         }
         if (wanted(o, "layout")) {
-            // Stam's, the defaults, and multigrid to convergence (the floor each layout leaves).
+            // Stam's, the defaults, multigrid to convergence (the floor each layout leaves), and
+            // the defaults' pressure with the monotone cubic (semi-Lagrangian: its sharp choice,
+            // docs/accuracy.md "Grid advection"), on both layouts.
             Knobs converged = default_knobs();
             converged.solver = Solver::Multigrid;
             converged.iterations = 8;
-            const std::vector<Knobs> knobs{stam, default_knobs(), converged};
+            Knobs cubic = default_knobs();
+            cubic.advection = Advection::SemiLagrangian;
+            cubic.interpolation = Interpolation::MonotoneCubic;
+            const std::vector<Knobs> knobs{stam, default_knobs(), converged, cubic};
             Obstacle box;
             box.min = {0.5f, 0.5f};
             box.max = {1.0f, 1.0f};
