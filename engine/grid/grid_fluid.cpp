@@ -210,11 +210,11 @@ GridFluid::Field GridFluid::make_field(int planes, bool diffuses, const std::vec
         std::vector<AdvectStage> used{kForward};
         if (g.scheme.advection == Advection::MacCormack) used.push_back(kMacCormack);
         if (g.scheme.advection == Advection::Bfecc) used.insert(used.end(), {kBfeccMid, kBfeccFinal});
-        // The staggered layout's stages are bilinear only (the schema refuses cubic there).
+        // Bilinear or monotone cubic on either layout.
         const std::uint32_t cubic = g.scheme.interpolation == Interpolation::MonotoneCubic ? 1u : 0u;
         for (AdvectStage st : used)
             g.stages[st] = mac() ? std::make_unique<gpu::Kernel>(ctx_, "mac_advect", sizeof(AdvectHqPush), kLocal, kLocal,
-                                                                 std::vector<std::uint32_t>{n, faces ? 1u : 0u, st, rk2})
+                                                                 std::vector<std::uint32_t>{n, faces ? 1u : 0u, st, rk2, cubic})
                                  : std::make_unique<gpu::Kernel>(ctx_, "advect_hq", sizeof(AdvectHqPush), kLocal, kLocal,
                                                                  std::vector<std::uint32_t>{n, cubic, st, rk2});
     }

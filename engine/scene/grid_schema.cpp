@@ -33,17 +33,6 @@ void optional_choice(V& v, std::string_view key, O& opt, E fallback,
     }
 }
 
-// The staggered kernels (kernels/mac_advect.comp) interpolate bilinearly only.
-template <class V>
-void check_mac_interpolation(const V& v, std::string_view key, Interpolation interpolation, GridLayout layout) {
-    if constexpr (V::kChecking) {
-        if (layout == GridLayout::Mac && interpolation == Interpolation::MonotoneCubic)
-            v.fail(key, v.show(key, std::string("\"monotone_cubic\"")) + " with \"layout\": \"mac\"",
-                   "\"linear\" with \"layout\": \"mac\" (the staggered advection is bilinear only), or "
-                   "\"layout\": \"collocated\"");
-    }
-}
-
 template <class V, class L, class G>
 void layer_schema(V& v, L& layer, const G& g) {
     v.keys({"name", "color", "diffusion", "initial", "conserve", "advection", "interpolation"});
@@ -56,7 +45,6 @@ void layer_schema(V& v, L& layer, const G& g) {
     // The grid's scheme and interpolant unless the layer sets its own; written back only when set.
     optional_choice(v, "advection", layer.advection, g.advection, kSchemes, "advection scheme");
     optional_choice(v, "interpolation", layer.interpolation, g.interpolation, kInterpolations, "interpolation");
-    if (layer.interpolation) check_mac_interpolation(v, "interpolation", *layer.interpolation, g.layout);
 }
 
 RefSpec layer_refs(const GridConfig& g) { return {"layer", "grid.layers", names_of(g.layers), true}; }
@@ -141,7 +129,6 @@ void grid_schema(V& v, G& g) {
     // Written only when not Stam's collocated default, so that existing scenes write as before.
     if (g.layout != GridLayout::Collocated || v.has("layout"))
         v.choice("layout", g.layout, {{"collocated", GridLayout::Collocated}, {"mac", GridLayout::Mac}}, "grid layout");
-    check_mac_interpolation(v, "interpolation", g.interpolation, g.layout);
     // Initial velocity planes, loaded when the simulation is created (a --dump resumed).
     if (!g.initial_u.empty() || v.has("initial_u")) v.text("initial_u", g.initial_u, kInitialAllowed);
     if (!g.initial_v.empty() || v.has("initial_v")) v.text("initial_v", g.initial_v, kInitialAllowed);

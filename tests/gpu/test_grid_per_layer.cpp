@@ -25,7 +25,7 @@ using test::to_float;
 namespace {
 
 // A 23x19 grid, cell 1/19 m, with a box and a circle (tests/gpu/test_grid_kernels.cpp's); four
-// layers: the grid's semi-Lagrangian bilinear, BFECC (with the cubic on the collocated layout)
+// layers: the grid's semi-Lagrangian bilinear, BFECC with the monotone cubic (both layouts)
 // and conserved, MacCormack, and the grid's again, so that a group's planes are not contiguous
 // and the sharp layers' scratch planes are fewer than the layers.
 GridConfig mixed_config(GridLayout layout) {
@@ -41,7 +41,7 @@ GridConfig mixed_config(GridLayout layout) {
     g.layers = {{"smoke", {1, 1, 1}, 1e-3f}, {"liquid", {0, 0, 1}, 0.0f}, {"ink", {1, 0, 0}, 0.0f},
                 {"haze", {0, 1, 0}, 4e-3f}};
     g.layers[1].advection = Advection::Bfecc;
-    if (layout == GridLayout::Collocated) g.layers[1].interpolation = Interpolation::MonotoneCubic;
+    g.layers[1].interpolation = Interpolation::MonotoneCubic;
     g.layers[1].conserve = true;
     g.layers[2].advection = Advection::MacCormack;
     Obstacle box;
