@@ -47,12 +47,22 @@ void mac_subtract_gradient(const Grid<T>& g, Plane<T>& u, Plane<T>& v, const Pla
 }
 
 template <class T>
-void mac_project(const Grid<T>& g, Plane<T>& u, Plane<T>& v, int iterations, Solver solver, Plane<T>* warm) {
+void mac_project(const Grid<T>& g, Plane<T>& u, Plane<T>& v, int iterations, Solver solver, Plane<T>* warm,
+                 int rounds) {
     Plane<T> div, cold;
     Plane<T>& p = warm ? *warm : cold;
     mac_divergence(g, u, v, div);
     pressure_solve(g, div, p, iterations, solver, warm != nullptr);
     mac_subtract_gradient(g, u, v, p);
+    for (int r = 1; r < rounds; ++r) {
+        Plane<T> e;
+        mac_divergence(g, u, v, div);
+        pressure_solve(g, div, e, iterations, solver, false);
+        mac_subtract_gradient(g, u, v, e);
+        for (int j = 1; j <= g.H; ++j)
+            for (int i = 1; i <= g.W; ++i)
+                if (!g.is_solid(i, j)) p[std::size_t(g.idx(i, j))] += e[std::size_t(g.idx(i, j))];
+    }
 }
 
 template <class T>
@@ -309,7 +319,7 @@ T mac_face_norm(const Grid<T>& g, const Plane<T>& u, const Plane<T>& v) {
     template void mac_zero_solid_faces<T>(const Grid<T>&, Plane<T>&, Plane<T>&);                                  \
     template void mac_divergence<T>(const Grid<T>&, const Plane<T>&, const Plane<T>&, Plane<T>&);                 \
     template void mac_subtract_gradient<T>(const Grid<T>&, Plane<T>&, Plane<T>&, const Plane<T>&);                \
-    template void mac_project<T>(const Grid<T>&, Plane<T>&, Plane<T>&, int, Solver, Plane<T>*);                   \
+    template void mac_project<T>(const Grid<T>&, Plane<T>&, Plane<T>&, int, Solver, Plane<T>*, int);              \
     template void mac_diffuse<T>(const Grid<T>&, int, Plane<T>&, const Plane<T>&, T, int, Solver);                \
     template std::pair<T, T> mac_velocity_at<T>(const Grid<T>&, const Plane<T>&, const Plane<T>&, T, T,           \
                                                 std::pair<T, T>);                                                 \

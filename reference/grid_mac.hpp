@@ -25,10 +25,12 @@ void mac_divergence(const Grid<T>& g, const Plane<T>& u, const Plane<T>& v, Plan
 template <class T>
 void mac_subtract_gradient(const Grid<T>& g, Plane<T>& u, Plane<T>& v, const Plane<T>& p);
 
-// divergence, pressure_solve (the 5-point Neumann Laplacian, grid_reference.hpp) and gradient.
+// divergence, pressure_solve (the 5-point Neumann Laplacian, grid_reference.hpp) and gradient;
+// with rounds > 1 (grid.pressure_refinements) then rounds - 1 times: divergence, a solve of the
+// correction e from 0 with the same iterations, its gradient, p += e (p: *warm when given).
 template <class T>
 void mac_project(const Grid<T>& g, Plane<T>& u, Plane<T>& v, int iterations, Solver solver,
-                 Plane<T>* warm = nullptr);
+                 Plane<T>* warm = nullptr, int rounds = 1);
 
 // (I - a lap) x = x0 on face plane `axis`: the 5-point stencil over the face grid, normal
 // neighbours read as they are (a solid one holds 0), a solid tangential neighbour a Neumann

@@ -232,6 +232,11 @@ TEST_CASE("validate and the JSON path give the same message for every class of r
         {"the monotone cubic on the MAC layout", false,
          [](SceneConfig& s) { s.grid->layout = GridLayout::Mac; s.grid->interpolation = Interpolation::MonotoneCubic; },
          "grid.interpolation: \"monotone_cubic\" with \"layout\": \"mac\"; allowed: \"linear\" with \"layout\": \"mac\" (the staggered advection is bilinear only), or \"layout\": \"collocated\""},
+        {"increments on the collocated layout", false, [](SceneConfig& s) { s.grid->pressure_refinements = 3; },
+         "grid.pressure_refinements: 3 with \"layout\": \"collocated\"; allowed: 1 with the collocated layout (its divergence of the gradient is not the compact Laplacian the solve inverts, so increments do not shrink the divergence), or \"layout\": \"mac\""},
+        {"increments with the residual stop", false,
+         [](SceneConfig& s) { s.grid->layout = GridLayout::Mac; s.grid->pressure_refinements = 2; s.grid->pressure_tolerance = 1e-3f; },
+         "grid.pressure_refinements: 2 with \"pressure_tolerance\": 0.001; allowed: 1 with pressure_tolerance (the residual stop measures one solve), or pressure_tolerance 0"},
         {"a pbf dt its viscosity cannot reach", true,
          [](SceneConfig& s) { s.time.dt = 1.0f; s.particles->solver = ParticleSolver::Pbf; s.particles->fluids[0].viscosity = 1e5f; },
          "time.dt: 1 needs at least 1100506 particle substeps per step (pbf's step rule allows 9.08674e-07 s at rest, h 0.04); allowed: at most 1000 substeps (kMaxSubsteps): lower dt or the viscosity, or raise h or courant"},
@@ -360,6 +365,30 @@ TEST_CASE("grid.layout reads, writes back only when mac, and refuses unknown lay
     REQUIRE(!bad.ok());
     CHECK_THAT(bad.error(), Catch::Contains("bad.json: grid.layout") && Catch::Contains("\"staggered\"") &&
                                 Catch::Contains("\"collocated\"") && Catch::Contains("\"mac\""));
+}
+
+TEST_CASE("grid.pressure_refinements reads, writes back only when above 1, and refuses 0 and too many", "[scene][validate]") {
+    SceneConfig s = grid_base();
+    CHECK(s.grid->pressure_refinements == 1);
+    CHECK_THAT(to_json(s), !Catch::Contains("pressure_refinements"));   // existing scenes write as before
+    s.grid->layout = GridLayout::Mac;
+    s.grid->pressure_refinements = 3;
+    const std::string text = to_json(s);
+    CHECK_THAT(text, Catch::Contains("\"pressure_refinements\": 3"));
+    const auto back = parse_scene(text, "inc.json");
+    INFO(back.error());
+    REQUIRE(back.ok());
+    CHECK(back->grid->pressure_refinements == 3);
+    for (const char* value : {"0", "17", "2.5"}) {
+        const auto bad = parse_scene(std::string(R"({ "grid": { "size": [8, 8], "layout": "mac", "pressure_refinements": )") +
+                                         value + " } }",
+                                     "bad.json");
+        REQUIRE(!bad.ok());
+        CHECK_THAT(bad.error(), Catch::Contains("bad.json: grid.pressure_refinements: ") && Catch::Contains(value));
+    }
+    const auto collocated = parse_scene(R"({ "grid": { "size": [8, 8], "pressure_refinements": 2 } })", "col.json");
+    REQUIRE(!collocated.ok());
+    CHECK_THAT(collocated.error(), Catch::Contains("col.json: grid.pressure_refinements: 2 with \"layout\": \"collocated\""));
 }
 
 TEST_CASE("particle_domain, neighbour_grid and block_particle_count", "[scene][validate]") {

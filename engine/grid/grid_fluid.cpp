@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <stdexcept>
 #include <utility>
 
 #include "geometry/solid_mask.hpp"
@@ -53,6 +54,7 @@ frame::MemoryNeed GridFluid::memory_need(const GridConfig& g) {
     std::size_t planes = 1;   // solid mask
     if (g.has_velocity() || any_diffusion(g)) planes += 1;   // the solver sweeps' flags
     if (g.has_velocity()) planes += 2 * 3 + 2 + 1 + (g.pressure_warm_start ? 2 : 0);
+    if (g.has_velocity() && g.pressure_refinements > 1) planes += 2;   // the correction's planes
     if (g.has_velocity() && g.layout == GridLayout::Mac && g.viscosity > 0) planes += 2;   // face flags
     planes += g.layers.size() * 3;
     std::size_t bytes = planes * cells * sizeof(float);
@@ -110,6 +112,13 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
                                cfg.advection_of_velocity(), mac());
         pressure_fields_[0] = make_field(1, false, false, kScalar);
         if (cfg.pressure_warm_start) pressure_fields_[1] = make_field(1, false, false, kScalar);
+        if (cfg.pressure_refinements > 1) {
+            // The schema refuses these (grid_schema.cpp); a config built in code gets the same rule.
+            if (!mac() || cfg.pressure_tolerance > 0)
+                throw std::invalid_argument("grid.pressure_refinements > 1 needs grid.layout \"mac\" and "
+                                            "grid.pressure_tolerance 0");
+            correction_ = make_field(1, false, false, kScalar);
+        }
         divergence_field_ = make_field(1, false, false, kScalar);
         divergence_field_.buffers.resize(1);
     }
@@ -212,7 +221,7 @@ std::size_t GridFluid::device_bytes() const {
     if (solver_flags_.handle() != VK_NULL_HANDLE) total += solver_flags_.size();
     if (face_flags_.handle() != VK_NULL_HANDLE) total += face_flags_.size();
     if (residual_partials_buf_) total += residual_partials_buf_->size() + pressure_control_->size();
-    for (const Field* f : {&velocity_, &dye_, &pressure_fields_[0], &pressure_fields_[1], &divergence_field_})
+    for (const Field* f : {&velocity_, &dye_, &pressure_fields_[0], &pressure_fields_[1], &divergence_field_, &correction_})
         for (const gpu::Buffer& b : f->buffers) total += b.size();
     if (dye_.partials) total += dye_.partials->size();
     if (multigrid_) total += multigrid_->device_bytes();
@@ -508,16 +517,34 @@ void GridFluid::record_project(gpu::Recorder& rec, int step, int which) {
     rec.pass("subtract_gradient", step);
     rec.dispatch(*subtract_gradient_, W, H,
                  SubtractGradientPush{header(rec), velocity_.current().address(), pressure.address()});
+
+    // Projection by increments (MAC only: D G = L there, docs/kernels.md "Projection by
+    // increments"): the divergence the float rounding of the last solve left, solved for from
+    // e = 0, its gradient subtracted, and e added to the pressure (the warm start's guess).
+    for (int round = 1; round < cfg_.pressure_refinements; ++round) {
+        rec.pass("divergence", step);
+        rec.dispatch(*divergence_, W, H,
+                     DivergencePush{header(rec), velocity_.current().address(), divergence_field_.current().address()});
+        rec.pass("pressure", step);
+        const gpu::Buffer& e = record_solve(rec, correction_, cfg_.pressure_iterations, true, which);
+        rec.pass("subtract_gradient", step);
+        rec.dispatch(*subtract_gradient_, W, H,
+                     SubtractGradientPush{header(rec), velocity_.current().address(), e.address(), pressure.address(), 1u, 0u});
+    }
 }
 
 const gpu::Buffer& GridFluid::record_pressure_solve(gpu::Recorder& rec, int iterations, bool from_zero, int which,
                                                     int projection) {
     if (projection < 0) projection = which;
+    return record_solve(rec, pressure_fields_[std::size_t(which)], iterations, from_zero, projection);
+}
+
+const gpu::Buffer& GridFluid::record_solve(gpu::Recorder& rec, Field& pressure, int iterations, bool from_zero,
+                                           int projection) {
     const bool stop = pressure_control_.has_value();
     const VkDeviceAddress control = stop ? pressure_control_->address() + std::size_t(projection) * 16 : 0;
     PressurePush p{header(rec), 0, 0, divergence_field_.current().address(), kJacobi, stop ? 1u : 0u, control,
                    solver_flags_.address()};
-    Field& pressure = pressure_fields_[std::size_t(which)];
     const gpu::Buffer* in = &pressure.buffers[std::size_t(pressure.cur)];
     const gpu::Buffer* out = &pressure.buffers[std::size_t(1 - pressure.cur)];
     if (from_zero) rec.fill(*in, 0);   // p^0 = 0, as Stam; warm: the previous solve's result

@@ -74,7 +74,11 @@ public:
     // Implicit diffusion of the dye (each layer at its rate) or the velocity (viscosity).
     void record_diffuse(gpu::Recorder& rec, FieldId which, int iterations);
     // Projection `which` (0: after diffusion, 1: after advection); with warm start each has
-    // its own pressure, the initial guess of its next solve.
+    // its own pressure, the initial guess of its next solve. With grid.pressure_refinements
+    // r > 1 (MAC layout) the projection is r rounds of divergence, cold correction solve and
+    // gradient (passes "divergence", "pressure", "subtract_gradient" once per round); the
+    // pressure field then holds the sum of the rounds' solutions, the divergence field the last
+    // round's right-hand side.
     void record_project(gpu::Recorder& rec, int step, int which = 0);
     // The pressure solve alone, on the current divergence field: `iterations` sweeps (Jacobi,
     // red-black) or V-cycles (multigrid) on pressure field `which`, from 0 or from its contents.
@@ -176,6 +180,8 @@ private:
     void record_diffuse(gpu::Recorder& rec, Field& f, const std::array<float, 8>& c, int iterations);
     void record_advect(gpu::Recorder& rec, Field& f, const Field& by);
     GridHeader header(const gpu::Recorder& rec) const;
+    // record_pressure_solve on field `f` (a pressure field or the increments' correction).
+    const gpu::Buffer& record_solve(gpu::Recorder& rec, Field& f, int iterations, bool from_zero, int projection);
     std::array<float, 8> dye_coefficients() const;
     // `faces`: the MAC velocity (mac_advect.comp's face mode, the face flags' diffusion); a
     // field that advects under the MAC layout always uses mac_advect.comp.
@@ -202,6 +208,7 @@ private:
     gpu::Buffer render_params_;
     Field velocity_, dye_, divergence_field_;
     std::array<Field, 2> pressure_fields_;   // [1] only with warm start
+    Field correction_;                       // grid.pressure_refinements > 1: each round's e
     std::vector<bool> splat_done_;
     std::vector<std::uint8_t> mask_;         // the solid mask, as uploaded
     std::vector<Source> queued_splats_;

@@ -73,8 +73,12 @@ static_assert(offsetof(PressureResidualPush, mode) == 64 && offsetof(PressureRes
 struct SubtractGradientPush {
     GridHeader g;
     VkDeviceAddress velocity, p;
+    // mac_subtract_gradient.comp only (grid.pressure_refinements): with accumulate 1 each fluid
+    // cell also adds p to acc (the pressure the increments sum to).
+    VkDeviceAddress acc = 0;
+    std::uint32_t accumulate = 0, pad = 0;
 };
-static_assert(sizeof(SubtractGradientPush) == 48);
+static_assert(sizeof(SubtractGradientPush) == 64);
 
 struct AdvectPush {
     GridHeader g;

@@ -67,7 +67,7 @@ void splat_schema(V& v, S& s, const GridConfig& g) {
 template <class V, class G>
 void grid_schema(V& v, G& g) {
     v.keys({"size", "cell_size", "viscosity", "solver", "diffusion_iterations", "pressure_iterations",
-            "pressure_warm_start", "pressure_tolerance", "advection", "velocity_advection", "interpolation", "backtrace",
+            "pressure_warm_start", "pressure_tolerance", "pressure_refinements", "advection", "velocity_advection", "interpolation", "backtrace",
             "layout", "initial_u", "initial_v", "layers", "obstacles", "emitters", "splats", "preset"});
     v.size("size", g.width, g.height, {2, kMaxGridSide, {}}, "[W, H] in cells", Need::Required);
     // 0 in a config means the default 1/H; a file that gives cell_size must give one > 0.
@@ -96,6 +96,9 @@ void grid_schema(V& v, G& g) {
     v.boolean("pressure_warm_start", g.pressure_warm_start);
     // 0 (off) or a relative residual in (0, 1).
     v.number("pressure_tolerance", g.pressure_tolerance, Bounds{0.0, 1.0, false, true});
+    // Written only when not the single solve, so that existing scenes write as before.
+    if (g.pressure_refinements != 1 || v.has("pressure_refinements"))
+        v.integer("pressure_refinements", g.pressure_refinements, {1, kMaxPressureRefinements, {}});
     const std::initializer_list<std::pair<std::string_view, Advection>> schemes = {
         {"semi_lagrangian", Advection::SemiLagrangian}, {"maccormack", Advection::MacCormack}, {"bfecc", Advection::Bfecc}};
     v.choice("advection", g.advection, schemes, "advection scheme");
@@ -121,6 +124,20 @@ void grid_schema(V& v, G& g) {
             v.fail("interpolation", v.show("interpolation", std::string("\"monotone_cubic\"")) + " with \"layout\": \"mac\"",
                    "\"linear\" with \"layout\": \"mac\" (the staggered advection is bilinear only), or "
                    "\"layout\": \"collocated\"");
+    }
+    if constexpr (V::kChecking) {
+        // Increments converge only where the divergence of the gradient is the solve's
+        // Laplacian (docs/kernels.md "Projection by increments").
+        if (g.pressure_refinements > 1 && g.layout != GridLayout::Mac)
+            v.fail("pressure_refinements",
+                   v.show("pressure_refinements", std::to_string(g.pressure_refinements)) + " with \"layout\": \"collocated\"",
+                   "1 with the collocated layout (its divergence of the gradient is not the compact Laplacian the "
+                   "solve inverts, so increments do not shrink the divergence), or \"layout\": \"mac\"");
+        if (g.pressure_refinements > 1 && g.pressure_tolerance > 0)
+            v.fail("pressure_refinements",
+                   v.show("pressure_refinements", std::to_string(g.pressure_refinements)) + " with \"pressure_tolerance\": " +
+                       format_number(g.pressure_tolerance),
+                   "1 with pressure_tolerance (the residual stop measures one solve), or pressure_tolerance 0");
     }
     // Initial velocity planes, loaded when the simulation is created (a --dump resumed).
     if (!g.initial_u.empty() || v.has("initial_u")) v.text("initial_u", g.initial_u, kInitialAllowed);

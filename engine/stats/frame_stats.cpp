@@ -85,7 +85,8 @@ void FrameStatsSystem::record_step(frame::FrameContext& frame, const frame::Step
             frame.rec.copy(*control, *solves.control.buffer, 8 * 4, 0, solves.control.offset);
             pending_[frame.frame].solves.push_back(solves);
         } else {
-            s.pressure_iterations += 2 * grid_->config().pressure_iterations;
+            // Every round of a projection by increments (grid.pressure_refinements) counts.
+            s.pressure_iterations += 2 * grid_->config().pressure_iterations * grid_->config().pressure_refinements;
         }
     }
 }

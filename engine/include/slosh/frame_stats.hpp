@@ -26,7 +26,7 @@ struct FrameStats {
     float grid_max_speed = 0;        // m/s, max |u| over the fluid cells (0 when nothing moves it)
     // The grid's pressure solves over the frame's steps (two per step with velocity: after
     // diffusion and after advection): how many, and the sweeps (jacobi, redblack) or V-cycles
-    // (multigrid) they used in all. With grid.pressure_tolerance > 0 each solve counts what it
+    // (multigrid) they used in all (every round of grid.pressure_refinements). With grid.pressure_tolerance > 0 each solve counts what it
     // used before its residual check stopped it (the GPU's own record), and pressure_converged
     // how many stopped short of the cap; without, every solve uses the fixed count and
     // pressure_converged is 0.

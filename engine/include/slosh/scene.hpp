@@ -57,7 +57,8 @@ inline constexpr int kMaxSweepVariants = 10000;
 enum class Solver { Jacobi, RedBlackGaussSeidel, Multigrid };
 // grid.pressure_tolerance's check interval: Jacobi and red-black sweeps between residual checks
 // (multigrid checks after every V-cycle).
-inline constexpr int kPressureCheckSweeps = 4;   // even: see kernels/pressure.comp `stop`
+inline constexpr int kPressureCheckSweeps = 4;
+inline constexpr int kMaxPressureRefinements = 16;   // grid.pressure_refinements   // even: see kernels/pressure.comp `stop`
 
 // How the grid advects its fields (docs/kernels.md "Advection schemes"). SemiLagrangian is
 // Stam's one back-trace (the reference mode); MacCormack and Bfecc add Selle et al.'s (2008)
@@ -140,6 +141,13 @@ struct GridConfig {
     // kPressureCheckSweeps sweeps (every V-cycle with multigrid) and stops at the first check
     // at or below it; pressure_iterations is then the cap.
     float pressure_tolerance = 0.0f;
+    // Projection by increments (docs/kernels.md "Projection by increments"; MAC layout only):
+    // rounds of { div = D u; solve L e = div from e = 0 (pressure_iterations sweeps or
+    // V-cycles); u -= G e; p += e }. 1 = one solve (the default). On the MAC layout D G = L, so
+    // each round's small correction carries the float rounding of the previous one away: the
+    // divergence left falls below the float floor of one solve (eps |p| 8/h^2). Not with
+    // pressure_tolerance (the rounds would each stop on their own right-hand side).
+    int pressure_refinements = 1;
     Advection advection = Advection::MacCormack;   // of every dye layer, and of the velocity
     // The velocity's own scheme where it differs from the dye's (e.g. cheap Stam velocity
     // under sharp BFECC dye); unset = `advection`.
