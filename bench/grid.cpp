@@ -16,6 +16,7 @@
 #include "gpu/context.hpp"
 #include "gpu/recorder.hpp"
 #include "grid/grid_fluid.hpp"
+#include "reference/grid_mac.hpp"
 #include "reference/grid_multigrid.hpp"
 #include "reference/grid_reference.hpp"
 #include "slosh/bake.hpp"
@@ -205,6 +206,23 @@ double timed_once(gpu::Context& ctx, const std::function<void(gpu::Recorder&)>& 
     return pool.read(stamps).back() * 1e-6;
 }
 
+// The same, with every stamp (the passes `record` opens): ms from the first, one per pass and the close.
+std::vector<double> timed_stamps(gpu::Context& ctx, const std::function<void(gpu::Recorder&)>& record,
+                                 const gpu::Buffer& status) {
+    gpu::TimestampPool pool(ctx, 256);
+    std::uint32_t stamps = 0;
+    ctx.run_now([&](VkCommandBuffer cmd) {
+        gpu::Recorder rec(cmd, status.address(), &pool);
+        rec.pass("timed");
+        record(rec);
+        rec.finish();
+        stamps = rec.timestamps_written();
+    });
+    std::vector<double> ms = pool.read(stamps);
+    for (double& t : ms) t *= 1e-6;
+    return ms;
+}
+
 json tradeoff(const GridBenchOptions& o, int n) {
     json out = json::array();
     auto ctx_r = gpu::Context::create({o.device, validation_from_env()});
@@ -316,11 +334,112 @@ json warm_start(const GridBenchOptions& o) {
     return out;
 }
 
+// test_velocity's field on the MAC faces (u(i, j) at (i h, (j - 1/2) h), v(i, j) at
+// ((i - 1/2) h, j h)), the solid faces 0.
+void test_faces(const reference::Grid<double>& g, Plane<double>& u, Plane<double>& v) {
+    const double pi = std::numbers::pi;
+    u.assign(std::size_t(g.cells()), 0.0);
+    v.assign(std::size_t(g.cells()), 0.0);
+    const double L = double(g.W) * g.h;
+    for (int j = 1; j <= g.H; ++j)
+        for (int i = 1; i <= g.W; ++i) {
+            double x = i * g.h / L, y = (j - 0.5) * g.h / L;
+            u[std::size_t(g.idx(i, j))] = -pi * std::sin(pi * x) * std::cos(pi * y) + std::sin(pi * x) * std::cos(pi * y);
+            x = (i - 0.5) * g.h / L;
+            y = j * g.h / L;
+            v[std::size_t(g.idx(i, j))] = -pi * std::cos(pi * x) * std::sin(pi * y) - std::cos(pi * x) * std::sin(pi * y);
+        }
+    reference::mac_zero_solid_faces(g, u, v);
+}
+
+double mac_div_norm(const reference::Grid<double>& g, const Plane<double>& u, const Plane<double>& v) {
+    Plane<double> d;
+    reference::mac_divergence(g, u, v, d);
+    return reference::fluid_norm(g, d);
+}
+
+// The MAC rows of the cold solve (grid.layout "mac", the same domain): whole projections
+// (divergence, solve, gradient) from the same face field, cold: Stam's 40 Jacobi sweeps (the
+// baseline of these rows), one multigrid solve of c cycles, and projections by increments (r
+// rounds of c cycles, grid.pressure_refinements). The divergence left ||D u|| / ||D u0||
+// (double, on the host, from the float faces), the dispatches, the median GPU ms (`runs` runs,
+// --pressure-runs, after a warm-up) and the median of its ratios to the 40 Jacobi projection
+// timed just before each run.
+void mac_projection(gpu::Context& ctx, const gpu::Buffer& status, const GridConfig& base, int n, bool obstacles,
+                    int runs, json& out) {
+    GridConfig cfg = base;
+    cfg.layout = GridLayout::Mac;
+    const reference::Grid<double> g(cfg);
+    Plane<double> u0, v0;
+    test_faces(g, u0, v0);
+    std::vector<float> vel;
+    for (const Plane<double>* p : {&u0, &v0})
+        for (double x : *p) vel.push_back(float(x));
+    const double d0 = mac_div_norm(g, u0, v0);
+    auto config = [&](Solver solver, int iterations, int rounds) {
+        GridConfig c = cfg;
+        c.solver = solver;
+        c.pressure_iterations = iterations;
+        c.pressure_refinements = rounds;
+        c.pressure_warm_start = false;
+        return c;
+    };
+    // The baseline, timed next to every row (the machine is shared: a ratio of neighbours
+    // drifts less than one of runs a minute apart).
+    grid::GridFluid jacobi(ctx, config(Solver::Jacobi, 40, 1), 1.0f / 60, {});
+    auto time_project = [&](grid::GridFluid& f) {
+        f.upload(grid::FieldId::Velocity, vel);
+        return timed_once(ctx, [&](gpu::Recorder& rec) { f.record_project(rec, 0); }, status);
+    };
+    time_project(jacobi);   // pipeline compilation
+    auto measure = [&](Solver solver, int iterations, int rounds) {
+        grid::GridFluid fluid(ctx, config(solver, iterations, rounds), 1.0f / 60, {});
+        time_project(fluid);   // pipeline compilation
+        std::vector<double> ms, beside, ratio;
+        for (int k = 0; k < runs; ++k) {
+            beside.push_back(time_project(jacobi));
+            ms.push_back(time_project(fluid));
+            ratio.push_back(ms.back() / beside.back());
+        }
+        std::sort(ms.begin(), ms.end());
+        std::sort(beside.begin(), beside.end());
+        std::sort(ratio.begin(), ratio.end());
+        const std::vector<float> vp = fluid.download(grid::FieldId::Velocity);
+        const Plane<double> u(vp.begin(), vp.begin() + std::ptrdiff_t(u0.size())), v(vp.begin() + std::ptrdiff_t(u0.size()), vp.end());
+        gpu::Recorder dry = gpu::Recorder::dry();
+        fluid.record_project(dry, 0);
+        const char* name = solver == Solver::Jacobi ? "jacobi" : "multigrid";
+        json row{{"n", n},
+                 {"domain", obstacles ? "box+circle" : "open"},
+                 {"layout", "mac"},
+                 {"solver", name},
+                 {"iterations", iterations},
+                 {"refinements", rounds},
+                 {"dispatches", dry.dispatch_count()},
+                 {"gpu_ms", ms[ms.size() / 2]},
+                 {"jacobi40_gpu_ms", beside[beside.size() / 2]},
+                 {"gpu_ms_vs_jacobi40", ratio[ratio.size() / 2]},
+                 {"divergence_left", mac_div_norm(g, u, v) / d0}};
+        std::fprintf(stderr,
+                     "mac projection N=%4d %-10s %-9s %d x %2d: %4u dispatches, GPU %8.2f ms (x%.2f Jacobi 40 at %.2f ms), "
+                     "divergence left %.3e\n",
+                     n, obstacles ? "box+circle" : "open", name, rounds, iterations, dry.dispatch_count(),
+                     row["gpu_ms"].get<double>(), row["gpu_ms_vs_jacobi40"].get<double>(),
+                     row["jacobi40_gpu_ms"].get<double>(), row["divergence_left"].get<double>());
+        out.push_back(row);
+    };
+    measure(Solver::Jacobi, 40, 1);
+    for (int c = 1; c <= 4; ++c) measure(Solver::Multigrid, c, 1);
+    for (const auto& [r, c] : {std::pair{2, 1}, std::pair{3, 1}, std::pair{4, 1}, std::pair{2, 2}, std::pair{3, 2}})
+        measure(Solver::Multigrid, c, r);
+}
+
 // A cold pressure solve of a low-mode divergence (test_velocity's, open box; and the same with
 // a box and a circle, where the collocated divergence is not compatible with the walls and the
 // residual is the measure): the residual left (double, on the host) after Stam's 40 Jacobi
 // iterations and after 1..5 multigrid V-cycles, with the dispatches and the median GPU time of
-// the solve alone (3 timed runs after a warm-up).
+// the solve alone (3 timed runs after a warm-up); then each of 5 cold cycles timed on its own. With
+// --pressure-mac the MAC projections (mac_projection) instead of the collocated solves.
 json pressure_solve(const GridBenchOptions& o) {
     json out = json::array();
     auto ctx_r = gpu::Context::create({o.device, validation_from_env()});
@@ -386,10 +505,41 @@ json pressure_solve(const GridBenchOptions& o) {
                              row["residual_left"].get<double>());
                 out.push_back(row);
             };
-            measure(Solver::Jacobi, 40, 0);
-            measure(Solver::RedBlackGaussSeidel, 20, 0);
-            for (int k = 1; k <= 5; ++k) measure(Solver::Multigrid, k, 0);
-            measure(Solver::Multigrid, 10, 1e-3f);   // the residual stop, cap 10
+            if (!o.pressure_mac) {
+                measure(Solver::Jacobi, 40, 0);
+                measure(Solver::RedBlackGaussSeidel, 20, 0);
+                for (int k = 1; k <= 5; ++k) measure(Solver::Multigrid, k, 0);
+                measure(Solver::Multigrid, 10, 1e-3f);   // the residual stop, cap 10
+            }
+            {
+                // Each of 5 cold V-cycles timed on its own (a pass per cycle): what a later cycle costs.
+                GridConfig c = cfg;
+                c.solver = Solver::Multigrid;
+                grid::GridFluid fluid(ctx, c, 1.0f / 60, {});
+                fluid.upload(grid::FieldId::Divergence, divf);
+                auto cycles = [&](gpu::Recorder& rec) {
+                    for (int k = 0; k < 5; ++k) {
+                        rec.pass("cycle");
+                        fluid.record_pressure_solve(rec, 1, k == 0);
+                    }
+                };
+                timed_stamps(ctx, cycles, status);
+                std::vector<std::vector<double>> per(5);
+                for (int run = 0; run < o.pressure_runs; ++run) {
+                    const std::vector<double> t = timed_stamps(ctx, cycles, status);
+                    for (int k = 0; k < 5; ++k) per[std::size_t(k)].push_back(t[std::size_t(k) + 2] - t[std::size_t(k) + 1]);
+                }
+                json row{{"n", n}, {"domain", obstacles ? "box+circle" : "open"}, {"solver", "multigrid"}, {"per_cycle_gpu_ms", json::array()}};
+                std::fprintf(stderr, "pressure N=%4d %-10s multigrid per cycle GPU ms:", n, obstacles ? "box+circle" : "open");
+                for (auto& m : per) {
+                    std::sort(m.begin(), m.end());
+                    row["per_cycle_gpu_ms"].push_back(m[m.size() / 2]);
+                    std::fprintf(stderr, " %.2f", m[m.size() / 2]);
+                }
+                std::fprintf(stderr, "\n");
+                out.push_back(row);
+            }
+            if (o.pressure_mac) mac_projection(ctx, status, cfg, n, obstacles, o.pressure_runs, out);
         }
     if (ctx.validation_message_count()) throw std::runtime_error("Vulkan validation messages during the benchmark");
     return out;

@@ -19,6 +19,13 @@ int main(int argc, char** argv) {
     grid->add_flag("!--no-cpu", go.cpu, "skip the CPU baseline");
     grid->add_flag("--overwrite", go.overwrite, "replace an existing --out file");
     grid->add_flag("--pressure-only", go.pressure_only, "only the cold pressure solves: multigrid V-cycles against Stam's 40 Jacobi iterations");
+    grid->add_flag("--pressure-mac", go.pressure_mac,
+                   "with --pressure-only: on the MAC layout instead, whole cold projections: one multigrid solve against "
+                   "projections by increments (grid.pressure_refinements), against 40 Jacobi sweeps");
+    grid->add_option("--pressure-runs", go.pressure_runs,
+                     "timed runs per row of --pressure-mac and of the per-cycle profile (the median is reported)")
+        ->check(CLI::Range(1, 99))
+        ->capture_default_str();
     grid->add_flag("--equal-work-only", go.equal_work_only,
                    "only the equal-work steps (one dye, 20 diffusion + 20 pressure iterations, Jacobi and red-black): "
                    "GPU time per step over the one-core CPU loop's, same run");

@@ -15,6 +15,8 @@ struct GridBenchOptions {
     int cpu_max_size = 1024;    // CPU baseline above this size is skipped (time)
     bool overwrite = false;
     bool pressure_only = false; // only the cold pressure solve table (multigrid against Jacobi)
+    bool pressure_mac = false;  // the cold solve table on the MAC layout: projections by increments
+    int pressure_runs = 3;      // timed runs per row of the MAC projections and the per-cycle profile (median)
     bool advection_only = false; // only the advection schemes' error against cost (rotating slotted disc)
     bool equal_work_only = false; // only the equal-work table: GPU step over the one-core CPU step
     std::string advection_png;   // if set: a PNG strip of the disc after the turn, per scheme (GPU fields)
