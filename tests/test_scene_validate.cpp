@@ -229,6 +229,11 @@ TEST_CASE("validate and the JSON path give the same message for every class of r
         {"a dfsph dt its viscosity cannot reach", true,
          [](SceneConfig& s) { s.time.dt = 1.0f; s.particles->solver = ParticleSolver::Dfsph; s.particles->fluids[0].viscosity = 1e5f; },
          "time.dt: 1 needs at least 1100506 particle substeps per step (dfsph's step rule allows 9.08674e-07 s at rest, h 0.04); allowed: at most 1000 substeps (kMaxSubsteps): lower dt or the viscosity, or raise h or courant"},
+        {"increments on the collocated layout", false, [](SceneConfig& s) { s.grid->pressure_refinements = 3; },
+         "grid.pressure_refinements: 3 with \"layout\": \"collocated\"; allowed: 1 with the collocated layout (its divergence of the gradient is not the compact Laplacian the solve inverts, so increments do not shrink the divergence), or \"layout\": \"mac\""},
+        {"increments with the residual stop", false,
+         [](SceneConfig& s) { s.grid->layout = GridLayout::Mac; s.grid->pressure_refinements = 2; s.grid->pressure_tolerance = 1e-3f; },
+         "grid.pressure_refinements: 2 with \"pressure_tolerance\": 0.001; allowed: 1 with pressure_tolerance (the residual stop measures one solve), or pressure_tolerance 0"},
         {"a pbf dt its viscosity cannot reach", true,
          [](SceneConfig& s) { s.time.dt = 1.0f; s.particles->solver = ParticleSolver::Pbf; s.particles->fluids[0].viscosity = 1e5f; },
          "time.dt: 1 needs at least 1100506 particle substeps per step (pbf's step rule allows 9.08674e-07 s at rest, h 0.04); allowed: at most 1000 substeps (kMaxSubsteps): lower dt or the viscosity, or raise h or courant"},
@@ -429,6 +434,30 @@ TEST_CASE("grid.layers[i].advection and .interpolation default to the grid's, wr
         "mac.json");
     INFO(mac_ok.error());
     CHECK(mac_ok.ok());
+}
+
+TEST_CASE("grid.pressure_refinements reads, writes back only when above 1, and refuses 0 and too many", "[scene][validate]") {
+    SceneConfig s = grid_base();
+    CHECK(s.grid->pressure_refinements == 1);
+    CHECK_THAT(to_json(s), !Catch::Contains("pressure_refinements"));   // existing scenes write as before
+    s.grid->layout = GridLayout::Mac;
+    s.grid->pressure_refinements = 3;
+    const std::string text = to_json(s);
+    CHECK_THAT(text, Catch::Contains("\"pressure_refinements\": 3"));
+    const auto back = parse_scene(text, "inc.json");
+    INFO(back.error());
+    REQUIRE(back.ok());
+    CHECK(back->grid->pressure_refinements == 3);
+    for (const char* value : {"0", "17", "2.5"}) {
+        const auto bad = parse_scene(std::string(R"({ "grid": { "size": [8, 8], "layout": "mac", "pressure_refinements": )") +
+                                         value + " } }",
+                                     "bad.json");
+        REQUIRE(!bad.ok());
+        CHECK_THAT(bad.error(), Catch::Contains("bad.json: grid.pressure_refinements: ") && Catch::Contains(value));
+    }
+    const auto collocated = parse_scene(R"({ "grid": { "size": [8, 8], "pressure_refinements": 2 } })", "col.json");
+    REQUIRE(!collocated.ok());
+    CHECK_THAT(collocated.error(), Catch::Contains("col.json: grid.pressure_refinements: 2 with \"layout\": \"collocated\""));
 }
 
 TEST_CASE("particle_domain, neighbour_grid and block_particle_count", "[scene][validate]") {
