@@ -233,7 +233,9 @@ struct FluidType {
     // viscosity (Morris 1997) and are calm without it: a scene file that names another solver
     // defaults it to 0 (inviscid); in C++ the default is Müller's 1.
     float viscosity = 1.0f;
-    float surface_tension = 0.0f;       // sigma, kg m/s^2 (colour-field surface tension); muller only
+    // sigma: muller's colour-field coefficient (Müller 2003); wcsph and dfsph: the 2D surface
+    // tension in N (Laplace pressure sigma / R; Akinci et al. 2013, docs/kernels.md); pbf: refused.
+    float surface_tension = 0.0f;
     float interface_color = 0.0f;       // c^I of Müller 2005; default: the fluid's index; muller only
 };
 
