@@ -54,25 +54,7 @@ ParticleConfig dfsph_config(bool viscous, float mu_f) {
 // A jittered lattice compressed by 4 % (so both solves have work), random velocities, two
 // fluids, against the walls and around the obstacles: about 600 particles.
 std::vector<sph::NewParticle> particles(const ParticleConfig& c, std::mt19937& rng) {
-    std::uniform_real_distribution<double> jitter(-0.002, 0.002), vel(-0.5, 0.5), u(0, 1);
-    std::vector<sph::NewParticle> out;
-    const double s = 0.96 * c.lattice();
-    for (double y = 0.012; y < 0.3; y += s)
-        for (double x = 0.012; x < 0.78; x += s) {
-            glm::dvec2 p{x + jitter(rng), y + jitter(rng)};
-            bool inside = false;
-            for (const Obstacle& o : c.obstacles) {
-                if (o.shape == Obstacle::Shape::Box)
-                    inside |= p.x > o.min.x - 0.01 && p.x < o.max.x + 0.01 && p.y > o.min.y - 0.01 && p.y < o.max.y + 0.01;
-                else
-                    inside |= glm::length(p - glm::dvec2(o.center)) < o.radius + 0.01;
-            }
-            if (inside) continue;
-            const int fluid = u(rng) < 0.3 ? 1 : 0;
-            const double m = sph::lattice_mass(c, fluid) * (0.9 + 0.2 * u(rng));
-            out.push_back({p, {vel(rng), vel(rng)}, m, fluid});
-        }
-    return out;
+    return test::jittered_two_fluid_lattice(c, rng, {0.78, 0.3});
 }
 
 }  // namespace

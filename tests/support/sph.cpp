@@ -6,6 +6,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "sph/kernels.hpp"
+
 namespace slosh::test {
 
 FluidType fluid(std::string name, double rho0, double k, double mu, double sigma, double colour) {
@@ -63,6 +65,28 @@ double distance(const Obstacle& o, glm::dvec2 x) {
     const glm::dvec2 c = 0.5 * (glm::dvec2(o.min) + glm::dvec2(o.max)), e = 0.5 * (glm::dvec2(o.max) - glm::dvec2(o.min));
     const glm::dvec2 q = glm::abs(x - c) - e;
     return glm::length(glm::max(q, glm::dvec2(0.0))) + std::min(std::max(q.x, q.y), 0.0);
+}
+
+std::vector<sph::NewParticle> jittered_two_fluid_lattice(const ParticleConfig& c, std::mt19937& rng, glm::dvec2 extent) {
+    std::uniform_real_distribution<double> jitter(-0.002, 0.002), vel(-0.5, 0.5), u(0, 1);
+    std::vector<sph::NewParticle> out;
+    const double s = 0.96 * c.lattice();
+    for (double y = 0.012; y < extent.y; y += s)
+        for (double x = 0.012; x < extent.x; x += s) {
+            glm::dvec2 p{x + jitter(rng), y + jitter(rng)};
+            bool inside = false;
+            for (const Obstacle& o : c.obstacles) {
+                if (o.shape == Obstacle::Shape::Box)
+                    inside |= p.x > o.min.x - 0.01 && p.x < o.max.x + 0.01 && p.y > o.min.y - 0.01 && p.y < o.max.y + 0.01;
+                else
+                    inside |= glm::length(p - glm::dvec2(o.center)) < o.radius + 0.01;
+            }
+            if (inside) continue;
+            const int fluid = u(rng) < 0.3 ? 1 : 0;
+            const double m = sph::lattice_mass(c, fluid) * (0.9 + 0.2 * u(rng));
+            out.push_back({p, {vel(rng), vel(rng)}, m, fluid});
+        }
+    return out;
 }
 
 SceneConfig scene_of(const ParticleConfig& pc, float dt) {

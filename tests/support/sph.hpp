@@ -2,6 +2,7 @@
 // Helpers the particle-fluid tests share: fluid types and the three-fluid configuration,
 // conversions to the double reference, a one-fluid scene around a ParticleConfig, and the
 // live particles of a Simulation in double with the sums the physics tests take over them.
+#include <random>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,11 @@ reference::sph::Boundary to_reference(const sph::BoundaryParticles& b);
 // Exact signed distance (> 0 outside) to an obstacle in double, written independently of the
 // engine's float geometry::signed_distance.
 double distance(const Obstacle& o, glm::dvec2 x);
+
+// The incompressible solvers' kernel-test input: a lattice 4 % tighter than the rest spacing over
+// [0.012, extent) with +-2 mm jitter, random velocities in +-0.5 m/s, fluid 1 with probability
+// 0.3, masses the lattice mass +-10 %, cells within 1 cm of an obstacle left out.
+std::vector<sph::NewParticle> jittered_two_fluid_lattice(const ParticleConfig& c, std::mt19937& rng, glm::dvec2 extent);
 
 // A scene holding only `pc`: one step per frame of `dt`, a 32-pixel image.
 SceneConfig scene_of(const ParticleConfig& pc, float dt = 1.0f / 60.0f);
