@@ -176,6 +176,10 @@ json dam_front(const std::string& device, const std::vector<DamRun>& runs, bool 
                  {"simulated_s_per_wall_s", frames / 60.0 / wall},
                  {"T", T},
                  {"Z", Z}};
+        // Where a frame's GPU time goes: each pass's median ms and dispatches per frame.
+        row["passes"] = json::object();
+        for (const PassProfile& pp : prof.passes)
+            row["passes"][pp.name] = {{"ms", pp.median_ms}, {"dispatches", pp.median_dispatches}};
         if (!blowup.empty()) row["blowup"] = blowup;
         std::fprintf(stderr,
                      "dam front %-6s h %.3f %s (%zu particles): Z(1) %.3f Z(2) %.3f Z(2.5) %.3f, vs M&M %+.1f %%, "
