@@ -60,19 +60,20 @@ struct Knobs {
     bool conserve = false;   // dye layers only (the disc)
     float tolerance = 0.0f;  // grid.pressure_tolerance (0: the fixed count)
     Backtrace backtrace = Backtrace::Euler;
+    VelocityStep split = VelocityStep::Stam;   // grid.velocity_step
 };
 
 Knobs stam_knobs() {
     GridConfig g;
     apply_grid_preset(g, GridPreset::Stam2003);
     return {g.solver, g.pressure_iterations, g.pressure_warm_start, g.diffusion_iterations, g.advection, g.interpolation, false,
-            g.pressure_tolerance, g.backtrace};
+            g.pressure_tolerance, g.backtrace, g.velocity_step};
 }
 
 Knobs default_knobs() {
     const GridConfig g;
     return {g.solver, g.pressure_iterations, g.pressure_warm_start, g.diffusion_iterations, g.advection, g.interpolation, false,
-            g.pressure_tolerance, g.backtrace};
+            g.pressure_tolerance, g.backtrace, g.velocity_step};
 }
 
 void apply(const Knobs& k, GridConfig& g) {
@@ -84,6 +85,7 @@ void apply(const Knobs& k, GridConfig& g) {
     g.interpolation = k.interpolation;
     g.pressure_tolerance = k.tolerance;
     g.backtrace = k.backtrace;
+    g.velocity_step = k.split;
     for (DyeLayer& l : g.layers) l.conserve = k.conserve;
 }
 
@@ -91,7 +93,7 @@ bool same(const Knobs& a, const Knobs& b) {
     return a.solver == b.solver && a.iterations == b.iterations && a.warm == b.warm &&
            a.diffusion_iterations == b.diffusion_iterations && a.advection == b.advection &&
            a.interpolation == b.interpolation && a.conserve == b.conserve && a.tolerance == b.tolerance &&
-           a.backtrace == b.backtrace;
+           a.backtrace == b.backtrace && a.split == b.split;
 }
 
 const char* solver_name(Solver s) {
@@ -107,7 +109,8 @@ json knobs_json(const Knobs& k) {
             {"pressure_warm_start", k.warm},       {"diffusion_iterations", k.diffusion_iterations},
             {"advection", advection_name(k.advection)}, {"interpolation", interpolation_name(k.interpolation)},
             {"conserve", k.conserve},              {"pressure_tolerance", k.tolerance},
-            {"backtrace", k.backtrace == Backtrace::Rk2 ? "rk2" : "euler"}};
+            {"backtrace", k.backtrace == Backtrace::Rk2 ? "rk2" : "euler"},
+            {"velocity_step", k.split == VelocityStep::Reflection ? "reflection" : "stam"}};
 }
 
 std::string label(const Knobs& k) {
@@ -115,7 +118,7 @@ std::string label(const Knobs& k) {
            " d" + std::to_string(k.diffusion_iterations) + " " + advection_name(k.advection) + " " +
            interpolation_name(k.interpolation) + (k.conserve ? " conserve" : "") +
            (k.tolerance > 0 ? " tol " + std::to_string(k.tolerance).substr(0, 6) : "") +
-           (k.backtrace == Backtrace::Rk2 ? " rk2" : "");
+           (k.backtrace == Backtrace::Rk2 ? " rk2" : "") + (k.split == VelocityStep::Reflection ? " reflection" : "");
 }
 
 // The pressure axis: solver x iterations (V-cycles for multigrid), each cold and warm.
@@ -165,6 +168,22 @@ std::vector<Knobs> velocity_sweep(bool quick, bool viscous) {
                 k.interpolation = s.i;
                 out.push_back(k);
             }
+    // The advection-reflection split (grid.velocity_step) beside the warm Jacobi and multigrid
+    // rows of the schemes that make the front.
+    for (const Scheme& s : schemes) {
+        if (s.a == Advection::Bfecc) continue;
+        for (const PressureSetting& p : pressure_axis(quick)) {
+            if (p.solver == Solver::RedBlackGaussSeidel || (p.solver == Solver::Jacobi && p.iterations > 40)) continue;
+            Knobs k = stam_knobs();
+            k.solver = p.solver;
+            k.iterations = p.iterations;
+            k.warm = true;
+            k.advection = s.a;
+            k.interpolation = s.i;
+            k.split = VelocityStep::Reflection;
+            out.push_back(k);
+        }
+    }
     if (viscous)
         for (const Knobs& base : {stam_knobs(), default_knobs()})
             for (int d : {2, 5, 10, 40}) {
@@ -506,6 +525,10 @@ json default_scene_cost(const AccuracyBenchOptions& o) {
         {"stam2003", [](GridConfig& g) { apply_grid_preset(g, GridPreset::Stam2003); }},
         {"as_shipped", [](GridConfig&) {}},
         {"defaults", [](GridConfig& g) { apply_grid_preset(g, GridPreset::Default); }},
+        {"defaults_reflection", [](GridConfig& g) {
+             apply_grid_preset(g, GridPreset::Default);
+             g.velocity_step = VelocityStep::Reflection;
+         }},
     };
     std::vector<std::vector<double>> ms(variants.size());
     std::vector<double> dispatches(variants.size());
@@ -519,7 +542,8 @@ json default_scene_cost(const AccuracyBenchOptions& o) {
             const GridConfig& g = *scene.grid;
             knobs[k] = {{"solver", solver_name(g.solver)},       {"pressure_iterations", g.pressure_iterations},
                         {"pressure_warm_start", g.pressure_warm_start}, {"diffusion_iterations", g.diffusion_iterations},
-                        {"advection", advection_name(g.advection)}, {"interpolation", interpolation_name(g.interpolation)}};
+                        {"advection", advection_name(g.advection)}, {"interpolation", interpolation_name(g.interpolation)},
+                        {"velocity_step", g.velocity_step == VelocityStep::Reflection ? "reflection" : "stam"}};
             const std::unique_ptr<Simulation> sim = profiled_simulation(scene, o.device);
             for (int f = 0; f < o.frames; ++f) sim->advance(false);
             sim->finish();
@@ -698,7 +722,12 @@ int run_accuracy_bench(const AccuracyBenchOptions& o) {
             Knobs cubic = default_knobs();
             cubic.advection = Advection::SemiLagrangian;
             cubic.interpolation = Interpolation::MonotoneCubic;
-            const std::vector<Knobs> knobs{stam, default_knobs(), converged, cubic};
+            Knobs reflection = default_knobs();
+            reflection.split = VelocityStep::Reflection;
+            Knobs reflection20 = reflection;
+            reflection20.iterations = 20;
+            const std::vector<Knobs> knobs = o.reflection_only ? std::vector<Knobs>{stam, default_knobs(), reflection, reflection20}
+                                                               : std::vector<Knobs>{stam, default_knobs(), converged, cubic, reflection};
             Obstacle box;
             box.min = {0.5f, 0.5f};
             box.max = {1.0f, 1.0f};

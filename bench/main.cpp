@@ -45,6 +45,8 @@ int main(int argc, char** argv) {
     accuracy->add_option("--steps", ao.steps, "velocity steps per run")->check(CLI::Range(10, 100000))->capture_default_str();
     accuracy->add_option("--cases", ao.cases, "some of: vortex, obstacle, disc, scene, layout, knobs (default: all)")->delimiter(',');
     accuracy->add_flag("--quick", ao.quick, "a few knob values only (a smoke run)");
+    accuracy->add_flag("--reflection-only", ao.reflection_only,
+                       "layout case: only Stam's, the defaults and the defaults with grid.velocity_step \"reflection\" (30 and 20 iterations)");
     accuracy->add_option("--rounds", ao.rounds, "default scene: interleaved rounds")->check(CLI::Range(1, 100))->capture_default_str();
     accuracy->add_option("--frames", ao.frames, "default scene: frames per round")->check(CLI::Range(5, 100000))->capture_default_str();
     accuracy->add_option("--out", ao.out, "JSON output file")->capture_default_str();

@@ -58,6 +58,7 @@ struct AccuracyBenchOptions {
     bool quick = false;         // a few knob values only (a smoke run)
     int rounds = 3;             // the default scene's cost: interleaved rounds
     int frames = 40;            // the default scene's cost: frames per round
+    bool reflection_only = false;   // layout case: Stam's, the defaults and the reflection split only
     std::string out = "bench-accuracy.json";
     std::string device;
     bool overwrite = false;

@@ -309,6 +309,14 @@ void mac_advect_velocity(const Grid<T>& g, Plane<T>& u, Plane<T>& v, T dt, const
 }
 
 template <class T>
+void mac_advect_velocity_by(const Grid<T>& g, Plane<T>& u, Plane<T>& v, const Plane<T>& su, const Plane<T>& sv,
+                            const Plane<T>& bu, const Plane<T>& bv, T dt, const AdvectScheme& scheme) {
+    const bool cubic = scheme.interpolation == Interpolation::MonotoneCubic;
+    advect_points(g, u, su, bu, bv, dt, scheme, 0, [&](T x, T y) { return face_taps(g, 0, x, y, cubic); });
+    advect_points(g, v, sv, bu, bv, dt, scheme, 1, [&](T x, T y) { return face_taps(g, 1, x, y, cubic); });
+}
+
+template <class T>
 void mac_add_velocity_source(const Grid<T>& g, Plane<T>& u, Plane<T>& v, glm::dvec2 pos, T radius, glm::dvec2 dv) {
     const T r2 = radius * radius;
     for (int j = 1; j <= g.H; ++j)
@@ -326,12 +334,26 @@ void mac_add_velocity_source(const Grid<T>& g, Plane<T>& u, Plane<T>& v, glm::dv
 template <class T>
 void mac_vel_step(const Grid<T>& g, Plane<T>& u, Plane<T>& v, T viscosity, T dt, int diffusion_iterations,
                   int pressure_iterations, Solver solver, Plane<T>* warm_first, Plane<T>* warm_second,
-                  const AdvectScheme& scheme, int rounds) {
+                  const AdvectScheme& scheme, int rounds, VelocityStep step) {
     const T a = viscosity * dt / (g.h * g.h);
     if (a != 0) {
         const Plane<T> u0 = u, v0 = v;
         mac_diffuse(g, 0, u, u0, a, diffusion_iterations, solver);
         mac_diffuse(g, 1, v, v0, a, diffusion_iterations, solver);
+    }
+    if (step == VelocityStep::Reflection) {
+        mac_advect_velocity(g, u, v, dt / 2, scheme);
+        const Plane<T> uh = u, vh = v;   // u_{1/2}
+        mac_project(g, u, v, pressure_iterations, solver, warm_first, rounds);
+        const Plane<T> up = u, vp = v;   // its projection, the tracer of the second half
+        Plane<T> ur(u.size()), vr(v.size());
+        for (std::size_t c = 0; c < u.size(); ++c) {
+            ur[c] = 2 * up[c] - uh[c];
+            vr[c] = 2 * vp[c] - vh[c];
+        }
+        mac_advect_velocity_by(g, u, v, ur, vr, up, vp, dt / 2, scheme);
+        mac_project(g, u, v, pressure_iterations, solver, warm_second, rounds);
+        return;
     }
     mac_project(g, u, v, pressure_iterations, solver, warm_first, rounds);
     mac_advect_velocity(g, u, v, dt, scheme);
@@ -376,9 +398,11 @@ T mac_face_norm(const Grid<T>& g, const Plane<T>& u, const Plane<T>& v) {
     template void mac_advect_scalar<T>(const Grid<T>&, Plane<T>&, const Plane<T>&, const Plane<T>&,               \
                                        const Plane<T>&, T, const AdvectScheme&);                                  \
     template void mac_advect_velocity<T>(const Grid<T>&, Plane<T>&, Plane<T>&, T, const AdvectScheme&);           \
+    template void mac_advect_velocity_by<T>(const Grid<T>&, Plane<T>&, Plane<T>&, const Plane<T>&, const Plane<T>&, \
+                                            const Plane<T>&, const Plane<T>&, T, const AdvectScheme&);            \
     template void mac_add_velocity_source<T>(const Grid<T>&, Plane<T>&, Plane<T>&, glm::dvec2, T, glm::dvec2);    \
     template void mac_vel_step<T>(const Grid<T>&, Plane<T>&, Plane<T>&, T, T, int, int, Solver, Plane<T>*,        \
-                                  Plane<T>*, const AdvectScheme&, int);                                           \
+                                  Plane<T>*, const AdvectScheme&, int, VelocityStep);                                         \
     template void mac_dens_step<T>(const Grid<T>&, Plane<T>&, const Plane<T>&, const Plane<T>&, T, T, int, Solver,  \
                                    bool, const AdvectScheme&, bool);                                              \
     template T mac_face_norm<T>(const Grid<T>&, const Plane<T>&, const Plane<T>&);

@@ -56,6 +56,11 @@ void mac_advect_scalar(const Grid<T>& g, Plane<T>& dst, const Plane<T>& src, con
                        T dt, const AdvectScheme& scheme = {});
 template <class T>
 void mac_advect_velocity(const Grid<T>& g, Plane<T>& u, Plane<T>& v, T dt, const AdvectScheme& scheme = {});
+// The face planes (su, sv) traced by the faces (bu, bv) into (u, v) (the reflection step's
+// second half: the reflected field carried by the projected one).
+template <class T>
+void mac_advect_velocity_by(const Grid<T>& g, Plane<T>& u, Plane<T>& v, const Plane<T>& su, const Plane<T>& sv,
+                            const Plane<T>& bu, const Plane<T>& bv, T dt, const AdvectScheme& scheme = {});
 
 // A source's velocity on the faces: each fluid face within 3r gains dv exp(-d^2/r^2), d from
 // the face's own position.
@@ -63,11 +68,12 @@ template <class T>
 void mac_add_velocity_source(const Grid<T>& g, Plane<T>& u, Plane<T>& v, glm::dvec2 pos, T radius, glm::dvec2 dv);
 
 // Stam's vel_step on the faces: diffuse (when viscosity > 0) -> project -> advect -> project,
-// each projection in `rounds` rounds (grid.pressure_refinements, mac_project).
+// each projection in `rounds` rounds (grid.pressure_refinements, mac_project); with
+// VelocityStep::Reflection the advection-reflection split (vel_step in grid_reference.hpp).
 template <class T>
 void mac_vel_step(const Grid<T>& g, Plane<T>& u, Plane<T>& v, T viscosity, T dt, int diffusion_iterations,
                   int pressure_iterations, Solver solver, Plane<T>* warm_first = nullptr,
-                  Plane<T>* warm_second = nullptr, const AdvectScheme& scheme = {}, int rounds = 1);
+                  Plane<T>* warm_second = nullptr, const AdvectScheme& scheme = {}, int rounds = 1, VelocityStep step = VelocityStep::Stam);
 
 // Stam's dens_step on the MAC layout for one dye plane: diffuse (the cell Laplacian,
 // grid_reference.hpp's diffuse; skipped when diffusion is 0), then, when `moving`, advect by the

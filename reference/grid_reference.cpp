@@ -390,12 +390,29 @@ void project(const Grid<T>& g, Plane<T>& u, Plane<T>& v, int iterations, Solver 
 template <class T>
 void vel_step(const Grid<T>& g, Plane<T>& u, Plane<T>& v, T viscosity, T dt,
               int diffusion_iterations, int pressure_iterations, Solver solver,
-              Plane<T>* warm_first, Plane<T>* warm_second, const AdvectScheme& scheme) {
+              Plane<T>* warm_first, Plane<T>* warm_second, const AdvectScheme& scheme, VelocityStep step) {
     const T a = viscosity * dt / (g.h * g.h);
     if (a != 0) {
         const Plane<T> u0 = u, v0 = v;
         diffuse(g, PlaneKind::U, u, u0, a, diffusion_iterations, solver);
         diffuse(g, PlaneKind::V, v, v0, a, diffusion_iterations, solver);
+    }
+    if (step == VelocityStep::Reflection) {
+        const Plane<T> u0 = u, v0 = v;
+        advect(g, u, u0, u0, v0, dt / 2, scheme);
+        advect(g, v, v0, u0, v0, dt / 2, scheme);
+        const Plane<T> uh = u, vh = v;   // u_{1/2}
+        project(g, u, v, pressure_iterations, solver, warm_first);
+        const Plane<T> up = u, vp = v;   // its projection, the tracer of the second half
+        Plane<T> ur(u.size()), vr(v.size());
+        for (std::size_t c = 0; c < u.size(); ++c) {
+            ur[c] = 2 * up[c] - uh[c];
+            vr[c] = 2 * vp[c] - vh[c];
+        }
+        advect(g, u, ur, up, vp, dt / 2, scheme);
+        advect(g, v, vr, up, vp, dt / 2, scheme);
+        project(g, u, v, pressure_iterations, solver, warm_second);
+        return;
     }
     project(g, u, v, pressure_iterations, solver, warm_first);
     const Plane<T> u0 = u, v0 = v;   // both components traced with the old velocity
@@ -463,10 +480,10 @@ void GridSolver<T>::step() {
         const AdvectScheme scheme{cfg_.advection_of_velocity(), cfg_.interpolation, cfg_.backtrace};
         if (mac)
             mac_vel_step<T>(g_, u, v, T(cfg_.viscosity), dt_, cfg_.diffusion_iterations, cfg_.pressure_iterations,
-                            cfg_.solver, warm_first, warm_second, scheme, cfg_.pressure_refinements);
+                            cfg_.solver, warm_first, warm_second, scheme, cfg_.pressure_refinements, cfg_.velocity_step);
         else
             vel_step<T>(g_, u, v, T(cfg_.viscosity), dt_, cfg_.diffusion_iterations, cfg_.pressure_iterations,
-                        cfg_.solver, warm_first, warm_second, scheme);
+                        cfg_.solver, warm_first, warm_second, scheme, cfg_.velocity_step);
     }
     // 3. Density step per layer, advected by the new velocity with the layer's own scheme and
     //    interpolant (grid.layers[i].advection, .interpolation; the grid's when unset).
@@ -514,7 +531,7 @@ T fluid_sum(const Grid<T>& g, const Plane<T>& x) {
     template void subtract_gradient<T>(const Grid<T>&, Plane<T>&, Plane<T>&, const Plane<T>&); \
     template void project<T>(const Grid<T>&, Plane<T>&, Plane<T>&, int, Solver, Plane<T>*);               \
     template void vel_step<T>(const Grid<T>&, Plane<T>&, Plane<T>&, T, T, int, int, Solver, Plane<T>*, Plane<T>*,   \
-                              const AdvectScheme&);                                           \
+                              const AdvectScheme&, VelocityStep);                                         \
     template void dens_step<T>(const Grid<T>&, Plane<T>&, const Plane<T>&, const Plane<T>&, T, \
                                T, int, Solver, bool, const AdvectScheme&, bool);              \
     template T fluid_norm<T>(const Grid<T>&, const Plane<T>&);                                \

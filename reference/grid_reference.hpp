@@ -102,11 +102,13 @@ void project(const Grid<T>& g, Plane<T>& u, Plane<T>& v, int iterations, Solver 
 
 // Stam's vel_step without sources: diffuse(u, v; viscosity) -> project -> advect(u, v by
 // the pre-advection u, v) -> project. Diffusion is skipped when viscosity is 0.
+// VelocityStep::Reflection (Zehnder et al. 2018): diffuse -> u_h = advect(u by u, dt/2) ->
+// u^ = project(u_h) -> u_r = 2 u^ - u_h -> advect(u_r by u^, dt/2) -> project.
 template <class T>
 void vel_step(const Grid<T>& g, Plane<T>& u, Plane<T>& v, T viscosity, T dt,
               int diffusion_iterations, int pressure_iterations, Solver solver,
               Plane<T>* warm_first = nullptr, Plane<T>* warm_second = nullptr,
-              const AdvectScheme& scheme = {});
+              const AdvectScheme& scheme = {}, VelocityStep step = VelocityStep::Stam);
 
 // Stam's dens_step without sources for one dye plane: diffuse (skipped when diffusion is 0),
 // then, when `moving`, advect by (u, v).

@@ -199,7 +199,7 @@ TEST_CASE("bad input gives an error naming file, key path, value and allowed ran
         {"an unknown grid key", grid_scene(R"("foo": 1)"),
          {"grid.foo: unknown key; allowed: size, cell_size, viscosity, solver, diffusion_iterations, "
           "pressure_iterations, pressure_warm_start, pressure_tolerance, pressure_refinements, advection, velocity_advection, interpolation, "
-          "backtrace, layout, initial_u, initial_v, layers, obstacles, emitters, splats, preset"}},
+          "backtrace, layout, velocity_step, initial_u, initial_v, layers, obstacles, emitters, splats, preset"}},
         {"an unknown top-level key", R"({"gird": {}})",
          {"gird: unknown key; allowed: name, seed, time, render, grid"}},
         {"an unknown layer key", grid_scene(R"("layers": [{"name": "a", "colour": [1, 0, 0]}])"),

@@ -119,7 +119,7 @@ TEST_CASE("hostile: control characters in keys, values and file names are escape
     CHECK(refused("{\"grid\": {\"size\": [8, 8], \"a\\nb\\u001b[31m\": 1}}") ==
           "h.json: grid.a\\nb\\x1b[31m: unknown key; allowed: size, cell_size, viscosity, solver, diffusion_iterations, "
           "pressure_iterations, pressure_warm_start, pressure_tolerance, pressure_refinements, advection, velocity_advection, interpolation, "
-          "backtrace, layout, initial_u, initial_v, layers, obstacles, emitters, splats, preset");
+          "backtrace, layout, velocity_step, initial_u, initial_v, layers, obstacles, emitters, splats, preset");
     CHECK_THAT(refused(R"({"grid": {"size": [8, 8], "solver": "\u001b[2J\r"}})"),
                Catch::Contains("grid.solver: \"\\x1b[2J\\r\" is not a known solver"));
     CHECK_THAT(refused(R"({"grid": {"size": [8, 8], "solver": "\u202e\u0085"}})"),

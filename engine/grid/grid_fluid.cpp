@@ -118,7 +118,8 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
 
     if (cfg.has_velocity()) {
         const Scheme velocity{cfg.advection_of_velocity(), cfg.interpolation};
-        velocity_ = make_field(2, cfg.viscosity > 0, {velocity, velocity}, mac() ? kScalar : (kU | (kV << 2)), 0, mac());
+        velocity_ = make_field(2, cfg.viscosity > 0, {velocity, velocity}, mac() ? kScalar : (kU | (kV << 2)), 0, mac(),
+                               cfg.velocity_step == VelocityStep::Reflection ? 1 : 0);
         pressure_fields_[0] = make_field(1, false, {}, kScalar);
         if (cfg.pressure_warm_start) pressure_fields_[1] = make_field(1, false, {}, kScalar);
         if (cfg.pressure_refinements > 1) {
@@ -180,7 +181,7 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
 GridFluid::~GridFluid() = default;
 
 GridFluid::Field GridFluid::make_field(int planes, bool diffuses, const std::vector<Scheme>& schemes,
-                                       std::uint32_t kinds, std::uint32_t conserve, bool faces) {
+                                       std::uint32_t kinds, std::uint32_t conserve, bool faces, int extra_buffers) {
     Field f;
     f.planes = planes;
     const bool advects = !schemes.empty();
@@ -246,6 +247,10 @@ GridFluid::Field GridFluid::make_field(int planes, bool diffuses, const std::vec
         f.buffers.emplace_back(ctx_, std::size_t(scratch) * plane_bytes);
         f.compact_scratch = scratch < planes;
     }
+    // The advection-reflection step keeps the projected velocity (the tracer) and the reflected
+    // field (the source) beside the result and the intermediate: one more full buffer.
+    if (extra_buffers > 0 && f.compact_scratch) throw std::logic_error("make_field: extra buffers need a full scratch");
+    for (int k = 0; k < extra_buffers; ++k) f.buffers.emplace_back(ctx_, bytes);
     ctx_.run_now([&](VkCommandBuffer cmd) {
         for (const gpu::Buffer& b : f.buffers) vkCmdFillBuffer(cmd, b.handle(), 0, VK_WHOLE_SIZE, 0);
     });
@@ -412,9 +417,34 @@ void GridFluid::record_velocity_step(gpu::Recorder& rec, int step) {
         const float a = cfg_.viscosity * dt_ / (cfg_.h() * cfg_.h());
         record_diffuse(rec, velocity_, {1.0f / a, 1.0f / a}, cfg_.diffusion_iterations);
     }
+    if (cfg_.velocity_step == VelocityStep::Reflection) {
+        record_reflection_step(rec, step);
+        return;
+    }
     record_project(rec, step, 0);
     rec.pass("advect_velocity", step);
     record_advect(rec, velocity_, velocity_);
+    record_project(rec, step, 1);
+}
+
+// Advection-reflection (Zehnder, Narain & Thomaszewski 2018; docs/kernels.md "Velocity step"):
+// u^{1/2} = A(u^n; u^n, dt/2), u^ = P u^{1/2}, u^r = 2 u^ - u^{1/2} = u^ - G p (the same
+// pressure's gradient subtracted once more), u^{n+1} = P A(u^r; u^, dt/2).
+void GridFluid::record_reflection_step(gpu::Recorder& rec, int step) {
+    const auto W = std::uint32_t(cfg_.width), H = std::uint32_t(cfg_.height);
+    const int n = int(velocity_.buffers.size());   // 3, or 4 with a sharp scheme's intermediate
+    rec.pass("advect_velocity", step);
+    record_advect(rec, velocity_, velocity_, 0.5f * dt_);
+    const gpu::Buffer& p = record_project(rec, step, 0);
+    rec.pass("reflect_velocity", step);
+    const int hat = velocity_.cur, reflected = (hat + 1) % n, result = (hat + 2) % n, scratch = (hat + 3) % n;
+    const gpu::Buffer& from = velocity_.buffers[std::size_t(hat)];
+    const gpu::Buffer& to = velocity_.buffers[std::size_t(reflected)];
+    rec.copy(from, to, from.size());
+    rec.dispatch(*subtract_gradient_, W, H, SubtractGradientPush{header(rec), to.address(), p.address()});
+    rec.pass("advect_velocity", step);
+    record_advect_buffers(rec, velocity_, reflected, result, scratch, from.address(), 0.5f * dt_);
+    velocity_.cur = result;
     record_project(rec, step, 1);
 }
 
@@ -515,15 +545,17 @@ void GridFluid::record_diffuse(gpu::Recorder& rec, Field& f, const std::array<fl
     const int x0 = f.cur;
     p.x0 = f.buffers[std::size_t(x0)].address();
     if (cfg_.solver == Solver::Jacobi) {
-        // x^0 = x0; ping-pong between the two scratch buffers.
-        int in = x0, out = (x0 + 1) % 3;
+        // x^0 = x0; ping-pong between the next two buffers of the ring (3, or 4 with the
+        // reflection step's).
+        const int n = int(f.buffers.size()), s1 = (x0 + 1) % n, s2 = (x0 + 2) % n;
+        int in = x0, out = s1;
         for (int k = 0; k < iterations; ++k) {
             p.x_in = f.buffers[std::size_t(in)].address();
             p.x_out = f.buffers[std::size_t(out)].address();
             p.parity = kJacobi;
             rec.dispatch(*f.diffuse, W, H, p);
             in = out;
-            out = 3 - x0 - out;   // the buffer that is neither x0 nor the one just written
+            out = out == s1 ? s2 : s1;   // the buffer that is neither x0 nor the one just written
         }
         f.cur = in;
     } else {
@@ -540,7 +572,7 @@ void GridFluid::record_diffuse(gpu::Recorder& rec, Field& f, const std::array<fl
     }
 }
 
-void GridFluid::record_project(gpu::Recorder& rec, int step, int which) {
+const gpu::Buffer& GridFluid::record_project(gpu::Recorder& rec, int step, int which) {
     const auto W = std::uint32_t(cfg_.width), H = std::uint32_t(cfg_.height);
     rec.pass("divergence", step);
     rec.dispatch(*divergence_, W, H,
@@ -567,6 +599,7 @@ void GridFluid::record_project(gpu::Recorder& rec, int step, int which) {
         rec.dispatch(*subtract_gradient_, W, H,
                      SubtractGradientPush{header(rec), velocity_.current().address(), e.address(), pressure.address(), 1u, 0u});
     }
+    return pressure;
 }
 
 const gpu::Buffer& GridFluid::record_pressure_solve(gpu::Recorder& rec, int iterations, bool from_zero, int which,
@@ -646,31 +679,47 @@ GridFluid::PressureStop GridFluid::pressure_stop(int projection) const {
     return s;
 }
 
-void GridFluid::record_advect(gpu::Recorder& rec, Field& f, const Field& by) {
-    const auto W = std::uint32_t(cfg_.width), H = std::uint32_t(cfg_.height);
+void GridFluid::record_advect(gpu::Recorder& rec, Field& f, const Field& by, float dt) {
     // phi^n in src; every group's result in a; the sharp groups' intermediate in the scratch
-    // buffer (all planes with Jacobi diffusion, else only theirs, compact: see make_field).
-    const int src = f.cur;
+    // buffer (all planes with Jacobi diffusion or the reflection step's buffers, else only
+    // theirs, compact: see make_field).
+    const int src = f.cur, n = int(f.buffers.size());
     int a = 1 - src, scratch = 2;
-    if (!f.compact_scratch && f.buffers.size() == 3) a = (src + 1) % 3, scratch = (src + 2) % 3;
-    auto address = [&](int k) { return f.buffers[std::size_t(k)].address(); };
+    if (!f.compact_scratch && n >= 3) a = (src + 1) % n, scratch = (src + 2) % n;
     // Self-advection traces with the field itself (its current buffer, phi^n in every stage),
     // as Stam's advect(u, u0, u0, v0).
-    const VkDeviceAddress velocity = by.current().address();
+    record_advect_buffers(rec, f, src, a, scratch, by.current().address(), dt > 0 ? dt : dt_);
+    if (!f.groups.empty()) f.cur = a;
+    if (f.conserve != 0) {
+        const auto threads = std::uint32_t(conserve_threads(cfg_));
+        const auto rows = std::uint32_t(conserve_rows(cfg_));
+        rec.dispatch(*f.conserve_sum, threads, 1,
+                     ConserveSumPush{header(rec), address_of(f, src), f.current().address(), f.partials->address(), f.conserve, 0});
+        rec.dispatch(*f.conserve_scale, threads, 1,
+                     ConserveScalePush{header(rec), f.current().address(), f.partials->address(), f.conserve, rows});
+    }
+}
+
+VkDeviceAddress GridFluid::address_of(const Field& f, int k) { return f.buffers[std::size_t(k)].address(); }
+
+void GridFluid::record_advect_buffers(gpu::Recorder& rec, const Field& f, int src, int a, int scratch,
+                                      VkDeviceAddress velocity, float dt) {
+    const auto W = std::uint32_t(cfg_.width), H = std::uint32_t(cfg_.height);
+    auto address = [&](int k) { return address_of(f, k); };
     for (const AdvectGroup& g : f.groups) {
         if (g.advect) {
-            rec.dispatch(*g.advect, W, H, AdvectPush{header(rec), address(a), address(src), velocity, dt_, g.map});
+            rec.dispatch(*g.advect, W, H, AdvectPush{header(rec), address(a), address(src), velocity, dt, g.map});
             continue;
         }
         // The group's planes in the scratch buffer: its own compact run, or where they lie.
         const VkDeviceAddress scratch_at =
             f.compact_scratch ? address(scratch) + std::size_t(g.scratch_first) * std::size_t(cells()) * sizeof(float)
-                              : (f.buffers.size() == 3 ? address(scratch) : 0);
+                              : (f.buffers.size() >= 3 ? address(scratch) : 0);
         const std::uint32_t scratch_map = f.compact_scratch ? kIdentityPlanes : g.map;
         enum Where { Result, Scratch };
         auto stage = [&](AdvectStage st, Where dst, Where aux) {
             AdvectHqPush p{header(rec), dst == Result ? address(a) : scratch_at, address(src),
-                           aux == Result ? address(a) : scratch_at, velocity, dt_, g.map,
+                           aux == Result ? address(a) : scratch_at, velocity, dt, g.map,
                            dst == Result ? g.map : scratch_map, aux == Result ? g.map : scratch_map};
             rec.dispatch(*g.stages[st], W, H, p);
         };
@@ -684,15 +733,6 @@ void GridFluid::record_advect(gpu::Recorder& rec, Field& f, const Field& by) {
         } else {
             stage(kForward, Result, Result);     // semi-Lagrangian: cubic or RK2
         }
-    }
-    if (!f.groups.empty()) f.cur = a;
-    if (f.conserve != 0) {
-        const auto threads = std::uint32_t(conserve_threads(cfg_));
-        const auto rows = std::uint32_t(conserve_rows(cfg_));
-        rec.dispatch(*f.conserve_sum, threads, 1,
-                     ConserveSumPush{header(rec), address(src), f.current().address(), f.partials->address(), f.conserve, 0});
-        rec.dispatch(*f.conserve_scale, threads, 1,
-                     ConserveScalePush{header(rec), f.current().address(), f.partials->address(), f.conserve, rows});
     }
 }
 

@@ -79,7 +79,8 @@ public:
     // gradient (passes "divergence", "pressure", "subtract_gradient" once per round); the
     // pressure field then holds the sum of the rounds' solutions, the divergence field the last
     // round's right-hand side.
-    void record_project(gpu::Recorder& rec, int step, int which = 0);
+    // Returns the buffer holding the pressure whose gradient it subtracted (the rounds' sum).
+    const gpu::Buffer& record_project(gpu::Recorder& rec, int step, int which = 0);
     // The pressure solve alone, on the current divergence field: `iterations` sweeps (Jacobi,
     // red-black) or V-cycles (multigrid) on pressure field `which`, from 0 or from its contents.
     // Returns the buffer holding the result.
@@ -199,7 +200,14 @@ private:
     void record_step(gpu::Recorder& rec, const std::vector<Source>& due, int step);
     void record_sources(gpu::Recorder& rec, const std::vector<Source>& due, int step);
     void record_diffuse(gpu::Recorder& rec, Field& f, const std::array<float, 8>& c, int iterations);
-    void record_advect(gpu::Recorder& rec, Field& f, const Field& by);
+    // f advected by `by`'s current buffer over dt (0: the step's dt_), the result current.
+    void record_advect(gpu::Recorder& rec, Field& f, const Field& by, float dt = 0);
+    // The stages alone: f's buffer src advected by `velocity` into buffer a (scratch: the
+    // sharp schemes' intermediate); the cursor is the caller's.
+    void record_advect_buffers(gpu::Recorder& rec, const Field& f, int src, int a, int scratch, VkDeviceAddress velocity,
+                               float dt);
+    static VkDeviceAddress address_of(const Field& f, int k);
+    void record_reflection_step(gpu::Recorder& rec, int step);
     GridHeader header(const gpu::Recorder& rec) const;
     // record_pressure_solve on field `f` (a pressure field or the increments' correction).
     const gpu::Buffer& record_solve(gpu::Recorder& rec, Field& f, int iterations, bool from_zero, int projection);
@@ -208,7 +216,7 @@ private:
     // (mac_advect.comp's face mode, the face flags' diffusion); a field that advects under the
     // MAC layout always uses mac_advect.comp.
     Field make_field(int planes, bool diffuses, const std::vector<Scheme>& schemes, std::uint32_t kinds,
-                     std::uint32_t conserve = 0, bool faces = false);
+                     std::uint32_t conserve = 0, bool faces = false, int extra_buffers = 0);
     template <class Self>
     static auto& field_of(Self& self, FieldId id);
     const Field& field(FieldId id) const;

@@ -93,7 +93,7 @@ template <class V, class G>
 void grid_schema(V& v, G& g) {
     v.keys({"size", "cell_size", "viscosity", "solver", "diffusion_iterations", "pressure_iterations",
             "pressure_warm_start", "pressure_tolerance", "pressure_refinements", "advection", "velocity_advection", "interpolation", "backtrace",
-            "layout", "initial_u", "initial_v", "layers", "obstacles", "emitters", "splats", "preset"});
+            "layout", "velocity_step", "initial_u", "initial_v", "layers", "obstacles", "emitters", "splats", "preset"});
     v.size("size", g.width, g.height, {2, kMaxGridSide, {}}, "[W, H] in cells", Need::Required);
     // 0 in a config means the default 1/H; a file that gives cell_size must give one > 0.
     if (g.cell_size != 0.0f || v.has("cell_size")) v.number("cell_size", g.cell_size, above(0.0));
@@ -132,6 +132,10 @@ void grid_schema(V& v, G& g) {
     // Written only when not Stam's collocated default, so that existing scenes write as before.
     if (g.layout != GridLayout::Collocated || v.has("layout"))
         v.choice("layout", g.layout, {{"collocated", GridLayout::Collocated}, {"mac", GridLayout::Mac}}, "grid layout");
+    // Written only when not Stam's split, so that existing scenes write as before.
+    if (g.velocity_step != VelocityStep::Stam || v.has("velocity_step"))
+        v.choice("velocity_step", g.velocity_step, {{"stam", VelocityStep::Stam}, {"reflection", VelocityStep::Reflection}},
+                 "velocity step");
     if constexpr (V::kChecking) {
         // Increments converge only where the divergence of the gradient is the solve's
         // Laplacian (docs/kernels.md "Projection by increments").

@@ -44,6 +44,7 @@ void apply_grid_preset(GridConfig& g, GridPreset preset) {
         knobs.interpolation = Interpolation::Linear;
         knobs.backtrace = Backtrace::Euler;
         knobs.pressure_tolerance = 0.0f;
+        knobs.velocity_step = VelocityStep::Stam;
     }
     g.solver = knobs.solver;
     g.pressure_iterations = knobs.pressure_iterations;
@@ -54,6 +55,7 @@ void apply_grid_preset(GridConfig& g, GridPreset preset) {
     g.velocity_advection = knobs.velocity_advection;   // unset: the velocity follows `advection`
     g.backtrace = knobs.backtrace;
     g.pressure_tolerance = knobs.pressure_tolerance;
+    g.velocity_step = knobs.velocity_step;
 }
 
 glm::vec2 particle_domain(const SceneConfig& scene) {

@@ -77,6 +77,13 @@ enum class Backtrace { Euler, Rk2 };
 // same (W+2) x (H+2) planes (u(i, j) is cell (i, j)'s east face, v(i, j) its north face); its
 // projection leaves the compact divergence at the solver's tolerance.
 enum class GridLayout { Collocated, Mac };
+// How a velocity step splits advection from the projection (docs/kernels.md "Velocity step").
+// Stam: Stam's (2003) project, advect over dt, project (the reference mode). Reflection: Zehnder,
+// Narain & Thomaszewski's (2018) advection-reflection: advect over dt/2, project, reflect
+// (u <- 2 P u - u, i.e. subtract the same pressure gradient once more), advect the reflected
+// field over dt/2 with the projected velocity, project. The same two projections; one more
+// velocity advection; the projection's energy loss falls from first to second order in dt.
+enum class VelocityStep { Stam, Reflection };
 
 struct DyeLayer {
     std::string name;
@@ -160,6 +167,7 @@ struct GridConfig {
     Interpolation interpolation = Interpolation::Linear;   // every field's
     Backtrace backtrace = Backtrace::Euler;                // every field's
     GridLayout layout = GridLayout::Collocated;            // of the velocity
+    VelocityStep velocity_step = VelocityStep::Stam;
     Advection advection_of_velocity() const { return velocity_advection.value_or(advection); }
     // Dye layer l's scheme and interpolant: its own (DyeLayer::advection, ::interpolation) or the grid's.
     Advection advection_of_layer(std::size_t l) const { return layers[l].advection.value_or(advection); }
