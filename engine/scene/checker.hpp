@@ -99,9 +99,7 @@ public:
     std::string show(std::string_view key, float v) const { return show(key, format_number(v)); }
     std::string show(std::string_view key, glm::vec2 v) const { return show(key, format_vec2(v)); }
     std::string show(std::string_view key, double v) const { return show(key, format_number(v)); }
-    std::string show(std::string_view key, glm::dvec2 v) const {
-        return show(key, "[" + format_number(v.x) + "," + format_number(v.y) + "]");
-    }
+    std::string show(std::string_view key, glm::dvec2 v) const { return show(key, format_dvec2(v)); }
 
     // Fails at `key` ("" = this object itself).
     [[noreturn]] void fail(std::string_view key, std::string what, std::string allowed) const;

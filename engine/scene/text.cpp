@@ -18,7 +18,7 @@ std::string format_number(double v) {
 namespace {
 
 // "[x<sep>y]" (appended, not "[" + ...: GCC 12 warns falsely on that at -O3, bug 105329).
-std::string bracketed(glm::vec2 v, std::string_view separator) {
+std::string bracketed(glm::dvec2 v, std::string_view separator) {
     std::string out(1, '[');
     out.append(format_number(v.x)).append(separator).append(format_number(v.y)).append(1, ']');
     return out;
@@ -27,6 +27,8 @@ std::string bracketed(glm::vec2 v, std::string_view separator) {
 }  // namespace
 
 std::string format_vec2(glm::vec2 v) { return bracketed(v, ","); }
+
+std::string format_dvec2(glm::dvec2 v) { return bracketed(v, ","); }
 
 std::string format_pair(glm::vec2 v) { return bracketed(v, ", "); }
 

@@ -19,6 +19,7 @@ inline constexpr std::size_t kMessageChars = 400;
 // "nan", "inf" and "-inf" for the non-finite.
 std::string format_number(double v);
 std::string format_vec2(glm::vec2 v);    // "[0.2,0.4]", as a JSON array is echoed
+std::string format_dvec2(glm::dvec2 v);  // the same for a double pair (not rounded to float)
 std::string format_pair(glm::vec2 v);    // "[2, 1]": a size the scene derives (an extent)
 std::string domain_text(glm::vec2 size);  // "[0, 1] x [0, 0.5]"
 
