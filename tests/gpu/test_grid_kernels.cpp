@@ -195,16 +195,7 @@ TEST_CASE_METHOD(test::GpuFixture, "whole steps match the reference GridSolver",
     s.cfg.splats = {test::step_splat(0.2f, 2)};
     s.dt = 0.05f;
 
-    grid::GridFluid fluid(*ctx, s.cfg, s.dt, {});
-    reference::GridSolver<double> ref(s.cfg, double(s.dt));
-    const int steps = 12;
-    run([&](gpu::Recorder& rec) {
-        for (int k = 0; k < steps; ++k) fluid.record_step(rec, double(k) * double(s.dt), k);
-    });
-    for (int k = 0; k < steps; ++k) ref.step();
-
-    const std::vector<float> dye = fluid.download(grid::FieldId::Dye);
-    const std::vector<float> vel = fluid.download(grid::FieldId::Velocity);
+    const auto [ref, dye, vel] = test::step_with_reference(*this, s.cfg, s.dt, 12);
     double peak_u = 0;
     for (double x : ref.u) peak_u = std::max(peak_u, std::abs(x));
     REQUIRE(peak_u > 0.1);   // the flow is real, not a trivially zero comparison
@@ -320,15 +311,7 @@ TEST_CASE_METHOD(test::GpuFixture, "whole steps with MacCormack or BFECC and a c
     s.cfg.emitters[0].rate = 4.0f;
     s.cfg.emitters[0].force = {6.0f, 2.0f};
     s.cfg.splats = {test::step_splat(0.0f, 2)};
-    grid::GridFluid fluid(*ctx, s.cfg, s.dt, {});
-    reference::GridSolver<double> ref(s.cfg, double(s.dt));
-    const int steps = 10;
-    run([&](gpu::Recorder& rec) {
-        for (int k = 0; k < steps; ++k) fluid.record_step(rec, double(k) * double(s.dt), k);
-    });
-    for (int k = 0; k < steps; ++k) ref.step();
-    const std::vector<float> dye = fluid.download(grid::FieldId::Dye);
-    const std::vector<float> vel = fluid.download(grid::FieldId::Velocity);
+    const auto [ref, dye, vel] = test::step_with_reference(*this, s.cfg, s.dt, 10);
     double peak_u = 0;
     for (double x : ref.u) peak_u = std::max(peak_u, std::abs(x));
     REQUIRE(peak_u > 0.1);

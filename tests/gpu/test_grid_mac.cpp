@@ -333,15 +333,7 @@ TEST_CASE_METHOD(test::GpuFixture, "mac whole scene steps match the reference Gr
     s.cfg.emitters[0].rate = 4.0f;
     s.cfg.emitters[0].force = {6.0f, 2.0f};
     s.cfg.splats = {test::step_splat(0.2f, 1)};   // step 4 (t = 0.2 = 4 dt exactly in double and float*double)
-    grid::GridFluid fluid(*ctx, s.cfg, s.dt, {});
-    reference::GridSolver<double> ref(s.cfg, double(s.dt));
-    const int steps = 10;
-    run([&](gpu::Recorder& rec) {
-        for (int k = 0; k < steps; ++k) fluid.record_step(rec, double(k) * double(s.dt), k);
-    });
-    for (int k = 0; k < steps; ++k) ref.step();
-    const std::vector<float> dye = fluid.download(grid::FieldId::Dye);
-    const std::vector<float> vel = fluid.download(grid::FieldId::Velocity);
+    const auto [ref, dye, vel] = test::step_with_reference(*this, s.cfg, s.dt, 10);
     const double peak = std::max(max_abs(s.g, ref.u), max_abs(s.g, ref.v));
     REQUIRE(peak > 0.1);   // the flow is real
     REQUIRE(max_abs(s.g, ref.dye[1]) > 0.1);   // the splat landed

@@ -160,15 +160,7 @@ TEST_CASE_METHOD(test::GpuFixture, "whole steps with a scheme per dye layer matc
     cfg.splats = {splat, ink, haze};
     const float dt = 0.05f;
     const reference::Grid<double> g(cfg);
-    grid::GridFluid fluid(*ctx, cfg, dt, {});
-    reference::GridSolver<double> ref(cfg, double(dt));
-    const int steps = 10;
-    run([&](gpu::Recorder& rec) {
-        for (int k = 0; k < steps; ++k) fluid.record_step(rec, double(k) * double(dt), k);
-    });
-    for (int k = 0; k < steps; ++k) ref.step();
-    const std::vector<float> dye = fluid.download(grid::FieldId::Dye);
-    const std::vector<float> vel = fluid.download(grid::FieldId::Velocity);
+    const auto [ref, dye, vel] = test::step_with_reference(*this, cfg, dt, 10);
     double peak_u = 0;
     for (double x : ref.u) peak_u = std::max(peak_u, std::abs(x));
     REQUIRE(peak_u > 0.1);

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <cstddef>
 
+#include "grid/grid_fluid.hpp"
 #include "support/analytic.hpp"
+#include "support/gpu_fixture.hpp"
 
 namespace slosh::test {
 
@@ -72,6 +74,18 @@ Splat step_splat(float time, int layer) {
     splat.amount = 2.0f;
     splat.velocity = {-3.0f, 1.5f};
     return splat;
+}
+
+WholeSteps step_with_reference(GpuFixture& fixture, const GridConfig& cfg, float dt, int steps) {
+    grid::GridFluid fluid(*fixture.ctx, cfg, dt, {});
+    WholeSteps out{reference::GridSolver<double>(cfg, double(dt)), {}, {}};
+    fixture.run([&](gpu::Recorder& rec) {
+        for (int k = 0; k < steps; ++k) fluid.record_step(rec, double(k) * double(dt), k);
+    });
+    for (int k = 0; k < steps; ++k) out.ref.step();
+    out.dye = fluid.download(grid::FieldId::Dye);
+    out.vel = fluid.download(grid::FieldId::Velocity);
+    return out;
 }
 
 }  // namespace slosh::test

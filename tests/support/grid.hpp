@@ -1,6 +1,7 @@
 #pragma once
 // Helpers the grid tests share: planes to and from what GridFluid uploads and downloads,
-// random planes, extrema over fluid cells, and scene pieces (a dormant force, a splat).
+// random planes, extrema over fluid cells, scene pieces (a dormant force, a splat), and whole
+// steps of the GPU grid beside the double reference.
 #include <initializer_list>
 #include <random>
 #include <vector>
@@ -10,6 +11,7 @@
 
 namespace slosh::test {
 
+class GpuFixture;
 using reference::Plane;
 
 // Values uniform in [lo, hi) on the fluid cells (drawn row by row from the bottom), 0 on
@@ -36,5 +38,14 @@ Emitter dormant_force();
 // The whole-step tests' splat: dye 2 and velocity (-3, 1.5) m/s at (0.7, 0.3), radius 0.08 m, on
 // `layer` at `time`.
 Splat step_splat(float time, int layer);
+
+// `steps` whole steps of `cfg` at `dt` (step k at time k dt, all in one submission) on the GPU
+// grid and on the double reference GridSolver; the GPU's dye and velocity fields downloaded
+// after the last.
+struct WholeSteps {
+    reference::GridSolver<double> ref;
+    std::vector<float> dye, vel;
+};
+WholeSteps step_with_reference(GpuFixture& fixture, const GridConfig& cfg, float dt, int steps);
 
 }  // namespace slosh::test
