@@ -71,13 +71,6 @@ SceneConfig mixed_scene(bool hose) {
     return scene;
 }
 
-std::unique_ptr<Simulation> with_stats(const SceneConfig& scene, bool profile = false) {
-    auto r = Simulation::create(scene, {.validation = true, .profile = profile, .render_width = 16, .render_height = 16,
-                                        .frame_stats = true});
-    if (!r) FAIL("cannot create the simulation: " << r.error());
-    return std::move(r.value());
-}
-
 // Float sums over a few hundred values in a fixed tree: within 1e-5 relative of the double sum.
 bool close(double gpu, double cpu) { return std::abs(gpu - cpu) <= 1e-5 * std::abs(cpu) + 1e-7; }
 
@@ -85,7 +78,7 @@ bool close(double gpu, double cpu) { return std::abs(gpu - cpu) <= 1e-5 * std::a
 
 TEST_CASE("frame statistics: each frame's amounts, counts and speeds match its snapshots", "[stats][gpu]") {
     const SceneConfig scene = mixed_scene(true);
-    auto sim = with_stats(scene);
+    auto sim = start_with_stats(scene);
     const std::vector<std::uint8_t> mask = geometry::solid_mask(*scene.grid);
     const int fluids = int(scene.particles->fluids.size()), layers = int(scene.grid->layers.size());
     bool moved = false;
@@ -97,8 +90,7 @@ TEST_CASE("frame statistics: each frame's amounts, counts and speeds match its s
         // The snapshots finish the frame: its statistics are harvested by then.
         const GridSnapshot g = sim->snapshot();
         const ParticleSnapshot p = sim->particle_snapshot();
-        std::optional<FrameStats> s;
-        while (auto next = sim->take_frame_stats()) s = next;
+        const std::optional<FrameStats> s = last_frame_stats(*sim);
         INFO((sim->blowup() ? sim->blowup()->message() : std::string("no blow-up")));
         REQUIRE(s);
         CHECK(s->frame == f);
@@ -153,7 +145,7 @@ TEST_CASE("frame statistics: closed particles keep their mass bit for bit, the h
           "[stats][gpu][physics]") {
     // Masses never change and particles keep their slots, so the fixed-order float sums of a
     // closed scene are the same number every frame (a conservation check with no tolerance).
-    auto closed = with_stats(mixed_scene(false));
+    auto closed = start_with_stats(mixed_scene(false));
     for (int f = 0; f < 6; ++f) closed->advance(false);
     closed->finish();
     std::vector<FrameStats> c;
@@ -168,7 +160,7 @@ TEST_CASE("frame statistics: closed particles keep their mass bit for bit, the h
     check_validation(*closed);
 
     // With the hose (oil, 300/s) the oil grows while no oil has reached the drain yet.
-    auto open = with_stats(mixed_scene(true));
+    auto open = start_with_stats(mixed_scene(true));
     for (int f = 0; f < 6; ++f) open->advance(false);
     open->finish();
     std::vector<FrameStats> o;
@@ -184,7 +176,7 @@ TEST_CASE("frame statistics: deterministic, no wait of their own, GPU time with 
           "[stats][gpu][determinism]") {
     const SceneConfig scene = mixed_scene(true);
     auto run = [&](bool profile) {
-        auto sim = with_stats(scene, profile);
+        auto sim = start_with_stats(scene, profile);
         const std::uint64_t submits = sim->blocking_submits();
         for (int f = 0; f < 6; ++f) sim->advance(f % 2 == 0);
         while (sim->take_image(true)) {}
@@ -231,8 +223,8 @@ TEST_CASE("time refinement: one halving is the scene at dt / 2 with twice the st
     SceneConfig b = a;
     b.time.dt = a.time.dt / 2;
     b.time.steps_per_frame = 2 * a.time.steps_per_frame;
-    auto refined = with_stats(a);
-    auto halved = with_stats(b);
+    auto refined = start_with_stats(a);
+    auto halved = start_with_stats(b);
     refined->set_time_refinement(1);
     CHECK(refined->time_refinement() == 1);
     for (int f = 0; f < 6; ++f) {
@@ -264,8 +256,8 @@ TEST_CASE("time refinement: one halving is the scene at dt / 2 with twice the st
 
 TEST_CASE("time refinement: halving mid-run keeps the frame's length and doubles the adaptive substeps", "[stats][gpu]") {
     const SceneConfig scene = mixed_scene(false);   // adaptive substeps
-    auto plain = with_stats(scene);
-    auto refined = with_stats(scene);
+    auto plain = start_with_stats(scene);
+    auto refined = start_with_stats(scene);
     const double frame = double(scene.time.dt) * scene.time.steps_per_frame;
     for (int f = 0; f < 6; ++f) {
         if (f == 3) refined->set_time_refinement(2);
@@ -303,7 +295,7 @@ TEST_CASE("on the MAC layout the frame statistics' peak speed is the cell-centre
     scene.particles.reset();
     GridConfig& g = *scene.grid;
     g.layout = GridLayout::Mac;
-    auto sim = with_stats(scene);
+    auto sim = start_with_stats(scene);
     const std::vector<std::uint8_t> mask = geometry::solid_mask(g);
     const int stride = g.width + 2;
     bool moved = false, differs = false;
@@ -311,8 +303,7 @@ TEST_CASE("on the MAC layout the frame statistics' peak speed is the cell-centre
         INFO("frame " << f);
         REQUIRE(sim->advance(false));
         const GridSnapshot snap = sim->snapshot();
-        std::optional<FrameStats> s;
-        while (auto next = sim->take_frame_stats()) s = next;
+        const std::optional<FrameStats> s = last_frame_stats(*sim);
         REQUIRE(s);
         double vmax = 0, vmax_faces = 0;
         for (int j = 1; j <= g.height; ++j)

@@ -183,11 +183,7 @@ TEST_CASE_METHOD(test::GpuFixture, "the residual stop works in the step: both pr
                  "[grid]") {
     GridConfig cfg = open_box(32, 32, Solver::Multigrid, 1e-4f);
     cfg.pressure_iterations = 12;
-    Emitter push;
-    push.position = {0.3f, 0.5f};
-    push.radius = 0.08f;
-    push.force = {4.0f, 1.0f};
-    cfg.emitters = {push};
+    cfg.emitters = {test::push_force({0.3f, 0.5f})};
     grid::GridFluid fluid(*ctx, cfg, 0.02f, {});
     run([&](gpu::Recorder& rec) {
         for (int s = 0; s < 3; ++s) fluid.record_step(rec, 0.02 * s, s);
@@ -209,25 +205,16 @@ TEST_CASE_METHOD(test::GpuFixture, "frame statistics count the iterations each p
                  "[grid][stats]") {
     for (const float tolerance : {1e-4f, 1e-12f, 0.0f}) {
         INFO("tolerance " << tolerance);
-        SceneConfig scene;
-        scene.name = "stop-stats";
-        scene.time.dt = 0.02f;
-        GridConfig& cfg = scene.grid.emplace(open_box(32, 32, Solver::Multigrid, tolerance));
-        cfg.pressure_iterations = 12;   // V-cycles
-        cfg.layers = {{"smoke", {0.8f, 0.8f, 0.8f}, 0.0f}};
-        Emitter push;
-        push.position = {0.3f, 0.5f};
-        push.radius = 0.08f;
-        push.force = {4.0f, 1.0f};
-        cfg.emitters = {push};
-        auto r = Simulation::create(scene, {.validation = true, .render_width = 16, .render_height = 16, .frame_stats = true});
-        REQUIRE(r);
-        Simulation& sim = *r.value();
+        GridConfig domain = open_box(32, 32, Solver::Multigrid, tolerance);
+        domain.pressure_iterations = 12;   // V-cycles
+        const SceneConfig scene = test::smoke_scene("stop-stats", domain, {0.3f, 0.5f});
+        const GridConfig& cfg = *scene.grid;
+        const auto sim = test::start_with_stats(scene);
         grid::GridFluid alone(*ctx, cfg, scene.time.dt, scene.render);
         int converged_somewhere = 0;
         for (int f = 0; f < 6; ++f) {
             INFO("frame " << f);
-            REQUIRE(sim.advance(false));
+            REQUIRE(sim->advance(false));
             run([&](gpu::Recorder& rec) { alone.record_step(rec, scene.time.dt * f, f); });
             int used = 0, converged = 0;
             for (int projection : {0, 1}) {
@@ -235,9 +222,8 @@ TEST_CASE_METHOD(test::GpuFixture, "frame statistics count the iterations each p
                 used += tolerance > 0 ? stop.used : cfg.pressure_iterations;
                 converged += stop.converged ? 1 : 0;
             }
-            (void)sim.snapshot();   // finishes the frame: its statistics are harvested
-            std::optional<FrameStats> s;
-            while (auto next = sim.take_frame_stats()) s = next;
+            (void)sim->snapshot();   // finishes the frame: its statistics are harvested
+            const std::optional<FrameStats> s = test::last_frame_stats(*sim);
             REQUIRE(s);
             CHECK(s->frame == f);
             CHECK(s->pressure_solves == 2);
@@ -250,6 +236,6 @@ TEST_CASE_METHOD(test::GpuFixture, "frame statistics count the iterations each p
         // cap, one out of reach and none never do.
         if (tolerance == 1e-4f) CHECK(converged_somewhere > 0);
         else CHECK(converged_somewhere == 0);
-        test::check_validation(sim);
+        test::check_validation(*sim);
     }
 }

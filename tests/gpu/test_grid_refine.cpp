@@ -215,32 +215,20 @@ TEST_CASE_METHOD(test::GpuFixture, "a cold mac projection by increments falls be
 
 TEST_CASE_METHOD(test::GpuFixture, "a stepping mac scene with increments runs every round and counts them in its statistics",
                  "[grid][mac][refine][stats]") {
-    SceneConfig scene;
-    scene.name = "increments";
-    scene.time.dt = 0.02f;
-    GridConfig& cfg = scene.grid.emplace(mac_domain(32, 32, true, Solver::Multigrid, 2, 3));
-    cfg.pressure_warm_start = true;
-    cfg.layers = {{"smoke", {0.8f, 0.8f, 0.8f}, 0.0f}};
-    Emitter push;
-    push.position = {0.15f, 0.5f};
-    push.radius = 0.08f;
-    push.force = {4.0f, 1.0f};
-    cfg.emitters = {push};
-    auto r = Simulation::create(scene, {.validation = true, .render_width = 16, .render_height = 16, .frame_stats = true});
-    REQUIRE(r);
-    Simulation& sim = *r.value();
-    const std::vector<std::string> passes = sim.step_passes();
+    GridConfig domain = mac_domain(32, 32, true, Solver::Multigrid, 2, 3);
+    domain.pressure_warm_start = true;
+    const auto sim = test::start_with_stats(test::smoke_scene("increments", domain, {0.15f, 0.5f}));
+    const std::vector<std::string> passes = sim->step_passes();
     CHECK(std::count(passes.begin(), passes.end(), "pressure") == 2 * 3);   // two projections, three rounds each
     for (int f = 0; f < 4; ++f) {
-        REQUIRE(sim.advance(false));
-        (void)sim.snapshot();
-        std::optional<FrameStats> s;
-        while (auto next = sim.take_frame_stats()) s = next;
+        REQUIRE(sim->advance(false));
+        (void)sim->snapshot();
+        const std::optional<FrameStats> s = test::last_frame_stats(*sim);
         REQUIRE(s);
         CHECK(s->pressure_solves == 2);
         CHECK(s->pressure_iterations == 2 * 2 * 3);
         CHECK(s->grid_max_speed > 0);
     }
-    CHECK_FALSE(sim.blowup());
-    test::check_validation(sim);
+    CHECK_FALSE(sim->blowup());
+    test::check_validation(*sim);
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <utility>
 
 #include "grid/grid_fluid.hpp"
 #include "support/analytic.hpp"
@@ -63,6 +64,24 @@ Emitter dormant_force() {
     e.force = {1.0f, 0.0f};
     e.start = 1e6f;
     return e;
+}
+
+Emitter push_force(glm::vec2 position) {
+    Emitter e;
+    e.position = position;
+    e.radius = 0.08f;
+    e.force = {4.0f, 1.0f};
+    return e;
+}
+
+SceneConfig smoke_scene(std::string name, GridConfig grid, glm::vec2 push) {
+    SceneConfig scene;
+    scene.name = std::move(name);
+    scene.time.dt = 0.02f;
+    GridConfig& cfg = scene.grid.emplace(std::move(grid));
+    cfg.layers = {{"smoke", {0.8f, 0.8f, 0.8f}, 0.0f}};
+    cfg.emitters = {push_force(push)};
+    return scene;
 }
 
 Splat step_splat(float time, int layer) {

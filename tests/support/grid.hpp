@@ -4,6 +4,7 @@
 // steps of the GPU grid beside the double reference.
 #include <initializer_list>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "reference/grid_reference.hpp"
@@ -34,6 +35,13 @@ double max_solid_abs(const reference::Grid<double>& g, const Plane<double>& x);
 
 // An emitter that never starts but has a force: the scene has a velocity field and no sources.
 Emitter dormant_force();
+
+// A pushing emitter: force (4, 1) m/s^2 over radius 0.08 m at `position`, no dye.
+Emitter push_force(glm::vec2 position);
+
+// A grid-only scene `name` of `grid` at dt 0.02 s with one smoke layer (no diffusion) and
+// push_force(push) as its only emitter: the stepping scene of the frame-statistics tests.
+SceneConfig smoke_scene(std::string name, GridConfig grid, glm::vec2 push);
 
 // The whole-step tests' splat: dye 2 and velocity (-3, 1.5) m/s at (0.7, 0.3), radius 0.08 m, on
 // `layer` at `time`.
