@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <utility>
 
+#include "grid/grid_fluid.hpp"
 #include "support/analytic.hpp"
+#include "support/gpu_fixture.hpp"
 
 namespace slosh::test {
 
@@ -63,6 +66,24 @@ Emitter dormant_force() {
     return e;
 }
 
+Emitter push_force(glm::vec2 position) {
+    Emitter e;
+    e.position = position;
+    e.radius = 0.08f;
+    e.force = {4.0f, 1.0f};
+    return e;
+}
+
+SceneConfig smoke_scene(std::string name, GridConfig grid, glm::vec2 push) {
+    SceneConfig scene;
+    scene.name = std::move(name);
+    scene.time.dt = 0.02f;
+    GridConfig& cfg = scene.grid.emplace(std::move(grid));
+    cfg.layers = {{"smoke", {0.8f, 0.8f, 0.8f}, 0.0f}};
+    cfg.emitters = {push_force(push)};
+    return scene;
+}
+
 Splat step_splat(float time, int layer) {
     Splat splat;
     splat.time = time;
@@ -72,6 +93,18 @@ Splat step_splat(float time, int layer) {
     splat.amount = 2.0f;
     splat.velocity = {-3.0f, 1.5f};
     return splat;
+}
+
+WholeSteps step_with_reference(GpuFixture& fixture, const GridConfig& cfg, float dt, int steps) {
+    grid::GridFluid fluid(*fixture.ctx, cfg, dt, {});
+    WholeSteps out{reference::GridSolver<double>(cfg, double(dt)), {}, {}};
+    fixture.run([&](gpu::Recorder& rec) {
+        for (int k = 0; k < steps; ++k) fluid.record_step(rec, double(k) * double(dt), k);
+    });
+    for (int k = 0; k < steps; ++k) out.ref.step();
+    out.dye = fluid.download(grid::FieldId::Dye);
+    out.vel = fluid.download(grid::FieldId::Velocity);
+    return out;
 }
 
 }  // namespace slosh::test

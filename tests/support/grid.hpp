@@ -1,8 +1,10 @@
 #pragma once
 // Helpers the grid tests share: planes to and from what GridFluid uploads and downloads,
-// random planes, extrema over fluid cells, and scene pieces (a dormant force, a splat).
+// random planes, extrema over fluid cells, scene pieces (a dormant force, a splat), and whole
+// steps of the GPU grid beside the double reference.
 #include <initializer_list>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "reference/grid_reference.hpp"
@@ -10,6 +12,7 @@
 
 namespace slosh::test {
 
+class GpuFixture;
 using reference::Plane;
 
 // Values uniform in [lo, hi) on the fluid cells (drawn row by row from the bottom), 0 on
@@ -33,8 +36,24 @@ double max_solid_abs(const reference::Grid<double>& g, const Plane<double>& x);
 // An emitter that never starts but has a force: the scene has a velocity field and no sources.
 Emitter dormant_force();
 
+// A pushing emitter: force (4, 1) m/s^2 over radius 0.08 m at `position`, no dye.
+Emitter push_force(glm::vec2 position);
+
+// A grid-only scene `name` of `grid` at dt 0.02 s with one smoke layer (no diffusion) and
+// push_force(push) as its only emitter: the stepping scene of the frame-statistics tests.
+SceneConfig smoke_scene(std::string name, GridConfig grid, glm::vec2 push);
+
 // The whole-step tests' splat: dye 2 and velocity (-3, 1.5) m/s at (0.7, 0.3), radius 0.08 m, on
 // `layer` at `time`.
 Splat step_splat(float time, int layer);
+
+// `steps` whole steps of `cfg` at `dt` (step k at time k dt, all in one submission) on the GPU
+// grid and on the double reference GridSolver; the GPU's dye and velocity fields downloaded
+// after the last.
+struct WholeSteps {
+    reference::GridSolver<double> ref;
+    std::vector<float> dye, vel;
+};
+WholeSteps step_with_reference(GpuFixture& fixture, const GridConfig& cfg, float dt, int steps);
 
 }  // namespace slosh::test
