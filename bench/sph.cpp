@@ -282,7 +282,8 @@ json tradeoff(const SphBenchOptions& o, json& meta) {
 json memory_per_solver(const SphBenchOptions& o) {
     json out = json::array();
     const std::pair<ParticleSolver, const char*> solvers[] = {
-        {ParticleSolver::Muller, "muller"}, {ParticleSolver::Wcsph, "wcsph"}, {ParticleSolver::Dfsph, "dfsph"}};
+        {ParticleSolver::Muller, "muller"}, {ParticleSolver::Wcsph, "wcsph"}, {ParticleSolver::Dfsph, "dfsph"},
+        {ParticleSolver::Pbf, "pbf"}};
     for (const auto& [solver, name] : solvers) {
         Dam dam = dam_scene(16384, kSubsteps);
         dam.scene.particles->solver = solver;

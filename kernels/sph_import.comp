@@ -7,8 +7,11 @@
 #include "common.glsl"
 #include "sph_types.glsl"
 layout(local_size_x_id = 0) in;
-// The incompressible solvers' state buffers exist (Müller's mode allocates none of them).
+// The incompressible solvers' state buffers exist (Müller's mode allocates none of them);
+// dfsph's kappa_v, and pred (pbf; dfsph and wcsph with surface tension), where allocated.
 layout(constant_id = 2) const bool SOLVER_STATE = true;
+layout(constant_id = 3) const bool KAPPA_V = true;
+layout(constant_id = 4) const bool PRED = true;
 struct Record { vec2 x; vec2 v; float m; uint fluid; uint slot; uint id; };
 layout(buffer_reference, std430, buffer_reference_align = 8) buffer Records { Record r[]; };
 layout(push_constant) uniform Push {
@@ -34,8 +37,8 @@ void main() {
         pc.sys.volume.v[i] = r.m / pc.sys.fluids.f[r.fluid].rest_density;
         pc.sys.theta.v[i] = 1.0;
         pc.sys.kappa.v[i] = 0.0;
-        pc.sys.kappa_v.v[i] = 0.0;
-        pc.sys.pred.v[i] = r.x;
+        if (KAPPA_V) pc.sys.kappa_v.v[i] = 0.0;
+        if (PRED) pc.sys.pred.v[i] = r.x;
         pc.sys.dv_wall.v[i] = vec2(0.0);
     }
     pc.sys.slot_of.v[r.id & ID_INDEX_MASK] = i;

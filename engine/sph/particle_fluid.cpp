@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 #include <utility>
 
 #include <glm/geometric.hpp>
@@ -23,28 +24,56 @@ constexpr std::uint32_t kScanBlock = 1024;       // values per scan_blocks workg
 constexpr std::uint32_t kScanBlocks = 4096;      // block totals scan_sums scans in one workgroup
 static_assert(std::int64_t(kScanBlock) * kScanBlocks == kMaxNeighbourCells,
               "the scene's neighbour-cell limit is the prefix sum's capacity");
-// Bytes per particle slot, every solver: pos, vel, acc (vec2), mass, fluid, density,
-// pressure, cell, sorted, id, slot_of, and the monitor's sink and work (4 bytes each). The
-// incompressible solvers add their state volume, theta, kappa, kappa_v, factor, dkappa, rank,
-// live_slot, the list count (4 each), aux, pred, dv_wall (vec2), the list (kMaxNeighbours x 4)
-// and the reorder scratch (5 vec2 + 9 words); dfsph the cached gradients (kMaxNeighbours x 8).
-// Müller's mode allocates none of those (16-byte placeholders). The one rule behind the
-// buffers below and memory_need().
-constexpr std::size_t kBytesPerParticle = 3 * 8 + 10 * 4;
-constexpr std::size_t kBytesIncompressible = 9 * 4 + 3 * 8 + kMaxNeighbours * 4 + 5 * 8 + 9 * 4;
-constexpr std::size_t kBytesDfsph = kMaxNeighbours * 8;
+// Which per-slot state a configuration allocates: every buffer is allocated for exactly the
+// solvers whose passes read or write it (docs/architecture.md "Device memory"); the others
+// hold no buffer (address 0 in the system block, never dereferenced: the passes that would
+// are not built, or skip the column by a specialization constant). The one rule behind the
+// buffers the constructor allocates and memory_need().
+struct SlotState {
+    bool solver;      // dfsph, pbf, wcsph: volume, theta, kappa, dv_wall, the lists
+    bool dfsph;       // kappa_v, dkappa, the cached gradients
+    bool iterative;   // dfsph, pbf: factor (D_i; lambda_i) and aux (v*, XSPH; ping-pong positions)
+    bool predicted;   // pred: pbf's start positions; dfsph's and wcsph's normals (surface tension)
+    bool reorders;    // rank, live_slot and the reorder's scratch (particles.reorder_every > 0)
+};
+
+SlotState slot_state(const ParticleConfig& cfg) {
+    SlotState s{};
+    s.solver = cfg.solver != ParticleSolver::Muller;
+    s.dfsph = cfg.solver == ParticleSolver::Dfsph;
+    s.iterative = s.dfsph || cfg.solver == ParticleSolver::Pbf;
+    const bool surface = std::any_of(cfg.fluids.begin(), cfg.fluids.end(), [](const FluidType& f) { return f.surface_tension > 0; });
+    s.predicted = cfg.solver == ParticleSolver::Pbf || (s.solver && surface);
+    s.reorders = s.solver && cfg.reorder_every > 0;
+    return s;
+}
+
+// The reorder's scratch per slot: every column it moves (sph_reorder.comp), 4 vec2 (pos, vel,
+// acc, dv_wall) and 8 words (mass, fluid, density, pressure, id, volume, theta, kappa), with
+// pred and kappa_v where they are allocated.
+std::size_t reorder_bytes(const SlotState& s) { return 4 * 8 + 8 * 4 + (s.predicted ? 8 : 0) + (s.dfsph ? 4 : 0); }
+
+// Bytes per particle slot. Every solver: pos, vel, acc (vec2), mass, fluid, density, pressure,
+// cell, sorted, id, slot_of, and the monitor's sink and work (4 bytes each). The incompressible
+// solvers: volume, theta, kappa, the list count (4 each), dv_wall (vec2) and the list
+// (kMaxNeighbours x 4); dfsph and pbf factor (4) and aux (vec2); dfsph kappa_v, dkappa (4 each)
+// and the cached gradients (kMaxNeighbours x 8); pred (vec2) for pbf, and for dfsph and wcsph
+// with surface tension; with the reorder, rank, live_slot (4 each) and its scratch.
+std::size_t particle_bytes(const ParticleConfig& cfg) {
+    const SlotState s = slot_state(cfg);
+    std::size_t b = 3 * 8 + 10 * 4;
+    if (s.solver) b += 4 * 4 + 8 + kMaxNeighbours * 4;
+    if (s.iterative) b += 4 + 8;
+    if (s.dfsph) b += 2 * 4 + kMaxNeighbours * 8;
+    if (s.predicted) b += 8;
+    if (s.reorders) b += 2 * 4 + reorder_bytes(s);
+    return b;
+}
 // Bytes per neighbour-grid cell: cell_start, cell_count, cursor; the boundary's three more.
 constexpr std::size_t kBytesPerCell = 3 * 4;
 constexpr std::size_t kBytesPerBoundaryCell = 3 * 4;
 // Bytes per boundary particle: bpos, bvel (vec2), bvol, bcell, bsorted.
 constexpr std::size_t kBytesPerBoundary = 2 * 8 + 3 * 4;
-
-std::size_t particle_bytes(const ParticleConfig& cfg) {
-    std::size_t b = kBytesPerParticle;
-    if (cfg.solver != ParticleSolver::Muller) b += kBytesIncompressible;
-    if (cfg.solver == ParticleSolver::Dfsph) b += kBytesDfsph;
-    return b;
-}
 
 struct RenderPush {
     SphPush s;
@@ -90,10 +119,11 @@ frame::MemoryNeed ParticleFluid::memory_need(const ParticleConfig& cfg, glm::vec
         bytes += std::size_t(std::min(n, 1e15)) * kBytesPerBoundary + cells * kBytesPerBoundaryCell;
     }
     // The largest buffer: the neighbour lists (incompressible solvers; dfsph also caches the
-    // gradients), else a vec2 column, or the neighbour grid's cells.
+    // gradients) or the reorder's scratch, else a vec2 column, or the neighbour grid's cells.
+    const SlotState st = slot_state(cfg);
     std::size_t per_slot = 8;
-    if (cfg.solver != ParticleSolver::Muller) per_slot = std::max<std::size_t>(kMaxNeighbours * 4, 5 * 8 + 9 * 4);
-    if (cfg.solver == ParticleSolver::Dfsph) per_slot = kMaxNeighbours * 8;
+    if (st.solver) per_slot = std::max<std::size_t>(kMaxNeighbours * 4, st.reorders ? reorder_bytes(st) : 0);
+    if (st.dfsph) per_slot = kMaxNeighbours * 8;
     const std::size_t largest = std::max(std::size_t(cfg.capacity) * per_slot, cells * 4);
     return {"particles.capacity", std::to_string(cfg.capacity), bytes, largest, 0.5, "at most half"};
 }
@@ -109,8 +139,10 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
     clamped_ = hose_clamps(cfg_);
     const auto cap = std::size_t(cfg.capacity);
     const bool solver = incompressible();
+    const SlotState state = slot_state(cfg);
     auto device = [&](std::size_t bytes) { return gpu::Buffer(ctx, std::max<std::size_t>(bytes, 16)); };
-    auto per_particle = [&](std::size_t bytes, bool needed = true) { return device(needed ? cap * bytes : 0); };
+    // A column the configuration does not use holds no buffer (address 0; SlotState).
+    auto per_particle = [&](std::size_t bytes, bool needed = true) { return needed ? device(cap * bytes) : gpu::Buffer(); };
     pos_ = per_particle(8);
     vel_ = per_particle(8);
     acc_ = per_particle(8);
@@ -124,26 +156,26 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
     slot_of_ = per_particle(4);
     sink_ = per_particle(4);
     work_ = per_particle(4);
-    volume_ = per_particle(4, solver);
-    theta_ = per_particle(4, solver);
-    kappa_ = per_particle(4, solver);
-    kappa_v_ = per_particle(4, solver);
-    pred_ = per_particle(8, solver);
-    dv_wall_ = per_particle(8, solver);
-    factor_ = per_particle(4, solver);
-    dkappa_ = per_particle(4, solver);
-    rank_ = per_particle(4, solver);
-    live_slot_ = per_particle(4, solver);
-    nbr_count_ = per_particle(4, solver);
-    aux_ = per_particle(8, solver);
-    nbr_ = per_particle(kMaxNeighbours * 4, solver);
-    nbr_grad_ = per_particle(kMaxNeighbours * 8, cfg.solver == ParticleSolver::Dfsph);
-    reorder_ = per_particle(5 * 8 + 9 * 4, solver);
+    volume_ = per_particle(4, state.solver);
+    theta_ = per_particle(4, state.solver);
+    kappa_ = per_particle(4, state.solver);
+    dv_wall_ = per_particle(8, state.solver);
+    nbr_count_ = per_particle(4, state.solver);
+    nbr_ = per_particle(kMaxNeighbours * 4, state.solver);
+    factor_ = per_particle(4, state.iterative);
+    aux_ = per_particle(8, state.iterative);
+    kappa_v_ = per_particle(4, state.dfsph);
+    dkappa_ = per_particle(4, state.dfsph);
+    nbr_grad_ = per_particle(kMaxNeighbours * 8, state.dfsph);
+    pred_ = per_particle(8, state.predicted);
+    rank_ = per_particle(4, state.reorders);
+    live_slot_ = per_particle(4, state.reorders);
+    reorder_ = per_particle(reorder_bytes(state), state.reorders);
     generation_.assign(cap, 0);
     cell_start_ = device(n_cells_ * 4);
     cell_count_ = device(n_cells_ * 4);
     cursor_ = device(n_cells_ * 4);
-    const std::size_t scanned = std::max<std::size_t>(n_cells_, solver ? cap : 0);
+    const std::size_t scanned = std::max<std::size_t>(n_cells_, state.reorders ? cap : 0);   // the reorder scans the slots
     block_sums_ = device((scanned + kScanBlock - 1) / kScanBlock * 4);
 
     // Boundary particles (the incompressible solvers) and their own neighbour grid.
@@ -166,7 +198,7 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
                                      &kappa_v_, &sink_, &work_, &pred_, &dv_wall_, &factor_, &dkappa_, &rank_,
                                      &live_slot_, &nbr_count_, &aux_, &nbr_, &nbr_grad_, &reorder_, &bcell_start_,
                                      &bcell_count_, &bcursor_, &monitor_, &partials_})
-            vkCmdFillBuffer(cmd, b->handle(), 0, VK_WHOLE_SIZE, 0);
+            if (*b) vkCmdFillBuffer(cmd, b->handle(), 0, VK_WHOLE_SIZE, 0);
         for (const gpu::Buffer* b : {&id_, &slot_of_}) vkCmdFillBuffer(cmd, b->handle(), 0, VK_WHOLE_SIZE, kNoParticle);
     });
     if (nb) {
@@ -174,19 +206,16 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
         bvel_.upload(boundary_.v);
         bvol_.upload(boundary_.V);
     }
+    // The reorder's scratch: one column per moved buffer, in reorder_columns()' order (the
+    // columns of buffers not allocated are not moved: address 0 in the table).
     ReorderTargets targets{};
-    if (solver) {
-        const VkDeviceAddress r = reorder_.address();
+    if (state.reorders) {
         std::size_t o = 0;
-        for (VkDeviceAddress* t : {&targets.pos, &targets.vel, &targets.acc, &targets.pred, &targets.dv_wall}) {
-            *t = r + o;
-            o += cap * 8;
+        for (const ReorderColumn& c : reorder_columns()) {
+            targets.*c.target = reorder_.address() + o;
+            o += cap * c.bytes;
         }
-        for (VkDeviceAddress* t : {&targets.mass, &targets.fluid, &targets.density, &targets.pressure, &targets.id,
-                                   &targets.volume, &targets.theta, &targets.kappa, &targets.kappa_v}) {
-            *t = r + o;
-            o += cap * 4;
-        }
+        if (o != reorder_.size()) throw std::logic_error("sph: the reorder's scratch does not match its columns");
     }
     reorder_targets_ = device(sizeof(targets));
     reorder_targets_.upload(&targets, sizeof(targets));
@@ -290,7 +319,8 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
     const bool surface = std::any_of(cfg.fluids.begin(), cfg.fluids.end(), [](const FluidType& f) { return f.surface_tension > 0; });
     const bool viscous = std::any_of(cfg.fluids.begin(), cfg.fluids.end(), [](const FluidType& f) { return f.viscosity > 0; });
     // Import and edit write the incompressible solvers' state only where it is allocated.
-    import_ = kernel("sph_import", sizeof(ImportPush), {solver ? 1u : 0u});
+    import_ = kernel("sph_import", sizeof(ImportPush),
+                     {state.solver ? 1u : 0u, state.dfsph ? 1u : 0u, state.predicted ? 1u : 0u});
     bin_ = kernel("sph_bin", sizeof(SphPush));
     scan_blocks_ = std::make_unique<gpu::Kernel>(ctx, "scan_blocks", sizeof(ScanPush), 256);
     scan_sums_ = std::make_unique<gpu::Kernel>(ctx, "scan_sums", sizeof(ScanPush), 1024);
@@ -310,7 +340,8 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
         integrate_ = kernel("sph_integrate", sizeof(SphPush));
     } else {
         find_neighbours_ = kernel("sph_find_neighbours", sizeof(SphPush));
-        reorder_k_ = kernel("sph_reorder", sizeof(ReorderPush));
+        if (state.reorders)
+            reorder_k_ = kernel("sph_reorder", sizeof(ReorderPush), {state.predicted ? 1u : 0u, state.dfsph ? 1u : 0u});
         advect_ = kernel("sph_advect", sizeof(SphPush));
         filter_ = kernel("sph_filter_velocity", sizeof(SphPush));
         if (cfg.solver == ParticleSolver::Dfsph) {

@@ -30,7 +30,9 @@ namespace slosh::gpu { class Context; }
 namespace slosh::sph {
 
 // Host copies of the particle buffers (tests, --dump). The incompressible solvers' state
-// (volume, theta, kappa, ...) is filled by download_solver().
+// (volume, theta, kappa, ...) is filled by download_solver(); a column the solver does not
+// allocate (kappa_v and dkappa but in dfsph, factor and aux in wcsph, pred without surface
+// tension but in pbf) stays empty.
 struct ParticleData {
     std::vector<glm::vec2> x, v, a;
     std::vector<float> m, rho, p;
@@ -195,6 +197,14 @@ private:
     void record_bin_boundary(gpu::Recorder& rec);
     void record_monitor(gpu::Recorder& rec, std::uint32_t mode, int step, double e_in = 0.0);
     void copy_vec2(gpu::Recorder& rec, const gpu::Buffer& from, const gpu::Buffer& to);
+    // A column the reorder moves through its scratch: the buffer, its slot in the targets table,
+    // bytes per slot.
+    struct ReorderColumn {
+        const gpu::Buffer* buffer;
+        VkDeviceAddress ReorderTargets::*target;
+        std::size_t bytes;
+    };
+    std::vector<ReorderColumn> reorder_columns() const;
     double record_energy(const std::vector<ParticleRecord>& records) const;   // of new particles, J per m
     // The host's writes queued for the next frame: the "edit" pass.
     void record_host_writes(frame::FrameContext& frame, int step);

@@ -44,7 +44,7 @@ void ParticleFluid::record_find_neighbours(gpu::Recorder& rec) {
 }
 
 void ParticleFluid::record_reorder(gpu::Recorder& rec) {
-    if (count_ == 0) return;
+    if (count_ == 0 || !reorder_k_) return;   // no reorder configured: nothing allocated for it
     ReorderPush p{push(rec, 0.0f, 0u), reorder_targets_.address()};
     rec.dispatch(*reorder_k_, count_, 1, p);
     // rank = exclusive prefix sum of the live flags (in live_slot) over the slots in use.
@@ -56,14 +56,25 @@ void ParticleFluid::record_reorder(gpu::Recorder& rec) {
     // The scratch arrays back into place (copies, no dispatch).
     const std::size_t cap = std::size_t(cfg_.capacity), n = count_;
     std::size_t o = 0;
-    for (const gpu::Buffer* b : {&pos_, &vel_, &acc_, &pred_, &dv_wall_}) {
-        rec.copy(reorder_, *b, n * 8, o, 0);
-        o += cap * 8;
+    for (const ReorderColumn& c : reorder_columns()) {
+        rec.copy(reorder_, *c.buffer, n * c.bytes, o, 0);
+        o += cap * c.bytes;
     }
-    for (const gpu::Buffer* b : {&mass_, &fluid_, &density_, &pressure_, &id_, &volume_, &theta_, &kappa_, &kappa_v_}) {
-        rec.copy(reorder_, *b, n * 4, o, 0);
-        o += cap * 4;
-    }
+}
+
+// The columns the reorder moves, in its scratch's order: those of every solver, then pred and
+// kappa_v where they are allocated (sph_reorder.comp's PRED and KAPPA_V).
+std::vector<ParticleFluid::ReorderColumn> ParticleFluid::reorder_columns() const {
+    std::vector<ReorderColumn> out = {
+        {&pos_, &ReorderTargets::pos, 8},           {&vel_, &ReorderTargets::vel, 8},
+        {&acc_, &ReorderTargets::acc, 8},           {&dv_wall_, &ReorderTargets::dv_wall, 8},
+        {&mass_, &ReorderTargets::mass, 4},         {&fluid_, &ReorderTargets::fluid, 4},
+        {&density_, &ReorderTargets::density, 4},   {&pressure_, &ReorderTargets::pressure, 4},
+        {&id_, &ReorderTargets::id, 4},             {&volume_, &ReorderTargets::volume, 4},
+        {&theta_, &ReorderTargets::theta, 4},       {&kappa_, &ReorderTargets::kappa, 4}};
+    if (pred_) out.push_back({&pred_, &ReorderTargets::pred, 8});
+    if (kappa_v_) out.push_back({&kappa_v_, &ReorderTargets::kappa_v, 4});
+    return out;
 }
 
 void ParticleFluid::record_clear_step(gpu::Recorder& rec) {
@@ -261,20 +272,22 @@ ParticleData ParticleFluid::download_solver() const {
     ParticleData d = download();
     const std::size_t n = count_;
     if (n == 0 || !incompressible()) return d;   // Müller's mode has no solver state
+    // A column the solver does not allocate stays empty.
     auto vec2s = [&](const gpu::Buffer& b) {
-        std::vector<glm::vec2> v(n);
-        b.download(v.data(), n * 8);
+        std::vector<glm::vec2> v(b ? n : 0);
+        if (b) b.download(v.data(), n * 8);
         return v;
     };
+    auto floats = [&](const gpu::Buffer& b) { return b ? b.download_as<float>(0, n) : std::vector<float>(); };
     d.id = id_.download_as<std::uint32_t>(0, n);
-    d.volume = volume_.download_as<float>(0, n);
-    d.theta = theta_.download_as<float>(0, n);
-    d.kappa = kappa_.download_as<float>(0, n);
-    d.kappa_v = kappa_v_.download_as<float>(0, n);
+    d.volume = floats(volume_);
+    d.theta = floats(theta_);
+    d.kappa = floats(kappa_);
+    d.kappa_v = floats(kappa_v_);
     d.pred = vec2s(pred_);
     d.dv_wall = vec2s(dv_wall_);
-    d.factor = factor_.download_as<float>(0, n);
-    d.dkappa = dkappa_.download_as<float>(0, n);
+    d.factor = floats(factor_);
+    d.dkappa = floats(dkappa_);
     d.aux = vec2s(aux_);
     return d;
 }

@@ -135,46 +135,65 @@ TEST_CASE_METHOD(test::GpuFixture, "dfsph substeps match the double reference pa
     }
 }
 
-// Each solver allocates only its own buffers (docs/benchmarks.md "Device memory per
-// solver"): Müller's mode the 64 bytes per slot its passes touch (position, velocity,
-// acceleration, mass, fluid, density, pressure, cell, sorted index, id, slot map, the
-// monitor's sink and work) plus 8 of frame statistics, and no boundary particles; the
-// incompressible solvers their state, lists and boundary particles besides, dfsph its cached
-// gradients on top of wcsph's, pbf exactly wcsph's.
+// Each solver allocates only the buffers its passes read or write (docs/benchmarks.md "Device
+// memory per solver"; engine/sph/particle_fluid.cpp SlotState): Müller's mode the 64 bytes per
+// slot its passes touch (position, velocity, acceleration, mass, fluid, density, pressure,
+// cell, sorted index, id, slot map, the monitor's sink and work) plus 8 of frame statistics,
+// and no boundary particles. wcsph adds exactly 152: rest volume, theta, kappa (= p / theta^2)
+// and the list count (4 each), the wall impulse dv_wall (8) and the neighbour list (32 x 4),
+// besides the boundary particles (28 B each) and their neighbour grid (12 B per cell); none of
+// dfsph's kappa_v, dkappa or D, no aux (XSPH, pbf's positions), no pred (pbf's start positions,
+// the surface-tension normals) and no reorder scratch while the scene does not reorder. pbf
+// adds lambda (4), aux and pred (8 each) to wcsph's; dfsph kappa_v, dkappa, D (4 each), aux (8)
+// and the cached gradients (32 x 8). The reorder (reorder_every > 0) adds its rank and live-slot
+// words and a scratch of exactly the columns it moves: wcsph's 72 B; surface tension wcsph's
+// normals (8, and 8 more of scratch with the reorder).
 TEST_CASE_METHOD(test::GpuFixture, "each particle solver allocates only the device buffers it uses", "[sph][memory]") {
-    auto bytes = [&](ParticleSolver solver, std::size_t* boundary = nullptr) {
+    auto bytes = [&](ParticleSolver solver, std::size_t* boundary = nullptr, int reorder_every = 0, float sigma = 0.0f) {
         ParticleConfig c = dfsph_config(false, 0.0f);
         c.solver = solver;
         c.capacity = 4096;
+        c.reorder_every = reorder_every;
+        c.fluids[0].surface_tension = sigma;
         sph::ParticleFluid fluid(*ctx, c, kDomain, {});
         if (boundary) *boundary = fluid.boundary().size();
         return std::pair<std::size_t, std::size_t>{fluid.device_bytes(),
                                                    std::size_t(fluid.cells().x) * std::size_t(fluid.cells().y)};
     };
-    std::size_t nb_muller = 1, nb_wcsph = 0, nb_dfsph = 0;
+    std::size_t nb_muller = 1, nb_wcsph = 0, nb_dfsph = 0, nb_pbf = 0;
     const auto [muller, cells] = bytes(ParticleSolver::Muller, &nb_muller);
     const auto [wcsph, cells_w] = bytes(ParticleSolver::Wcsph, &nb_wcsph);
     const auto [dfsph, cells_d] = bytes(ParticleSolver::Dfsph, &nb_dfsph);
-    std::size_t nb_pbf = 0;
     const auto [pbf, cells_p] = bytes(ParticleSolver::Pbf, &nb_pbf);
+    const auto [wcsph_reorder, cells_r] = bytes(ParticleSolver::Wcsph, nullptr, 4);
+    const auto [wcsph_surface, cells_s] = bytes(ParticleSolver::Wcsph, nullptr, 0, 0.07f);
+    const auto [wcsph_both, cells_b] = bytes(ParticleSolver::Wcsph, nullptr, 4, 0.07f);
     const std::size_t cap = 4096;
     INFO("muller " << muller << " B (" << double(muller) / cap << " per slot), wcsph " << wcsph << " B ("
-                   << double(wcsph) / cap << "), dfsph " << dfsph << " B (" << double(dfsph) / cap << "); " << cells
-                   << " cells, boundary particles " << nb_muller << " / " << nb_wcsph << " / " << nb_dfsph);
+                   << double(wcsph) / cap << "), dfsph " << dfsph << " B (" << double(dfsph) / cap << "), pbf " << pbf
+                   << " B (" << double(pbf) / cap << "); " << cells << " cells, boundary particles " << nb_muller
+                   << " / " << nb_wcsph << " / " << nb_dfsph << " / " << nb_pbf);
     CHECK(nb_muller == 0);
     CHECK(nb_wcsph > 100);
     CHECK(nb_dfsph == nb_wcsph);
+    CHECK(nb_pbf == nb_wcsph);
     // Müller: 64 + 8 bytes per slot and the neighbour grid's 12 per cell; the rest is the
     // fixed blocks (fluids, solids, system, render parameters, the scan's block sums, the
-    // monitor's partials, the unused placeholders), under 4 KiB here.
+    // monitor's partials, the boundary's empty placeholders), under 4 KiB here.
     CHECK(muller >= cap * 72 + cells * 12);
     CHECK(muller <= cap * 72 + cells * 12 + 4096);
-    // The incompressible solvers: 264 bytes of state, lists and reorder scratch per slot more;
-    // dfsph the gradients cache, kMaxNeighbours x 8 per slot, more than wcsph.
-    CHECK(wcsph >= muller + cap * 264);
-    CHECK(dfsph == wcsph + cap * sph::kMaxNeighbours * 8 - 16);
-    // pbf: wcsph's state, lists and boundary particles, no gradients cache (its positions move
-    // between iterations).
-    CHECK(nb_pbf == nb_wcsph);
-    CHECK(pbf == wcsph);
+    // wcsph: at most what its buffers need, 152 B per slot over Müller's, the boundary
+    // particles and their grid (Müller's 8 boundary placeholders of 16 B become those buffers).
+    const std::size_t boundary = nb_wcsph * 28 + cells * 12;
+    CHECK(wcsph <= muller + cap * 152 + boundary);
+    CHECK(wcsph + 8 * 16 == muller + cap * 152 + boundary);
+    CHECK(pbf == wcsph + cap * 20);
+    CHECK(dfsph == wcsph + cap * (20 + sph::kMaxNeighbours * 8));
+    // The reorder: 2 words and its 4 vec2 + 8 word scratch (the scan's block sums grow to the
+    // slots: a few words).
+    CHECK(wcsph_reorder >= wcsph + cap * 72);
+    CHECK(wcsph_reorder <= wcsph + cap * 72 + 64);
+    CHECK(wcsph_surface == wcsph + cap * 8);
+    CHECK(wcsph_both >= wcsph_reorder + cap * 16);
+    CHECK(wcsph_both <= wcsph_reorder + cap * 16 + 64);
 }

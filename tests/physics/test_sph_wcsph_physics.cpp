@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <limits>
 #include <ostream>
 #include <vector>
@@ -256,6 +257,49 @@ TEST_CASE("a wcsph scene runs byte-identically twice", "[sph][wcsph]") {
     REQUIRE(a.count == b.count);
     REQUIRE(a.rows.size() == b.rows.size());
     CHECK(std::memcmp(a.rows.data(), b.rows.data(), a.rows.size() * sizeof(a.rows[0])) == 0);
+}
+
+// The reorder by cell moves wcsph's particles between slots through a scratch of exactly the
+// columns wcsph allocates (with surface tension its normals too; engine/sph/particle_fluid.cpp
+// SlotState): the same sloshing pool with surface tension, reordered every 3 substeps, runs
+// byte-identically twice and is the flow of the pool that never reorders, particle by particle
+// (matched by id): only the order of the neighbour sums differs, so positions agree to float
+// rounding grown over 10 frames (measured 2026-12-16: 2.5e-4 h at worst, 232 of 240 particles
+// in another slot; a column left behind moves particles by a good part of a spacing). Bound:
+// every particle within 1e-3 h of its unreordered self, and some in a different slot.
+TEST_CASE("wcsph with the reorder by cell is the flow without it, and deterministic", "[sph][wcsph]") {
+    ParticleConfig pc = wcsph_pool();
+    pc.blocks[0].velocity = {0.3f, 0.0f};
+    pc.fluids[0].surface_tension = 0.07f;
+    auto run = [&](int reorder_every) {
+        ParticleConfig c = pc;
+        c.reorder_every = reorder_every;
+        auto sim = start(scene_of(c));
+        for (int f = 0; f < 10; ++f) REQUIRE(sim->advance(false));
+        sim->finish();
+        check_validation(*sim);
+        return sim->particle_snapshot();
+    };
+    const ParticleSnapshot a = run(3), b = run(3), plain = run(0);
+    REQUIRE(a.count == 240);
+    REQUIRE(plain.count == 240);
+    REQUIRE(a.rows.size() == b.rows.size());
+    CHECK(std::memcmp(a.rows.data(), b.rows.data(), a.rows.size() * sizeof(a.rows[0])) == 0);
+    std::map<std::uint32_t, std::size_t> row_of;
+    for (std::size_t r = 0; r < plain.count; ++r) row_of[plain.ids[r]] = r;
+    double worst = 0;
+    int moved = 0;
+    for (std::size_t r = 0; r < a.count; ++r) {
+        const auto it = row_of.find(a.ids[r]);
+        REQUIRE(it != row_of.end());
+        moved += it->second != r;
+        const std::size_t q = it->second;
+        worst = std::max({worst, std::abs(double(a.rows[8 * r]) - plain.rows[8 * q]),
+                          std::abs(double(a.rows[8 * r + 1]) - plain.rows[8 * q + 1])});
+    }
+    INFO(moved << " of 240 particles in another slot; worst position difference " << worst << " m");
+    CHECK(moved > 0);
+    CHECK(worst < 1e-3 * pc.h);
 }
 
 // Solenthaler & Pajarola 2008 (docs/kernels.md "Multi-fluid interfaces"): with the mass-density
