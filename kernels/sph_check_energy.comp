@@ -9,11 +9,14 @@
 //   2 after them: budget += E - E_before (edits, removals and impulses change it by what
 //     they did);
 //   3 check, at the end of a step: budget += e_in (what this step's new particles brought,
-//     computed on the host) - S + W; a blow-up when
+//     computed on the host) - S + W (W also holds the lift of masses the host raised,
+//     sph_edit.comp); a blow-up when
 //       E > energy_margin budget + slack M   (slack = 1e-4 (|g| H_domain + v_src^2 + (h / 1 s)^2):
 //       the rounding of a tiny budget), or the frame's peak speed > speed_bound;
 //     reported into the status header (what, value, bound) by the first pass that fires.
-// Persistent words in sys.monitor: [0] budget, [1] E before the host's writes (float bits).
+// Persistent words in sys.monitor: [0] budget, [1] E before the host's writes (float bits),
+// [2] the highest live particle's potential since the last check (sph_sum_energy.comp;
+// cleared at modes 0 and 3).
 #include "common.glsl"
 #include "sph_types.glsl"
 layout(local_size_x = 256) in;
@@ -58,6 +61,7 @@ void main() {
     float budget = uintBitsToFloat(pc.sys.monitor.v[0]);
     if (pc.flags == 0u) {
         pc.sys.monitor.v[0] = floatBitsToUint(E);
+        pc.sys.monitor.v[2] = 0u;
         return;
     }
     if (pc.flags == 1u) {
@@ -70,6 +74,7 @@ void main() {
     }
     budget += pc.e_in - sum.y + sum.z;
     pc.sys.monitor.v[0] = floatBitsToUint(budget);
+    pc.sys.monitor.v[2] = 0u;
     float bound = pc.energy_margin * budget + pc.slack * sum.w;
     if (pc.energy_margin > 0.0 && E > bound) flag(1u, E, bound);
     float vmax = uintBitsToFloat(pc.stats.max_speed);

@@ -5,7 +5,11 @@
 // 256 threads, partial sums over 1024 consecutive slots of the mechanical energy
 // m (|v|^2 / 2 + phi(x)), the energy kill zones removed this step (sink), the work moving
 // obstacles did this step, and the mass. Fixed order (each thread sums its 4 slots in order,
-// then a tree in shared memory): the same sums on every run, no float atomics.
+// then a tree in shared memory): the same sums on every run, no float atomics. Also the
+// highest live particle's potential into sys.monitor[2] (an atomic max of non-negative float
+// bits: order-free), which sph_check_energy clears at the end of every step: at the "edit"
+// pass it is the top of the fluid as the measure before the host's writes saw it
+// (sph_edit.comp, the lift of a raised mass).
 #include "common.glsl"
 #include "sph_types.glsl"
 layout(local_size_x = 256) in;
@@ -23,6 +27,7 @@ void main() {
         if (i >= pc.count) break;
         float m = pc.sys.mass.v[i];
         float e = m > 0.0 ? energy_of(m, pc.sys.pos.v[i], pc.sys.vel.v[i]) : 0.0;
+        if (m > 0.0) atomicMax(pc.sys.monitor.v[2], floatBitsToUint(max(potential(pc.sys.pos.v[i]), 0.0)));
         s += vec4(e, pc.sys.sink.v[i], pc.sys.work.v[i], max(m, 0.0));
     }
     partial[t] = s;

@@ -345,6 +345,94 @@ TEST_CASE("dfsph stays bounded while the game thins particles through the exchan
     check_validation(*sim);
 }
 
+// Masses the game raises through the exchange (issue 9; docs/stability.md "Raised masses"): on
+// the pool, from frame `from` to 90, every frame a third of the particles (a seeded choice) are
+// made `factor` x heavier in place (at most 1.5 x the lattice mass), or, with `once`, a third
+// are set to 1.5 x at frame `from` only; then 30 frames more. The rest volume follows the mass,
+// so the solver expands the pool and lifts the fluid above every raised particle.
+struct RaiseRun {
+    std::vector<P> ps;
+    std::string report;   // the blow-up's message, with its frame
+    int frame = 0;        // the frame that reported (0: none)
+};
+RaiseRun raise_masses(int substeps, int from, float factor, bool once) {
+    const ParticleConfig pc = dfsph_pool(substeps);
+    auto sim = start(scene_of(pc));
+    sim->set_particle_export({{Attribute::Mass}, std::nullopt, 0});
+    const float m0 = float(sph::lattice_mass(pc, 0));
+    std::uint32_t seed = 12345;
+    auto next = [&] { return (seed = seed * 1664525u + 1013904223u) >> 8; };
+    RaiseRun run;
+    for (int frame = 1; frame <= 120; ++frame) {
+        if (!sim->advance(false)) {
+            run.frame = frame;
+            run.report = "frame " + std::to_string(frame) + ": " + (sim->blowup() ? sim->blowup()->message() : "?");
+            break;
+        }
+        if (frame > 90) continue;
+        sim->prepare();
+        const ParticleExport* e = sim->particle_export();
+        if (frame < from || !e || (once && frame > from)) continue;
+        std::vector<ParticleEdit> edits;
+        for (std::size_t r = 0; r < e->rows; ++r)
+            if (next() % 3 == 0)
+                edits.push_back({e->ids()[r], kSetMass, {}, {}, once ? 1.5f * m0 : std::min(e->masses()[r] * factor, 1.5f * m0), 0});
+        sim->edit_particles(edits);
+    }
+    sim->finish();
+    check_validation(*sim);
+    run.ps = particles(*sim);
+    return run;
+}
+
+// Raised slowly (a third of the pool 2 % heavier every frame for 1 s, from the settled pool at
+// 0.5 s: the pool's mass grows by 36 %, its top particle from 0.225 to 0.32 m), the expansion's
+// work is the lift of the added volume to the surface, which the edit now adds to the monitor's
+// budget. Measured 2026-12-16 on the same rule (another seeded choice, the monitor off, energies
+// summed on the host): the mechanical energy rose 65 J/m above what the edits themselves
+// measured, the lift bound gave 66 J/m (62 J/m with the surface at the top row's centres);
+// kinetic energy stayed under 1.1 J/m. Without the lift this test is reported at step 44
+// (E over 1.05 x its budget). Bounds: no blow-up (the monitor on), every particle finite, the
+// masses as edited (the heaviest at 1.5 x, the mean >= 1.3 x), the top particle risen by 25 %
+// of the depth, mean compression <= 3 %, peak speed < 0.25 m/s (measured 0.32 m, 1.4 %,
+// 0.12 m/s).
+TEST_CASE("dfsph is not reported while the game raises particles' masses through the exchange",
+          "[sph][physics][dfsph][exchange]") {
+    const ParticleConfig pc = dfsph_pool(0);
+    const RaiseRun run = raise_masses(0, 30, 1.02f, false);
+    INFO(run.report);
+    CHECK(run.frame == 0);
+    REQUIRE(run.ps.size() == 240);
+    for (const P& p : run.ps) REQUIRE(finite(p));
+    const double m0 = sph::lattice_mass(pc, 0);
+    double hi = 0, mass = 0;
+    for (const P& p : run.ps) hi = std::max(hi, p.m), mass += p.m;
+    const Density d = density_error(run.ps, pc);
+    INFO("heaviest " << hi / m0 << ", mean " << mass / (240 * m0) << " x the lattice mass; interior mean |rho/rho0 - 1| "
+                     << d.mean << ", mean compression " << d.compression << ", peak speed " << d.peak
+                     << " m/s, surface " << d.top << " m");
+    CHECK(hi > 1.49 * m0);
+    CHECK(hi <= 1.5001 * m0);
+    CHECK(mass >= 1.3 * 240 * m0);
+    CHECK(d.top > 0.24 * 1.25);
+    CHECK(d.compression <= 0.03);
+    CHECK(d.peak < 0.25);
+}
+
+// The monitor still reports raised masses that throw the pool about: a third of the settled
+// pool set to 1.5 x the lattice mass at once (17 % more volume within one frame) is resolved
+// by the solver within a few substeps, as kinetic energy that grows with (dV / dt)^2 and is no
+// lift of the added volume (measured 2026-12-16, the monitor off, a third set to 1-1.5 x:
+// 0.2 -> 17 J/m of kinetic energy in the frame after, the pool thrown to the lid). The lift the
+// edit adds to the budget does not hide it: reported by check_energy within 4 frames.
+TEST_CASE("dfsph's monitor reports raised masses that throw the pool up", "[sph][physics][dfsph][exchange]") {
+    const RaiseRun once = raise_masses(0, 30, 1.0f, true);
+    INFO(once.report);
+    CHECK(once.frame > 30);
+    CHECK(once.frame <= 34);
+    CHECK(once.report.find("check_energy") != std::string::npos);
+}
+
 // Determinism (docs/architecture.md): the same dfsph scene gives byte-identical particles. The
 // lists follow the sorted cell order, every sum runs in list order, no float atomics.
 TEST_CASE("a dfsph scene runs byte-identically twice", "[sph][dfsph]") {
