@@ -31,6 +31,8 @@ layout(buffer_reference, std430, buffer_reference_align = 16) buffer SphSystem {
     ivec2 cells; uint n_solids; uint n_kill;
     float interface_tension, restitution, friction, normal_threshold;
     // --- dfsph, pbf, wcsph (docs/kernels.md "Particle fluid: the incompressible solvers") ---
+    // Each column exists only for the solvers named beside it (engine/sph/particle_fluid.cpp
+    // SlotState); elsewhere its address is 0 and no pass built for that solver touches it.
     Floats volume;    // rest volume V0 = m / rho0 of the particle's fluid
     Floats theta;     // rest-volume density sum_j V0_j W_ij + sum_b V_b W_ib (= rho / rho0)
     Floats kappa;     // dfsph: density-solve kappa (warm start); pbf: sum of lambda; wcsph: p / theta^2
@@ -49,8 +51,8 @@ layout(buffer_reference, std430, buffer_reference_align = 16) buffer SphSystem {
     Vec2s bpos; Floats bvol; Vec2s bvel;                 // boundary particles
     Uints bcell_start; Uints bcell_count; Uints bsorted; // and their neighbour grid
     Uints bcell; Uints bcursor;
-    Uints rank; Uints live_slot;                         // reorder by cell
-    Uints monitor;    // the energy monitor's persistent words (sph_check_energy.comp)
+    Uints rank; Uints live_slot;                         // reorder by cell (reorder_every > 0)
+    Uints monitor;    // the energy monitor's persistent words (sph_check_energy.comp); every solver
     Floats partials;  // its per-workgroup partial sums
     float W_c, G_c, spacing, V0_lat;          // kernel sigma (2D), sigma / h, lattice spacing and volume
     float wall_factor, c0, alpha, xsph;       // boundary pressure factor, wcsph sound speed and AV, XSPH c

@@ -19,7 +19,9 @@ struct SystemBlock {
     std::int32_t cells[2];
     std::uint32_t n_solids, n_kill;
     float interface_tension, restitution, friction, normal_threshold;
-    // dfsph, pbf, wcsph
+    // dfsph, pbf, wcsph; 0 for a column the configuration does not allocate (particle_fluid.cpp
+    // SlotState: kappa_v, dkappa, nbr_grad dfsph only; factor, aux dfsph and pbf; pred pbf, and
+    // dfsph and wcsph with surface tension; rank, live_slot with the reorder)
     VkDeviceAddress volume, theta, kappa, kappa_v, factor, dkappa;
     VkDeviceAddress aux, pred, dv_wall, sink, work;
     VkDeviceAddress nbr, nbr_count, nbr_grad;
