@@ -132,8 +132,8 @@ void grid_schema(V& v, G& g) {
     // Written only when not Stam's collocated default, so that existing scenes write as before.
     if (g.layout != GridLayout::Collocated || v.has("layout"))
         v.choice("layout", g.layout, {{"collocated", GridLayout::Collocated}, {"mac", GridLayout::Mac}}, "grid layout");
-    // Written only when not Stam's split, so that existing scenes write as before.
-    if (g.velocity_step != VelocityStep::Stam || v.has("velocity_step"))
+    // Written only when not the default (the reflection), so that existing scenes write as before.
+    if (g.velocity_step != GridConfig{}.velocity_step || v.has("velocity_step"))
         v.choice("velocity_step", g.velocity_step, {{"stam", VelocityStep::Stam}, {"reflection", VelocityStep::Reflection}},
                  "velocity step");
     if constexpr (V::kChecking) {

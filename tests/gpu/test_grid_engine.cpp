@@ -59,6 +59,7 @@ TEST_CASE("a scene records only the passes it needs", "[passes][grid]") {
         GridConfig g = cfg;
         g.emitters[0].force = {1.0f, 0.0f};
         g.viscosity = 1e-4f;
+        g.velocity_step = VelocityStep::Stam;
         auto [step, recorded] = passes(g);
         CHECK(step == V{"sources", "diffuse_velocity", "divergence", "pressure", "subtract_gradient", "advect_velocity",
                         "divergence", "pressure", "subtract_gradient", "diffuse_dye", "advect_dye"});
@@ -66,6 +67,17 @@ TEST_CASE("a scene records only the passes it needs", "[passes][grid]") {
         // the order first recorded.
         CHECK(recorded == V{"sources", "diffuse_velocity", "divergence", "pressure", "subtract_gradient",
                             "advect_velocity", "diffuse_dye", "advect_dye", "render"});
+    }
+    SECTION("force and viscosity with the defaults' advection-reflection split") {
+        GridConfig g = cfg;
+        g.emitters[0].force = {1.0f, 0.0f};
+        g.viscosity = 1e-4f;
+        auto [step, recorded] = passes(g);
+        CHECK(step == V{"sources", "diffuse_velocity", "advect_velocity", "divergence", "pressure", "subtract_gradient",
+                        "reflect_velocity", "advect_velocity", "divergence", "pressure", "subtract_gradient", "diffuse_dye",
+                        "advect_dye"});
+        CHECK(recorded == V{"sources", "diffuse_velocity", "advect_velocity", "divergence", "pressure", "subtract_gradient",
+                            "reflect_velocity", "diffuse_dye", "advect_dye", "render"});
     }
     SECTION("zero viscosity: no velocity diffusion") {
         GridConfig g = cfg;
@@ -108,6 +120,14 @@ TEST_CASE("memory is allocated only for what the scene names", "[passes][grid]")
     auto defaults = Simulation::create(scene, {.validation = true});
     REQUIRE(defaults);
     CHECK((*defaults)->device_bytes() == cells + 2 * 3 * cells + 2 * 2 * cells + cells + 2 * 3 * cells + cells + 176);
+
+    // The advection-reflection split (the defaults' velocity step) keeps one more buffer of the
+    // velocity's 2 planes: the projected tracer beside the reflected field.
+    cfg.velocity_step = VelocityStep::Reflection;
+    scene.grid = cfg;
+    auto reflection = Simulation::create(scene, {.validation = true});
+    REQUIRE(reflection);
+    CHECK((*reflection)->device_bytes() == (*defaults)->device_bytes() + 2 * cells);
 }
 
 TEST_CASE("a scheme per dye layer: one scheme costs the dispatches it always did, a mixed scene one group per scheme, and only the sharp layers get a scratch plane",

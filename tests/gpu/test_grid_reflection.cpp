@@ -150,15 +150,11 @@ TEST_CASE_METHOD(test::GpuFixture, "reflection velocity steps match the referenc
     cfg.pressure_refinements = c.rounds;
     const reference::Grid<double> g(cfg);
     const float dt = 0.05f;
-    grid::GridFluid fluid(*ctx, cfg, dt, {});
-    reference::GridSolver<double> ref(cfg, double(dt));
     const int steps = 10;
-    run([&](gpu::Recorder& rec) {
-        for (int k = 0; k < steps; ++k) fluid.record_step(rec, double(k) * double(dt), k);
-    });
-    for (int k = 0; k < steps; ++k) ref.step();
-    const std::vector<float> vel = fluid.download(grid::FieldId::Velocity);
-    const std::vector<float> dye = fluid.download(grid::FieldId::Dye);
+    const test::WholeSteps w = test::step_with_reference(*this, cfg, dt, steps);
+    const reference::GridSolver<double>& ref = w.ref;
+    const std::vector<float>& vel = w.vel;
+    const std::vector<float>& dye = w.dye;
     const double peak = std::max(max_abs(g, ref.u), max_abs(g, ref.v));
     REQUIRE(peak > 0.1);                      // the flow is real
     REQUIRE(max_abs(g, ref.dye[1]) > 0.1);    // the splat landed
@@ -199,18 +195,22 @@ TEST_CASE_METHOD(test::GpuFixture, "the reflection step lowers the defaults' err
     CHECK(std::abs(1 - v_refl.energy) < std::abs(1 - v_stam.energy));
 }
 
-TEST_CASE("grid.velocity_step: Stam's by default, \"reflection\" read and written back, a bad value named", "[scene]") {
+TEST_CASE("grid.velocity_step: the reflection by default, Stam's with his preset, read and written back, a bad value named",
+          "[scene]") {
     auto d = slosh::parse_scene(R"({"grid": {"size": [8, 8]}})", "v.json");
     REQUIRE(d);
-    CHECK(d->grid->velocity_step == VelocityStep::Stam);
+    CHECK(d->grid->velocity_step == VelocityStep::Reflection);
     CHECK(slosh::to_json(*d).find("velocity_step") == std::string::npos);   // existing scenes write as before
-    auto on = slosh::parse_scene(R"({"grid": {"size": [8, 8], "velocity_step": "reflection"}})", "v.json");
-    INFO(on.error());
-    REQUIRE(on);
-    CHECK(on->grid->velocity_step == VelocityStep::Reflection);
-    auto back = slosh::parse_scene(slosh::to_json(*on), "back.json");
+    auto off = slosh::parse_scene(R"({"grid": {"size": [8, 8], "velocity_step": "stam"}})", "v.json");
+    INFO(off.error());
+    REQUIRE(off);
+    CHECK(off->grid->velocity_step == VelocityStep::Stam);
+    auto back = slosh::parse_scene(slosh::to_json(*off), "back.json");
     REQUIRE(back);
-    CHECK(back->grid->velocity_step == VelocityStep::Reflection);
+    CHECK(back->grid->velocity_step == VelocityStep::Stam);
+    auto preset = slosh::parse_scene(R"({"grid": {"size": [8, 8], "preset": "stam2003"}})", "v.json");
+    REQUIRE(preset);
+    CHECK(preset->grid->velocity_step == VelocityStep::Stam);
     auto stam = slosh::parse_scene(R"({"grid": {"size": [8, 8], "velocity_step": "reflection", "preset": "stam2003"}})", "v.json");
     REQUIRE(stam);
     CHECK(stam->grid->velocity_step == VelocityStep::Reflection);   // the key beside the preset wins

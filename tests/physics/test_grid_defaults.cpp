@@ -66,9 +66,10 @@ TEST_CASE_METHOD(test::GpuFixture, "the grid defaults beat Stam's settings on a 
     const GridConfig defaults;
     // 64^2, 100 steps (CFL 0.53): Stam's cold Jacobi leaves the low-mode pressure unsolved
     // (error 0.189); the warm start solves it across steps and MacCormack halves what the
-    // semi-Lagrangian smoothing adds (0.0188). Measured 10.0x on lavapipe; 22x at 128^2
-    // (slosh-bench accuracy). Bound: kRatio = 9.
-    constexpr double kRatio = 9.0;
+    // semi-Lagrangian smoothing adds (0.0188 with Stam's split); the advection-reflection split
+    // removes most of the projection's energy loss (0.00695). Measured 27x on lavapipe (10.0x
+    // with Stam's split); 94x at 128^2 (slosh-bench accuracy). Bound: kRatio = 20.
+    constexpr double kRatio = 20.0;
     const int n = 64, steps = 100;
     const VortexRun s = taylor_green(*ctx, status, stam, n, steps);
     const VortexRun d = taylor_green(*ctx, status, defaults, n, steps);
@@ -87,6 +88,7 @@ TEST_CASE_METHOD(test::GpuFixture, "grid preset stam2003 reproduces the old defa
     by_hand.diffusion_iterations = 20;
     by_hand.advection = Advection::SemiLagrangian;
     by_hand.interpolation = Interpolation::Linear;
+    by_hand.velocity_step = VelocityStep::Stam;
     GridConfig preset;
     apply_grid_preset(preset, GridPreset::Stam2003);
     const VortexRun a = taylor_green(*ctx, status, by_hand, 16, 5);

@@ -267,6 +267,10 @@ TEST_CASE("a blow-up stops the simulation and names the pass and step", "[stabil
     e.rate = 1.0f;
     e.force = {3e38f, 0.0f};   // force * dt is finite, a few steps of it overflow to inf
     cfg.emitters = {e};
+    // Stam's split projects the source at once (its divergence overflows). The reflection
+    // advects first, and a trace at 1e38 m/s leaves the domain and samples the wall: the
+    // source is wiped each step and nothing overflows, so it is not this test's scene.
+    cfg.velocity_step = VelocityStep::Stam;
     scene.grid = cfg;
     scene.time.dt = 0.5f;
     scene.time.steps_per_frame = 2;
@@ -294,8 +298,9 @@ TEST_CASE_METHOD(test::GpuFixture, "a warm-started pressure leaves less divergen
     // A steadily forced flow past a circle on 32^2 with only 10 Jacobi iterations per solve:
     // cold (Stam's p0 = 0) each solve removes little of the low modes; warm, each solve goes
     // on from the last one, so across 60 steps the pressure converges.
-    auto divergence_left = [&](bool warm) {
+    auto divergence_left = [&](bool warm, VelocityStep split) {
         GridConfig cfg;
+        cfg.velocity_step = split;
         cfg.width = cfg.height = 32;
         cfg.pressure_iterations = 10;
         cfg.pressure_warm_start = warm;
@@ -320,7 +325,10 @@ TEST_CASE_METHOD(test::GpuFixture, "a warm-started pressure leaves less divergen
         reference::divergence(g, u, v, div);
         return reference::fluid_norm(g, div) / (reference::fluid_norm(g, u) + reference::fluid_norm(g, v)) * double(cfg.h());
     };
-    const double cold = divergence_left(false), warm = divergence_left(true);
-    INFO("h |div u| / |u| after 60 steps: cold " << cold << ", warm " << warm);
-    CHECK(warm < 0.65 * cold);   // measured 0.48 on lavapipe: bound at 0.65
+    const double cold = divergence_left(false, VelocityStep::Stam), warm = divergence_left(true, VelocityStep::Stam);
+    const double cold_r = divergence_left(false, VelocityStep::Reflection), warm_r = divergence_left(true, VelocityStep::Reflection);
+    INFO("h |div u| / |u| after 60 steps, Stam's split: cold " << cold << ", warm " << warm << "; the reflection: cold "
+                                                             << cold_r << ", warm " << warm_r);
+    CHECK(warm < 0.65 * cold);       // measured 0.48 on lavapipe: bound at 0.65
+    CHECK(warm_r < 0.8 * cold_r);    // measured 0.675 (0.0111 against 0.0165): bound at 0.8
 }

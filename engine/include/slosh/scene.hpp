@@ -140,8 +140,9 @@ struct GridConfig {
     float viscosity = 0.0f;         // m^2/s, >= 0
     // The solver knobs' defaults are chosen from `slosh-bench accuracy`'s error-against-cost
     // front (docs/accuracy.md "Choosing the grid knobs"): at less GPU time per step than Stam's
-    // settings (GridPreset::Stam2003: Jacobi 40 cold, semi-Lagrangian), about 10x less velocity
-    // error on a decaying vortex.
+    // settings (GridPreset::Stam2003: Jacobi 40 cold, semi-Lagrangian, Stam's split), 27x less
+    // velocity error on a decaying vortex and 4.9x on a steady flow past an obstacle at 64^2
+    // (94x and 14x at 128^2).
     Solver solver = Solver::Jacobi;
     int diffusion_iterations = 20;
     int pressure_iterations = 30;
@@ -167,7 +168,10 @@ struct GridConfig {
     Interpolation interpolation = Interpolation::Linear;   // every field's
     Backtrace backtrace = Backtrace::Euler;                // every field's
     GridLayout layout = GridLayout::Collocated;            // of the velocity
-    VelocityStep velocity_step = VelocityStep::Stam;
+    // The advection-reflection split: at 3 more dispatches a step, 2.7x less velocity error than
+    // Stam's split on the vortex and 1.6x on the obstacle flow at 64^2 (docs/accuracy.md "The
+    // advection-reflection step"); GridPreset::Stam2003 keeps Stam's.
+    VelocityStep velocity_step = VelocityStep::Reflection;
     Advection advection_of_velocity() const { return velocity_advection.value_or(advection); }
     // Dye layer l's scheme and interpolant: its own (DyeLayer::advection, ::interpolation) or the grid's.
     Advection advection_of_layer(std::size_t l) const { return layers[l].advection.value_or(advection); }
