@@ -525,9 +525,9 @@ json default_scene_cost(const AccuracyBenchOptions& o) {
         {"stam2003", [](GridConfig& g) { apply_grid_preset(g, GridPreset::Stam2003); }},
         {"as_shipped", [](GridConfig&) {}},
         {"defaults", [](GridConfig& g) { apply_grid_preset(g, GridPreset::Default); }},
-        {"defaults_reflection", [](GridConfig& g) {
+        {"defaults_stam_split", [](GridConfig& g) {   // the defaults before the reflection
              apply_grid_preset(g, GridPreset::Default);
-             g.velocity_step = VelocityStep::Reflection;
+             g.velocity_step = VelocityStep::Stam;
          }},
     };
     std::vector<std::vector<double>> ms(variants.size());
