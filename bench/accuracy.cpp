@@ -484,7 +484,9 @@ bool is_knobs(const json& r, const Knobs& k) {
     return r["solver"] == solver_name(k.solver) && r["pressure_iterations"] == k.iterations &&
            r["pressure_warm_start"] == k.warm && r["diffusion_iterations"] == k.diffusion_iterations &&
            r["advection"] == advection_name(k.advection) && r["interpolation"] == interpolation_name(k.interpolation) &&
-           r["conserve"] == k.conserve;
+           r["conserve"] == k.conserve && r["pressure_tolerance"] == k.tolerance &&
+           r["backtrace"] == (k.backtrace == Backtrace::Rk2 ? "rk2" : "euler") &&
+           r["velocity_step"] == (k.split == VelocityStep::Reflection ? "reflection" : "stam");
 }
 
 // Adds to each row its error, GPU ms and dispatches as ratios to the Stam row of the same
