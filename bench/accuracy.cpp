@@ -167,23 +167,15 @@ std::vector<Knobs> velocity_sweep(bool quick, bool viscous) {
                 k.advection = s.a;
                 k.interpolation = s.i;
                 out.push_back(k);
+                // The advection-reflection split (grid.velocity_step) beside the warm Jacobi
+                // (up to 40) and multigrid rows of the schemes that make the front.
+                const bool twin = warm && s.a != Advection::Bfecc && p.solver != Solver::RedBlackGaussSeidel &&
+                                  !(p.solver == Solver::Jacobi && p.iterations > 40);
+                if (twin) {
+                    k.split = VelocityStep::Reflection;
+                    out.push_back(k);
+                }
             }
-    // The advection-reflection split (grid.velocity_step) beside the warm Jacobi and multigrid
-    // rows of the schemes that make the front.
-    for (const Scheme& s : schemes) {
-        if (s.a == Advection::Bfecc) continue;
-        for (const PressureSetting& p : pressure_axis(quick)) {
-            if (p.solver == Solver::RedBlackGaussSeidel || (p.solver == Solver::Jacobi && p.iterations > 40)) continue;
-            Knobs k = stam_knobs();
-            k.solver = p.solver;
-            k.iterations = p.iterations;
-            k.warm = true;
-            k.advection = s.a;
-            k.interpolation = s.i;
-            k.split = VelocityStep::Reflection;
-            out.push_back(k);
-        }
-    }
     if (viscous)
         for (const Knobs& base : {stam_knobs(), default_knobs()})
             for (int d : {2, 5, 10, 40}) {

@@ -32,14 +32,7 @@ GridConfig small_config(Solver solver) {
     g.diffusion_iterations = 9;
     g.pressure_iterations = 13;
     g.layers = {{"a", {1, 0, 0}, 1e-3f}, {"b", {0, 0, 1}, 0.0f}, {"c", {0, 1, 0}, 4e-3f}};
-    Obstacle box;
-    box.min = {0.30f, 0.30f};
-    box.max = {0.45f, 0.55f};
-    Obstacle circle;
-    circle.shape = Obstacle::Shape::Circle;
-    circle.center = {0.85f, 0.6f};
-    circle.radius = 0.12f;
-    g.obstacles = {box, circle};
+    g.obstacles = test::box_and_circle();
     Emitter e;
     e.position = {0.2f, 0.2f};
     e.radius = 0.05f;

@@ -34,14 +34,7 @@ GridConfig mac_config(Solver solver) {
     g.diffusion_iterations = 9;
     g.pressure_iterations = 13;
     g.layers = {{"a", {1, 0, 0}, 1e-3f}, {"b", {0, 0, 1}, 0.0f}};
-    Obstacle box;
-    box.min = {0.30f, 0.30f};
-    box.max = {0.45f, 0.55f};
-    Obstacle circle;
-    circle.shape = Obstacle::Shape::Circle;
-    circle.center = {0.85f, 0.6f};
-    circle.radius = 0.12f;
-    g.obstacles = {box, circle};
+    g.obstacles = test::box_and_circle();
     Emitter e;
     e.position = {0.2f, 0.2f};
     e.radius = 0.05f;
@@ -70,13 +63,6 @@ struct Setup {
     }
 };
 
-double max_abs(const reference::Grid<double>& g, const Plane<double>& x) {
-    double m = 0;
-    for (int c = 0; c < g.cells(); ++c)
-        if (!g.solid[std::size_t(c)]) m = std::max(m, std::abs(x[std::size_t(c)]));
-    return m;
-}
-
 Plane<double> rounded(const Plane<double>& p) {
     Plane<double> r(p.size());
     for (std::size_t k = 0; k < p.size(); ++k) r[k] = double(float(p[k]));
@@ -101,7 +87,7 @@ TEST_CASE_METHOD(test::GpuFixture, "mac divergence, pressure and gradient match 
     const std::vector<float> gdiv = fluid.download(grid::FieldId::Divergence);
     const std::vector<float> gp = fluid.download(grid::FieldId::Pressure);
     const std::vector<float> gvel = fluid.download(grid::FieldId::Velocity);
-    REQUIRE(max_abs(s.g, div) > 10);   // |div| ~ 2/h = 40
+    REQUIRE(test::fluid_max_abs(s.g, div) > 10);   // |div| ~ 2/h = 40
     CHECK(max_diff(gdiv, 0, div) < 1e-4);
     CHECK(max_diff(gp, 0, p) < 1e-5);
     CHECK(max_diff(gvel, 0, u) < 1e-4);
@@ -143,7 +129,7 @@ TEST_CASE_METHOD(test::GpuFixture, "mac projection leaves the discrete divergenc
         reference::divergence(s.g, u0, v0, before);
         reference::divergence(s.g, u, v, after);
     }
-    const double ratio = max_abs(s.g, after) / max_abs(s.g, before);
+    const double ratio = test::fluid_max_abs(s.g, after) / test::fluid_max_abs(s.g, before);
     INFO("layout " << (layout == GridLayout::Mac ? "mac" : "collocated") << ": max |div| after / before = " << ratio);
     if (layout == GridLayout::Mac) {
         // Float rounding of face differences of O(1) values over h: a few 1e-7 of the input's.
@@ -334,9 +320,9 @@ TEST_CASE_METHOD(test::GpuFixture, "mac whole scene steps match the reference Gr
     s.cfg.emitters[0].force = {6.0f, 2.0f};
     s.cfg.splats = {test::step_splat(0.2f, 1)};   // step 4 (t = 0.2 = 4 dt exactly in double and float*double)
     const auto [ref, dye, vel] = test::step_with_reference(*this, s.cfg, s.dt, 10);
-    const double peak = std::max(max_abs(s.g, ref.u), max_abs(s.g, ref.v));
+    const double peak = std::max(test::fluid_max_abs(s.g, ref.u), test::fluid_max_abs(s.g, ref.v));
     REQUIRE(peak > 0.1);   // the flow is real
-    REQUIRE(max_abs(s.g, ref.dye[1]) > 0.1);   // the splat landed
+    REQUIRE(test::fluid_max_abs(s.g, ref.dye[1]) > 0.1);   // the splat landed
     // 10 steps of float arithmetic through every pass: 1e-5 of the field's scale (measured: at
     // most 4e-7 on the faces, 1.1e-6 on the dye).
     CHECK(max_diff(vel, 0, ref.u) < 1e-5 * std::max(1.0, peak));

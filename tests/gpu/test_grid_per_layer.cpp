@@ -44,14 +44,7 @@ GridConfig mixed_config(GridLayout layout) {
     g.layers[1].interpolation = Interpolation::MonotoneCubic;
     g.layers[1].conserve = true;
     g.layers[2].advection = Advection::MacCormack;
-    Obstacle box;
-    box.min = {0.30f, 0.30f};
-    box.max = {0.45f, 0.55f};
-    Obstacle circle;
-    circle.shape = Obstacle::Shape::Circle;
-    circle.center = {0.85f, 0.6f};
-    circle.radius = 0.12f;
-    g.obstacles = {box, circle};
+    g.obstacles = test::box_and_circle();
     g.emitters = {test::dormant_force()};
     return g;
 }

@@ -37,14 +37,7 @@ GridConfig scene_grid(GridLayout layout) {
     g.pressure_iterations = 13;
     g.layers = {{"a", {1, 0, 0}, 1e-3f}, {"b", {0, 0, 1}, 0.0f}};
     g.layers[1].conserve = true;
-    Obstacle box;
-    box.min = {0.30f, 0.30f};
-    box.max = {0.45f, 0.55f};
-    Obstacle circle;
-    circle.shape = Obstacle::Shape::Circle;
-    circle.center = {0.85f, 0.6f};
-    circle.radius = 0.12f;
-    g.obstacles = {box, circle};
+    g.obstacles = test::box_and_circle();
     Emitter e;
     e.position = {0.2f, 0.2f};
     e.radius = 0.05f;
@@ -54,22 +47,6 @@ GridConfig scene_grid(GridLayout layout) {
     g.emitters = {e};
     g.splats = {test::step_splat(0.2f, 1)};   // step 4
     return g;
-}
-
-double max_abs(const reference::Grid<double>& g, const Plane<double>& x) {
-    double m = 0;
-    for (int c = 0; c < g.cells(); ++c)
-        if (!g.solid[std::size_t(c)]) m = std::max(m, std::abs(x[std::size_t(c)]));
-    return m;
-}
-
-Emitter dormant_force() {   // makes the grid allocate its velocity; never fires
-    Emitter e;
-    e.position = {0.5f, 0.5f};
-    e.radius = 0.01f;
-    e.force = {1.0f, 0.0f};
-    e.start = 1e6f;
-    return e;
 }
 
 struct Run {
@@ -85,7 +62,7 @@ Run taylor_green(gpu::Context& ctx, const std::function<void(const std::function
     cfg.width = cfg.height = n;
     cfg.viscosity = float(tg.nu);
     cfg.obstacles = obstacles;
-    cfg.emitters = {dormant_force()};
+    cfg.emitters = {test::dormant_force()};
     cfg.velocity_step = split;
     const reference::Grid<double> g(cfg);
     const double dt = 1.0 / 60;
@@ -155,9 +132,9 @@ TEST_CASE_METHOD(test::GpuFixture, "reflection velocity steps match the referenc
     const reference::GridSolver<double>& ref = w.ref;
     const std::vector<float>& vel = w.vel;
     const std::vector<float>& dye = w.dye;
-    const double peak = std::max(max_abs(g, ref.u), max_abs(g, ref.v));
+    const double peak = std::max(test::fluid_max_abs(g, ref.u), test::fluid_max_abs(g, ref.v));
     REQUIRE(peak > 0.1);                      // the flow is real
-    REQUIRE(max_abs(g, ref.dye[1]) > 0.1);    // the splat landed
+    REQUIRE(test::fluid_max_abs(g, ref.dye[1]) > 0.1);    // the splat landed
     // The bound of the Stam-split whole-step tests: 1e-5 of the field's scale after 10 steps.
     CHECK(max_diff(vel, 0, ref.u) < 1e-5 * std::max(1.0, peak));
     CHECK(max_diff(vel, 1, ref.v) < 1e-5 * std::max(1.0, peak));

@@ -57,6 +57,24 @@ double max_solid_abs(const reference::Grid<double>& g, const Plane<double>& x) {
     return m;
 }
 
+double fluid_max_abs(const reference::Grid<double>& g, const Plane<double>& x) {
+    double m = 0;
+    for (int c = 0; c < g.cells(); ++c)
+        if (!g.solid[std::size_t(c)]) m = std::max(m, std::abs(x[std::size_t(c)]));
+    return m;
+}
+
+std::vector<Obstacle> box_and_circle() {
+    Obstacle box;
+    box.min = {0.30f, 0.30f};
+    box.max = {0.45f, 0.55f};
+    Obstacle circle;
+    circle.shape = Obstacle::Shape::Circle;
+    circle.center = {0.85f, 0.6f};
+    circle.radius = 0.12f;
+    return {box, circle};
+}
+
 Emitter dormant_force() {
     Emitter e;
     e.position = {0.5f, 0.5f};

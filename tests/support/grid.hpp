@@ -32,6 +32,12 @@ double max_diff(const std::vector<float>& gpu, int plane, const Plane<double>& r
 double fluid_min(const reference::Grid<double>& g, const Plane<double>& x);
 double fluid_max(const reference::Grid<double>& g, const Plane<double>& x);
 double max_solid_abs(const reference::Grid<double>& g, const Plane<double>& x);
+// Largest |value| over the fluid cells.
+double fluid_max_abs(const reference::Grid<double>& g, const Plane<double>& x);
+
+// The grid tests' obstacles: the box [0.30, 0.45] x [0.30, 0.55] and the circle of radius 0.12
+// round (0.85, 0.6).
+std::vector<Obstacle> box_and_circle();
 
 // An emitter that never starts but has a force: the scene has a velocity field and no sources.
 Emitter dormant_force();
