@@ -27,6 +27,7 @@ namespace slosh::bench {
 
 namespace {
 
+
 using Clock = std::chrono::steady_clock;
 using json = nlohmann::json;
 
@@ -99,10 +100,12 @@ json bench_size(int n, const GridBenchOptions& o) {
 }
 
 // Equal work against Stam's own loop: one dye layer, 20 diffusion and 20 pressure iterations,
-// Jacobi and red-black Gauss-Seidel, the bench scene otherwise. Per size and solver, three
-// rounds, each timing `steps` GPU steps (the profile's median GPU ms and the wall ms per step)
-// and then the one-core CPU loop (reference::GridSolver<float>, median ms of its steps); the
-// ratio of each round's GPU to CPU time, the median of the rounds reported.
+// Jacobi and red-black Gauss-Seidel, the bench scene otherwise. Per size and solver, seven
+// rounds, each timing `steps` GPU steps (the median GPU ms of the round's steps and the wall ms
+// per step) and then the one-core CPU loop (reference::GridSolver<float>, median ms of its
+// steps); the ratio of each round's GPU to CPU time, the median of the rounds reported. The
+// rounds are short and many because this shared machine's speed drifts within seconds: a
+// ratio is only fair between times measured moments apart.
 json equal_work(const GridBenchOptions& o) {
     json out = json::array();
     for (int n : o.sizes)
@@ -119,18 +122,20 @@ json equal_work(const GridBenchOptions& o) {
             cpu.step();
             const int cpu_steps = std::max(3, std::min(o.steps, int(20.0 * 256.0 * 256.0 / (double(n) * n))));
             std::vector<double> gpu_ms, wall_ms, cpu_ms, ratio, wall_ratio;
-            for (int round = 0; round < 3; ++round) {
+            for (int round = 0; round < 7; ++round) {
+                const int first = sim->profile().frames;
                 const auto t0 = Clock::now();
                 for (int k = 0; k < o.steps; ++k) sim->advance(false);
                 sim->finish();
                 wall_ms.push_back(1e3 * seconds_since(t0) / o.steps);
-                gpu_ms.push_back(sim->profile().median_gpu_ms);
+                gpu_ms.push_back(sim->profile(first).median_gpu_ms);
                 std::vector<double> each;
                 for (int k = 0; k < cpu_steps; ++k) {
                     const auto c0 = Clock::now();
                     cpu.step();
                     each.push_back(1e3 * seconds_since(c0));
                 }
+
                 std::sort(each.begin(), each.end());
                 cpu_ms.push_back(each[each.size() / 2]);
                 ratio.push_back(gpu_ms.back() / cpu_ms.back());
@@ -149,7 +154,8 @@ json equal_work(const GridBenchOptions& o) {
                      {"gpu_over_cpu", median(ratio)},
                      {"wall_over_cpu", median(wall_ratio)},
                      {"dispatches_per_step", p.median_dispatches},
-                     {"target_1_5x_met", median(ratio) <= 1.5}};
+                     {"target_1_5x_met", median(ratio) <= 1.5},
+                     {"rounds", {{"gpu_ms", gpu_ms}, {"cpu_ms", cpu_ms}, {"wall_ms", wall_ms}}}};
             for (const PassProfile& pp : p.passes) row["passes"][pp.name] = {{"ms", pp.median_ms}, {"dispatches", pp.median_dispatches}};
             std::fprintf(stderr,
                          "equal work N=%4d %-6s: GPU %8.2f ms/step (wall %8.2f), CPU one core %8.2f ms/step: GPU/CPU %.2f, "

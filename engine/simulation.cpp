@@ -267,7 +267,7 @@ std::uint32_t Simulation::dispatches_per_step() const {
     return impl_->pipeline->last_dispatches() / std::uint32_t(std::max(1, impl_->pipeline->steps_per_frame()));
 }
 std::vector<std::string> Simulation::step_passes() const { return impl_->pipeline->step_passes(); }
-Profile Simulation::profile() const { return impl_->pipeline->profile(); }
+Profile Simulation::profile(int since) const { return impl_->pipeline->profile(since); }
 
 GridSnapshot Simulation::snapshot() {
     finish();

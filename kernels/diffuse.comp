@@ -6,6 +6,7 @@
 // is launched, grid.glsl sweep_cell), on every
 // plane of a field. Per plane c = 1/a with a = k dt / h^2:  x = (c x0 + sum) / (c + 4),
 // which is Stam's (x0 + a sum) / (1 + 4a); c < 0 marks a plane that does not diffuse.
+// The fields are storage texel buffers (pushed descriptors; pressure.comp says why).
 #include "common.glsl"
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
 layout(constant_id = 2) const uint PLANES = 1u;
@@ -13,36 +14,38 @@ layout(constant_id = 3) const uint KINDS = 0u;   // 2 bits per plane: KIND_SCALA
 // 1: `flags` holds one plane per field plane (the MAC faces' flags, GridFluid::face_flags_;
 // docs/kernels.md "MAC layout"), 0: one plane for the field (the cells').
 layout(constant_id = 4) const uint FACE_FLAGS = 0u;
+layout(constant_id = 5) const uint RED_BLACK = 0u;   // 1: a red-black half-sweep of colour pc.parity
+layout(set = 0, binding = 0, r32f) uniform writeonly imageBuffer x_out;
+layout(set = 0, binding = 1, r32f) uniform readonly imageBuffer t_in;   // x_in (== x_out in red-black)
+layout(set = 0, binding = 2, r32f) uniform readonly imageBuffer x0;
+// per cell: bit 0 solid, bits 1-4 W, E, S, N neighbour solid (grid.glsl)
+layout(set = 0, binding = 3, r32ui) uniform readonly uimageBuffer flags;
 layout(push_constant) uniform Push {
     GRID_HEADER
-    Floats x_out;
-    Floats x_in;
-    Floats x0;
-    uint parity;    // 0 or 1: red-black half-sweep over cells with (i+j)%2 == parity; 2: Jacobi
-    uint unused;
+    uint parity;    // red-black: the colour, the cells with (i+j)%2 == parity
+    uint check;     // 1: test for non-finite values (the solve's last sweep only; pressure.comp says why)
     float c[8];
-    Uints flags;    // per cell: bit 0 solid, bits 1-4 W, E, S, N neighbour solid (grid.glsl)
 } pc;
+#define GRID_TEXELS
 #include "grid.glsl"
 
 void main() {
     ivec2 ij;
-    if (!sweep_cell(pc.parity, ij)) return;
+    if (!sweep_cell(RED_BLACK != 0u ? pc.parity : 2u, ij)) return;
     int cell = idx(ij);
-    uint f = FACE_FLAGS != 0u ? 0u : pc.flags.v[cell];
+    uint f = FACE_FLAGS != 0u ? 0u : imageLoad(flags, cell).r;
     if ((f & 1u) != 0u) return;
     [[unroll]] for (uint p = 0u; p < PLANES; ++p) {
         int base = int(p) * cells();
         if (FACE_FLAGS != 0u) {
-            f = pc.flags.v[base + cell];
+            f = imageLoad(flags, base + cell).r;
             if ((f & 1u) != 0u) continue;   // a solid face keeps its 0
         }
         float cp = pc.c[p];
-        float x0 = pc.x0.v[base + cell];
-        float value = cp < 0.0 ? x0
-                               : (cp * x0 + neighbour_sum_flags(pc.x_in, base, cell, (KINDS >> (2u * p)) & 3u, f)) /
-                                     (cp + 4.0);
-        pc.x_out.v[base + cell] = value;
-        check_finite(value);
+        float x0v = imageLoad(x0, base + cell).r;
+        float value = cp < 0.0 ? x0v
+                               : (cp * x0v + texel_neighbour_sum(base, cell, (KINDS >> (2u * p)) & 3u, f)) / (cp + 4.0);
+        imageStore(x_out, base + cell, vec4(value));
+        if (pc.check != 0u) check_finite(value);
     }
 }

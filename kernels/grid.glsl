@@ -55,6 +55,19 @@ float neighbour_sum_flags(Floats x, int base, int c, uint kind, uint f) {
     return w + e + s + n;
 }
 
+#ifdef GRID_TEXELS
+// neighbour_sum_flags on the storage texel buffer `t_in` the including kernel declares.
+float texel_neighbour_sum(int base, int c, uint kind, uint f) {
+    float xc = imageLoad(t_in, base + c).r;
+    float gx = kind == KIND_U ? -xc : xc, gy = kind == KIND_V ? -xc : xc;
+    float w = (f & 2u) != 0u ? gx : imageLoad(t_in, base + c - 1).r;
+    float e = (f & 4u) != 0u ? gx : imageLoad(t_in, base + c + 1).r;
+    float s = (f & 8u) != 0u ? gy : imageLoad(t_in, base + c - stride()).r;
+    float n = (f & 16u) != 0u ? gy : imageLoad(t_in, base + c + stride()).r;
+    return w + e + s + n;
+}
+#endif
+
 void check_finite(float value) {
     if (isnan(value) || isinf(value)) {
         atomicMin(pc.status.first_tag, pc.tag);

@@ -132,6 +132,7 @@ void Pipeline::collect_profile(const Slot& s) {
             pass_order_.push_back(name);
             pass_ms_.emplace_back();
             pass_dispatches_.emplace_back();
+            pass_frames_.emplace_back();
         }
         frame[name].first += (ns[k + 1] - ns[k]) * 1e-6;
         frame[name].second += s.passes[k].dispatches;
@@ -140,6 +141,7 @@ void Pipeline::collect_profile(const Slot& s) {
         if (auto it = frame.find(pass_order_[k]); it != frame.end()) {
             pass_ms_[k].push_back(it->second.first);
             pass_dispatches_[k].push_back(it->second.second);
+            pass_frames_[k].push_back(int(frame_gpu_ms_.size()));
         }
     frame_gpu_ms_.push_back(ns.empty() ? 0 : ns.back() * 1e-6);
     frame_dispatches_.push_back(s.dispatches);
@@ -247,13 +249,23 @@ void Pipeline::finish() {
     while (!order_.empty()) retire_oldest();
 }
 
-Profile Pipeline::profile() const {
+Profile Pipeline::profile(int since) const {
     Profile p;
-    p.frames = int(frame_gpu_ms_.size());
-    p.median_gpu_ms = median(frame_gpu_ms_);
-    p.median_dispatches = median(frame_dispatches_);
-    for (std::size_t k = 0; k < pass_order_.size(); ++k)
-        p.passes.push_back({pass_order_[k], median(pass_ms_[k]), median(pass_dispatches_[k])});
+    const auto from = [&](const std::vector<double>& v) {
+        return std::vector<double>(v.begin() + std::min<std::ptrdiff_t>(std::max(since, 0), std::ptrdiff_t(v.size())), v.end());
+    };
+    p.frames = int(from(frame_gpu_ms_).size());
+    p.median_gpu_ms = median(from(frame_gpu_ms_));
+    p.median_dispatches = median(from(frame_dispatches_));
+    for (std::size_t k = 0; k < pass_order_.size(); ++k) {
+        std::vector<double> ms, dispatches;
+        for (std::size_t e = 0; e < pass_ms_[k].size(); ++e)
+            if (pass_frames_[k][e] >= since) {
+                ms.push_back(pass_ms_[k][e]);
+                dispatches.push_back(pass_dispatches_[k][e]);
+            }
+        p.passes.push_back({pass_order_[k], median(ms), median(dispatches)});
+    }
     return p;
 }
 

@@ -68,7 +68,7 @@ public:
     // The simulated time: steps x dt, kept exact across a change of refinement.
     double time() const { return base_time_ + double(steps_ - base_steps_) * step_dt(); }
     std::uint32_t last_dispatches() const { return last_dispatches_; }
-    Profile profile() const;
+    Profile profile(int since = 0) const;   // over the harvested frames from `since` on
     // The GPU time of a harvested frame from its timestamps (options.profile); < 0 without.
     double frame_gpu_ms(int frame) const;
     std::vector<std::string> step_passes() const;
@@ -100,6 +100,7 @@ private:
     // Profiling: per pass name, per-frame totals, in first-recorded order.
     std::vector<std::string> pass_order_;
     std::vector<std::vector<double>> pass_ms_, pass_dispatches_;
+    std::vector<std::vector<int>> pass_frames_;   // the frame of each pass_ms_ entry
     std::vector<double> frame_gpu_ms_, frame_dispatches_;   // per harvested frame, from frame 0
 };
 

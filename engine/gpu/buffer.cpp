@@ -1,6 +1,8 @@
 #include "gpu/buffer.hpp"
 
 #include <cstring>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "gpu/context.hpp"
@@ -12,7 +14,7 @@ Buffer::Buffer(Context& ctx, std::size_t bytes, Memory memory) : ctx_(&ctx), byt
     bi.size = bytes;
     bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
                VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT |
-               VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT;
+               VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT;
     bi.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
     SLOSH_VK(vkCreateBuffer(ctx.device(), &bi, nullptr, &buffer_));
 
@@ -52,6 +54,8 @@ Buffer::~Buffer() { release(); }
 
 void Buffer::release() {
     if (!ctx_) return;
+    for (VkBufferView& v : views_)
+        if (v) vkDestroyBufferView(ctx_->device(), std::exchange(v, VK_NULL_HANDLE), nullptr);
     if (mapped_) vkUnmapMemory(ctx_->device(), memory_);
     if (buffer_) vkDestroyBuffer(ctx_->device(), buffer_, nullptr);
     if (memory_) vkFreeMemory(ctx_->device(), memory_, nullptr);
@@ -73,8 +77,26 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
         bytes_ = std::exchange(o.bytes_, 0);
         mapped_ = std::exchange(o.mapped_, nullptr);
         coherent_ = o.coherent_;
+        for (int k = 0; k < 2; ++k) views_[k] = std::exchange(o.views_[k], VK_NULL_HANDLE);
     }
     return *this;
+}
+
+VkBufferView Buffer::texel_view(Texel format) const {
+    VkBufferView& view = views_[format == Texel::Float ? 0 : 1];
+    if (view) return view;
+    const std::size_t texels = bytes_ / 4;
+    if (bytes_ % 4 != 0 || texels > ctx_->limits().maxTexelBufferElements)
+        throw std::length_error("slosh: a " + std::to_string(bytes_) + "-byte buffer cannot be a texel buffer (" +
+                                std::to_string(ctx_->limits().maxTexelBufferElements) +
+                                " texels of 4 bytes at most on this device)");
+    VkBufferViewCreateInfo vi{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
+    vi.buffer = buffer_;
+    vi.format = format == Texel::Float ? VK_FORMAT_R32_SFLOAT : VK_FORMAT_R32_UINT;
+    vi.offset = 0;
+    vi.range = VK_WHOLE_SIZE;
+    SLOSH_VK(vkCreateBufferView(ctx_->device(), &vi, nullptr, &view));
+    return view;
 }
 
 void Buffer::invalidate() const {

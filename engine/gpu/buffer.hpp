@@ -16,7 +16,10 @@ enum class Memory {
 };
 
 // A storage buffer with its own memory and a device address (kernels reach buffers
-// through addresses in push constants, so there are no descriptor sets to churn).
+// through addresses in push constants, so there are no descriptor sets to churn), which the
+// solver sweeps also read and write as a storage texel buffer of 32-bit texels (texel_view;
+// docs/architecture.md "Kernels on llvmpipe": llvmpipe loads an image texel several times
+// faster than a buffer word).
 class Buffer {
 public:
     Buffer() = default;
@@ -32,6 +35,12 @@ public:
     std::size_t size() const { return bytes_; }
     void* mapped() const { return mapped_; }   // Readback and Upload only
     explicit operator bool() const { return buffer_ != VK_NULL_HANDLE; }
+
+    enum class Texel { Float, Uint };   // VK_FORMAT_R32_SFLOAT, VK_FORMAT_R32_UINT
+    // The whole buffer as a storage texel buffer of that format, made on first use and kept.
+    // The buffer's size must be a whole number of texels within maxTexelBufferElements
+    // (Simulation::create checks the grid's fields against it).
+    VkBufferView texel_view(Texel format) const;
 
     // Blocking copies through a temporary staging buffer: setup, tests and --dump only.
     void upload(const void* data, std::size_t bytes, std::size_t offset = 0);
@@ -56,6 +65,7 @@ private:
     std::size_t bytes_ = 0;
     void* mapped_ = nullptr;
     bool coherent_ = true;
+    mutable VkBufferView views_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
 };
 
 }  // namespace slosh::gpu

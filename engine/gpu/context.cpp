@@ -129,6 +129,13 @@ std::vector<Candidate> describe(VkInstance instance) {
         vkGetPhysicalDeviceQueueFamilyProperties(handles[k], &nf, nullptr);
         std::vector<VkQueueFamilyProperties> families(nf);
         vkGetPhysicalDeviceQueueFamilyProperties(handles[k], &nf, families.data());
+        std::uint32_t ne = 0;
+        vkEnumerateDeviceExtensionProperties(handles[k], nullptr, &ne, nullptr);
+        std::vector<VkExtensionProperties> extensions(ne);
+        vkEnumerateDeviceExtensionProperties(handles[k], nullptr, &ne, extensions.data());
+        const bool push_descriptor = std::any_of(extensions.begin(), extensions.end(), [](const VkExtensionProperties& e) {
+            return std::string_view(e.extensionName) == VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME;
+        });
         int family = -1;
         for (std::uint32_t q = 0; q < nf && family < 0; ++q)
             if (families[q].queueFlags & VK_QUEUE_COMPUTE_BIT) family = int(q);
@@ -139,6 +146,8 @@ std::vector<Candidate> describe(VkInstance instance) {
             c.info.refusal = "no bufferDeviceAddress feature";
         else if (family < 0)
             c.info.refusal = "no compute queue";
+        else if (!push_descriptor)
+            c.info.refusal = "no " VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME;
         else if (props.properties.limits.maxPushConstantsSize < 128)
             c.info.refusal = "push constants < 128 bytes";
         c.info.usable = c.info.refusal.empty();
@@ -266,8 +275,15 @@ Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) 
     di.pNext = &f12;
     di.queueCreateInfoCount = 1;
     di.pQueueCreateInfos = &qi;
+    const char* extensions[] = {VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME};
+    di.enabledExtensionCount = 1;
+    di.ppEnabledExtensionNames = extensions;
     SLOSH_VK(vkCreateDevice(ctx->physical_, &di, nullptr, &ctx->device_));
     vkGetDeviceQueue(ctx->device_, ctx->family_, 0, &ctx->queue_);
+    ctx->push_descriptor_set_ = reinterpret_cast<PFN_vkCmdPushDescriptorSetKHR>(
+        vkGetDeviceProcAddr(ctx->device_, "vkCmdPushDescriptorSetKHR"));
+    if (!ctx->push_descriptor_set_)
+        return R::failure(ErrorKind::NoDriver, "vkCmdPushDescriptorSetKHR is missing on " + ctx->info_.name);
 
     VkCommandPoolCreateInfo pi{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     pi.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;

@@ -42,6 +42,9 @@ public:
     const VkPhysicalDeviceMemoryProperties& memory() const { return memory_; }
     VkCommandPool pool() const { return pool_; }
     double timestamp_period_ns() const { return limits_.timestampPeriod; }
+    // VK_KHR_push_descriptor's vkCmdPushDescriptorSetKHR (required: the solver sweeps read their
+    // fields through storage texel buffers, gpu/kernel.hpp).
+    PFN_vkCmdPushDescriptorSetKHR push_descriptor_set() const { return push_descriptor_set_; }
 
     // Validation messages (warnings and errors) seen since creation.
     std::size_t validation_message_count() const;
@@ -72,6 +75,7 @@ private:
     DeviceInfo info_;
     VkPhysicalDeviceLimits limits_{};
     VkPhysicalDeviceMemoryProperties memory_{};
+    PFN_vkCmdPushDescriptorSetKHR push_descriptor_set_ = nullptr;
     mutable std::mutex messages_mutex_;
     std::vector<std::string> messages_;
     std::uint64_t blocking_submits_ = 0;

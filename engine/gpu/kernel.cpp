@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <utility>
 
 #include "gpu/context.hpp"
 #include "slosh_kernels/registry.hpp"
@@ -18,8 +19,8 @@ const kernels::Spirv& find_spirv(std::string_view name) {
 }  // namespace
 
 Kernel::Kernel(Context& ctx, std::string_view name, std::uint32_t push_bytes, std::uint32_t local_x,
-               std::uint32_t local_y, std::vector<std::uint32_t> constants)
-    : ctx_(ctx), name_(name), push_bytes_(push_bytes), local_{local_x, local_y} {
+               std::uint32_t local_y, std::vector<std::uint32_t> constants, std::vector<Buffer::Texel> texels)
+    : ctx_(ctx), name_(name), push_bytes_(push_bytes), local_{local_x, local_y}, texels_(std::move(texels)) {
     const kernels::Spirv& spirv = find_spirv(name);
     VkShaderModuleCreateInfo mi{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
     mi.codeSize = spirv.words * sizeof(std::uint32_t);
@@ -31,6 +32,18 @@ Kernel::Kernel(Context& ctx, std::string_view name, std::uint32_t push_bytes, st
     VkPipelineLayoutCreateInfo li{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
     li.pushConstantRangeCount = push_bytes ? 1 : 0;
     li.pPushConstantRanges = &range;
+    if (!texels_.empty()) {
+        std::vector<VkDescriptorSetLayoutBinding> bindings(texels_.size());
+        for (std::uint32_t b = 0; b < bindings.size(); ++b)
+            bindings[b] = {b, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+        VkDescriptorSetLayoutCreateInfo di{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+        di.flags = VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;
+        di.bindingCount = std::uint32_t(bindings.size());
+        di.pBindings = bindings.data();
+        SLOSH_VK(vkCreateDescriptorSetLayout(ctx.device(), &di, nullptr, &set_layout_));
+        li.setLayoutCount = 1;
+        li.pSetLayouts = &set_layout_;
+    }
     SLOSH_VK(vkCreatePipelineLayout(ctx.device(), &li, nullptr, &layout_));
 
     std::vector<std::uint32_t> values{local_x, local_y};
@@ -52,6 +65,7 @@ Kernel::Kernel(Context& ctx, std::string_view name, std::uint32_t push_bytes, st
 Kernel::~Kernel() {
     vkDestroyPipeline(ctx_.device(), pipeline_, nullptr);
     vkDestroyPipelineLayout(ctx_.device(), layout_, nullptr);
+    if (set_layout_) vkDestroyDescriptorSetLayout(ctx_.device(), set_layout_, nullptr);
 }
 
 }  // namespace slosh::gpu

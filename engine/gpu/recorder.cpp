@@ -1,6 +1,7 @@
 #include "gpu/recorder.hpp"
 
 #include <stdexcept>
+#include <string>
 
 #include "gpu/context.hpp"
 
@@ -83,6 +84,26 @@ void Recorder::dispatch_indirect_raw(const Kernel& k, const Buffer& args, std::s
     vkCmdPushConstants(cmd_, k.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, bytes, push);
     vkCmdDispatchIndirect(cmd_, args.handle(), offset);
     barrier();
+}
+
+void Recorder::texels(const Kernel& k, std::initializer_list<const Buffer*> buffers) {
+    if (buffers.size() != k.texels().size() || buffers.size() > 8)
+        throw std::logic_error("slosh: kernel " + k.name() + " takes " + std::to_string(k.texels().size()) +
+                               " texel buffers, not " + std::to_string(buffers.size()));
+    if (dry_run()) return;
+    VkBufferView views[8];
+    VkWriteDescriptorSet writes[8];
+    std::uint32_t b = 0;
+    for (const Buffer* buffer : buffers) {
+        views[b] = buffer->texel_view(k.texels()[b]);
+        writes[b] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+        writes[b].dstBinding = b;
+        writes[b].descriptorCount = 1;
+        writes[b].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER;
+        writes[b].pTexelBufferView = &views[b];
+        ++b;
+    }
+    k.context().push_descriptor_set()(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, k.layout(), 0, b, writes);
 }
 
 void Recorder::fill(const Buffer& b, std::uint32_t value) {

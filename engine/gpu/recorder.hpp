@@ -6,6 +6,7 @@
 #include <vulkan/vulkan.h>
 
 #include <cstdint>
+#include <initializer_list>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -71,6 +72,9 @@ public:
         static_assert(sizeof(Push) <= 128, "push constants are limited to 128 bytes");
         dispatch_indirect_raw(k, args, offset, &push, sizeof(Push));
     }
+    // The storage texel buffers the next dispatches of `k` read and write, binding by binding
+    // in the kernel's order and formats (pushed descriptors: they hold until the next call).
+    void texels(const Kernel& k, std::initializer_list<const Buffer*> buffers);
     void fill(const Buffer& b, std::uint32_t value);
     void fill(const Buffer& b, std::size_t offset, std::size_t bytes, std::uint32_t value);
     void update(const Buffer& b, const void* data, std::uint32_t bytes, std::size_t offset = 0);   // bytes <= 65536

@@ -16,6 +16,9 @@ namespace slosh::grid {
 
 namespace {
 constexpr std::uint32_t kLocal = 16;   // 16x16 workgroups for every grid kernel
+// diffuse.comp and pressure.comp: out, in, right-hand side (x0 or div), flags.
+const std::vector<gpu::Buffer::Texel> kSweepTexels{gpu::Buffer::Texel::Float, gpu::Buffer::Texel::Float,
+                                                   gpu::Buffer::Texel::Float, gpu::Buffer::Texel::Uint};
 static_assert(kMaxDyeLayers <= 8, "the advection kernels' plane maps hold 8 planes of 4 bits (push.hpp kIdentityPlanes)");
 constexpr std::size_t kControlBytes = 2 * 4 * sizeof(std::uint32_t);   // the stop's words, per projection 4
 
@@ -164,8 +167,17 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
                                                     kLocal, kLocal);
         if (cfg.solver == Solver::Multigrid)
             multigrid_ = std::make_unique<Multigrid>(ctx, mask_, cfg.width, cfg.height, cfg.h(), solid_, solver_flags_);
-        else
-            pressure_ = std::make_unique<gpu::Kernel>(ctx, "pressure", sizeof(PressurePush), kLocal, kLocal);
+        else {
+            // pressure.comp's RED_BLACK and STOP constants; the carrying sweep (STOP 2) is the
+            // last Jacobi sweep of an odd cap under a tolerance.
+            const std::uint32_t red_black = cfg.solver == Solver::RedBlackGaussSeidel ? 1u : 0u;
+            const std::uint32_t stops = cfg.pressure_tolerance > 0 ? 1u : 0u;
+            pressure_ = std::make_unique<gpu::Kernel>(ctx, "pressure", sizeof(PressurePush), kLocal, kLocal,
+                                                      std::vector<std::uint32_t>{red_black, stops}, kSweepTexels);
+            if (stops && !red_black)
+                pressure_carry_ = std::make_unique<gpu::Kernel>(ctx, "pressure", sizeof(PressurePush), kLocal, kLocal,
+                                                                std::vector<std::uint32_t>{0u, 2u}, kSweepTexels);
+        }
         subtract_gradient_ = std::make_unique<gpu::Kernel>(ctx, mac() ? "mac_subtract_gradient" : "subtract_gradient",
                                                            sizeof(SubtractGradientPush), kLocal, kLocal);
         if (cfg.pressure_tolerance > 0) {
@@ -185,9 +197,11 @@ GridFluid::Field GridFluid::make_field(int planes, bool diffuses, const std::vec
     Field f;
     f.planes = planes;
     const bool advects = !schemes.empty();
-    std::vector<std::uint32_t> constants{std::uint32_t(planes), kinds};
-    if (faces) constants.push_back(1u);   // diffuse.comp FACE_FLAGS
-    if (diffuses) f.diffuse = std::make_unique<gpu::Kernel>(ctx_, "diffuse", sizeof(DiffusePush), kLocal, kLocal, constants);
+    // diffuse.comp PLANES, KINDS, FACE_FLAGS, RED_BLACK (diffusion is red-black under multigrid too)
+    const std::vector<std::uint32_t> constants{std::uint32_t(planes), kinds, faces ? 1u : 0u,
+                                               cfg_.solver != Solver::Jacobi ? 1u : 0u};
+    if (diffuses)
+        f.diffuse = std::make_unique<gpu::Kernel>(ctx_, "diffuse", sizeof(DiffusePush), kLocal, kLocal, constants, kSweepTexels);
     // The planes that share a scheme and interpolant, in order of their first plane; the
     // sharp groups' planes follow each other in the scratch buffer.
     int scratch = 0;
@@ -541,18 +555,18 @@ void GridFluid::record_diffuse(gpu::Recorder& rec, Field& f, const std::array<fl
     DiffusePush p{};
     p.g = header(rec);
     std::copy(c.begin(), c.end(), p.c);
-    p.flags = (&f == &velocity_ && mac()) ? face_flags_.address() : solver_flags_.address();
+    const gpu::Buffer& flags = (&f == &velocity_ && mac()) ? face_flags_ : solver_flags_;
     const int x0 = f.cur;
-    p.x0 = f.buffers[std::size_t(x0)].address();
+    const gpu::Buffer& x0_buffer = f.buffers[std::size_t(x0)];
     if (cfg_.solver == Solver::Jacobi) {
         // x^0 = x0; ping-pong between the next two buffers of the ring (3, or 4 with the
         // reflection step's).
         const int n = int(f.buffers.size()), s1 = (x0 + 1) % n, s2 = (x0 + 2) % n;
         int in = x0, out = s1;
         for (int k = 0; k < iterations; ++k) {
-            p.x_in = f.buffers[std::size_t(in)].address();
-            p.x_out = f.buffers[std::size_t(out)].address();
+            rec.texels(*f.diffuse, {&f.buffers[std::size_t(out)], &f.buffers[std::size_t(in)], &x0_buffer, &flags});
             p.parity = kJacobi;
+            p.check = k == iterations - 1 ? 1u : 0u;
             rec.dispatch(*f.diffuse, W, H, p);
             in = out;
             out = out == s1 ? s2 : s1;   // the buffer that is neither x0 nor the one just written
@@ -562,9 +576,10 @@ void GridFluid::record_diffuse(gpu::Recorder& rec, Field& f, const std::array<fl
         // x^0 = x0, then red and black half-sweeps in place.
         const int x = (x0 + 1) % 2;
         rec.copy(f.buffers[std::size_t(x0)], f.buffers[std::size_t(x)], f.buffers[std::size_t(x0)].size());
-        p.x_in = p.x_out = f.buffers[std::size_t(x)].address();
         for (int k = 0; k < iterations; ++k)
             for (std::uint32_t parity : {0u, 1u}) {
+                rec.texels(*f.diffuse, {&f.buffers[std::size_t(x)], &f.buffers[std::size_t(x)], &x0_buffer, &flags});
+                p.check = k == iterations - 1 ? 1u : 0u;
                 p.parity = parity;
                 rec.dispatch(*f.diffuse, (W + 1) / 2, H, p);   // that colour only (grid.glsl sweep_cell)
             }
@@ -612,8 +627,7 @@ const gpu::Buffer& GridFluid::record_solve(gpu::Recorder& rec, Field& pressure, 
                                            int projection) {
     const bool stop = pressure_control_.has_value();
     const VkDeviceAddress control = stop ? pressure_control_->address() + std::size_t(projection) * 16 : 0;
-    PressurePush p{header(rec), 0, 0, divergence_field_.current().address(), kJacobi, stop ? 1u : 0u, control,
-                   solver_flags_.address()};
+    PressurePush p{header(rec), 0, 0, control};
     const gpu::Buffer* in = &pressure.buffers[std::size_t(pressure.cur)];
     const gpu::Buffer* out = &pressure.buffers[std::size_t(1 - pressure.cur)];
     if (from_zero) rec.fill(*in, 0);   // p^0 = 0, as Stam; warm: the previous solve's result
@@ -645,18 +659,19 @@ const gpu::Buffer& GridFluid::record_solve(gpu::Recorder& rec, Field& pressure, 
             multigrid_->record_vcycle(rec, header(rec), in->address(), divergence_field_.current().address(), control,
                                       table);
         } else if (cfg_.solver == Solver::Jacobi) {
-            p.p_in = in->address();
-            p.p_out = out->address();
             // Checks fall after an even count: with an odd cap the last sweep carries a
-            // converged iterate over (pressure.comp stop 2).
-            if (stop) p.stop = (k == iterations - 1 && iterations % 2 == 1) ? 2u : 1u;
-            // The carrying sweep must run after a stop: direct.
-            if (p.stop == 2u) rec.dispatch(*pressure_, std::uint32_t(cfg_.width), std::uint32_t(cfg_.height), p);
-            else table.dispatch(rec, *pressure_, std::uint32_t(cfg_.width), std::uint32_t(cfg_.height), p);
+            // converged iterate over (pressure.comp STOP 2); it must run after a stop: direct.
+            const bool carry = stop && k == iterations - 1 && iterations % 2 == 1;
+            const gpu::Kernel& kernel = carry ? *pressure_carry_ : *pressure_;
+            rec.texels(kernel, {out, in, &divergence_field_.current(), &solver_flags_});
+            p.check = k == iterations - 1 ? 1u : 0u;
+            if (carry) rec.dispatch(kernel, std::uint32_t(cfg_.width), std::uint32_t(cfg_.height), p);
+            else table.dispatch(rec, kernel, std::uint32_t(cfg_.width), std::uint32_t(cfg_.height), p);
             std::swap(in, out);
         } else {
-            p.p_in = p.p_out = in->address();
             for (std::uint32_t parity : {0u, 1u}) {
+                rec.texels(*pressure_, {in, in, &divergence_field_.current(), &solver_flags_});
+                p.check = k == iterations - 1 ? 1u : 0u;
                 p.parity = parity;
                 table.dispatch(rec, *pressure_, std::uint32_t(cfg_.width + 1) / 2, std::uint32_t(cfg_.height), p);
             }

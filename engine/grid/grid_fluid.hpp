@@ -251,6 +251,7 @@ private:
     std::unique_ptr<Multigrid> multigrid_;   // solver "multigrid" only
     std::unique_ptr<gpu::Kernel> mac_add_source_;   // MAC: the velocity half of the sources
     std::unique_ptr<gpu::Kernel> add_source_, divergence_, pressure_, subtract_gradient_, render_;
+    std::unique_ptr<gpu::Kernel> pressure_carry_;   // Jacobi under a pressure_tolerance: pressure.comp STOP 2
     // grid.pressure_tolerance only: the residual check (pressure_residual.comp, its two modes),
     // its per-workgroup partial sums, and 4 control words per projection.
     std::unique_ptr<gpu::Kernel> residual_partials_, residual_final_;

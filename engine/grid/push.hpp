@@ -32,14 +32,14 @@ static_assert(offsetof(AddSourcePush, lo) == 48 && sizeof(AddSourcePush) == 88);
 enum PlaneKind : std::uint32_t { kScalar = 0, kU = 1, kV = 2 };
 inline constexpr std::uint32_t kJacobi = 2;   // parity value for a Jacobi sweep
 
+// diffuse.comp; its fields are texel buffers (x_out, x_in, x0, flags: Recorder::texels).
 struct DiffusePush {
     GridHeader g;
-    VkDeviceAddress x_out, x_in, x0;
-    std::uint32_t parity, unused;
+    std::uint32_t parity;
+    std::uint32_t check;   // 1: the sweep tests for non-finite values (the solve's last)
     float c[8];   // per plane 1/a, or -1: the plane does not diffuse
-    VkDeviceAddress flags;   // GridFluid's solver flags (kernels/grid.glsl neighbour_sum_flags)
 };
-static_assert(offsetof(DiffusePush, c) == 64 && offsetof(DiffusePush, flags) == 96 && sizeof(DiffusePush) == 104);
+static_assert(offsetof(DiffusePush, c) == 40 && sizeof(DiffusePush) == 72);
 
 struct DivergencePush {
     GridHeader g;
@@ -47,15 +47,17 @@ struct DivergencePush {
 };
 static_assert(sizeof(DivergencePush) == 48);
 
+// pressure.comp; its fields are texel buffers (p_out, p_in, div, flags: Recorder::texels).
 struct PressurePush {
     GridHeader g;
-    VkDeviceAddress p_out, p_in, div;
-    std::uint32_t parity;
-    std::uint32_t stop;        // 1: skip once control[0] (converged) is set
-    VkDeviceAddress control;   // pressure_residual.comp's control words
-    VkDeviceAddress flags;     // GridFluid's solver flags
+    std::uint32_t parity;      // red-black: the colour (the kernel's RED_BLACK constant)
+    std::uint32_t unused = 0;
+    VkDeviceAddress control;   // pressure_residual.comp's control words (the kernel's STOP constant)
+    std::uint32_t check = 0;   // 1: the sweep tests for non-finite values (the solve's last)
+    std::uint32_t pad = 0;
 };
-static_assert(offsetof(PressurePush, parity) == 56 && offsetof(PressurePush, control) == 64 && sizeof(PressurePush) == 80);
+static_assert(offsetof(PressurePush, parity) == 32 && offsetof(PressurePush, control) == 40 &&
+              offsetof(PressurePush, check) == 48 && sizeof(PressurePush) == 56);
 
 // pressure_residual.comp: the residual check of grid.pressure_tolerance.
 struct PressureResidualPush {

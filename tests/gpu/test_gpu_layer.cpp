@@ -276,13 +276,11 @@ TEST_CASE_METHOD(GpuFixture, "Kernel: specialization constants set the workgroup
         run([&](gpu::Recorder& rec) {
             grid::DiffusePush p{};
             p.g = {solid_b.address(), rec.status(), W, H, 1.0f / 13.0f, rec.tag()};
-            p.x_out = out_b.address();
-            p.x_in = in_b.address();
-            p.x0 = x0_b.address();
             p.parity = grid::kJacobi;
+            p.check = 1;
             p.c[0] = c0;
             p.c[1] = -1.0f;
-            p.flags = flags_b.address();
+            rec.texels(k, {&out_b, &in_b, &x0_b, &flags_b});
             rec.dispatch(k, std::uint32_t(W), std::uint32_t(H), p);
         });
         return out_b.download_as<float>();
@@ -299,8 +297,10 @@ TEST_CASE_METHOD(GpuFixture, "Kernel: specialization constants set the workgroup
         return (c0 * x0[base + std::size_t(c)] + sum) / (c0 + 4.0f);
     };
 
-    const gpu::Kernel two(*ctx, "diffuse", sizeof(grid::DiffusePush), 8, 8, {2u, grid::kScalar});
-    const gpu::Kernel one(*ctx, "diffuse", sizeof(grid::DiffusePush), 4, 2, {1u, grid::kScalar});
+    using T = gpu::Buffer::Texel;
+    const std::vector<T> texels{T::Float, T::Float, T::Float, T::Uint};
+    const gpu::Kernel two(*ctx, "diffuse", sizeof(grid::DiffusePush), 8, 8, {2u, grid::kScalar}, texels);
+    const gpu::Kernel one(*ctx, "diffuse", sizeof(grid::DiffusePush), 4, 2, {1u, grid::kScalar}, texels);
     CHECK(two.local_x() == 8);
     CHECK(one.local_y() == 2);
     const std::vector<float> out2 = sweep(two), out1 = sweep(one);

@@ -107,7 +107,7 @@ public:
     // The passes one step records (with every source active), and the render pass.
     std::vector<std::string> step_passes() const;
     std::uint32_t dispatches_per_step() const; // measured on the last recorded frame
-    Profile profile() const;
+    Profile profile(int since = 0) const;      // the profiled frames from frame `since` on
     GridSnapshot snapshot();                   // blocking
     // One grid plane between frames (blocking: waits for the frames in flight): (W+2)*(H+2)
     // floats, j-major, the border ring included (GridSnapshot's and --dump's layout). `layer`
