@@ -42,6 +42,11 @@ std::optional<std::string> memory_refusal(const MemoryNeed& need, const std::str
         return label + ": " + need.key + ": " + need.value + " needs a single buffer of " + gib(double(need.largest)) +
                "; allowed: at most " + gib(double(most)) + " per allocation on " + device.name +
                " (maxMemoryAllocationSize)";
+    const std::uint64_t texels = device.max_texel_buffer_elements;
+    if (texels && need.largest_texel_bytes / 4 > texels)
+        return label + ": " + need.key + ": " + need.value + " needs a texel buffer of " +
+               std::to_string(need.largest_texel_bytes / 4) + " texels for the solver sweeps; allowed: at most " +
+               std::to_string(texels) + " on " + device.name + " (maxTexelBufferElements)";
     return std::nullopt;
 }
 

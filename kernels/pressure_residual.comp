@@ -80,7 +80,9 @@ void main() {
     bb[t] = b2;
     reduce(t, n);
     if (t == 0u) {
-        float ratio = bb[0] > 0.0 ? sqrt(rr[0] / bb[0]) : 0.0;
+        // A non-finite sum gives a non-finite ratio: reported here and never "converged" (the
+        // sweeps test for non-finite values on the solve's last sweep only, which a stop skips).
+        float ratio = bb[0] == 0.0 ? 0.0 : sqrt(rr[0] / bb[0]);
         check_finite(ratio);
         pc.control.v[2] = floatBitsToUint(ratio);
         pc.control.v[3] += 1u;

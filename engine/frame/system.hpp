@@ -60,6 +60,8 @@ struct MemoryNeed {
     std::string value;          // its value as the refusal shows it, e.g. "8192x8192"
     std::size_t bytes = 0;      // device memory the system will allocate
     std::size_t largest = 0;    // of it, its largest single buffer (one allocation each)
+    // of its buffers, the largest a kernel reads as a texel buffer (4-byte texels; 0: none)
+    std::size_t largest_texel_bytes = 0;
     double budget = 1.0;        // the fraction of the device's memory it may take
     std::string budget_text;    // "at most 80%"
 };

@@ -120,6 +120,7 @@ std::vector<Candidate> describe(VkInstance instance) {
         c.info.api_version = version_text(props.properties.apiVersion);
         c.info.driver = std::string(driver.driverName) + " " + driver.driverInfo;
         c.info.max_allocation_bytes = maintenance3.maxMemoryAllocationSize;
+        c.info.max_texel_buffer_elements = props.properties.limits.maxTexelBufferElements;
         for (std::uint32_t h = 0; h < mem.memoryHeapCount; ++h)
             if (mem.memoryHeaps[h].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT)
                 c.info.device_local_bytes = std::max<std::uint64_t>(c.info.device_local_bytes,

@@ -76,7 +76,10 @@ frame::MemoryNeed GridFluid::memory_need(const GridConfig& g) {
         bytes += residual_groups(g) * 2 * sizeof(float) + kControlBytes + 2 * StopTable::kBytes;
     // The largest buffer: the dye field holds every layer in one plane stack.
     const std::size_t largest = cells * sizeof(float) * std::max<std::size_t>(2, g.layers.size());
-    return {"grid.size", std::to_string(g.width) + "x" + std::to_string(g.height), bytes, largest, 0.8,
+    // The sweeps (diffuse.comp, pressure.comp) read the fields as texel buffers: the dye's
+    // stack when it diffuses, the velocity's two planes, a pressure plane.
+    const std::size_t texel_bytes = cells * sizeof(float) * std::max<std::size_t>(2, any_diffusion(g) ? g.layers.size() : 0);
+    return {"grid.size", std::to_string(g.width) + "x" + std::to_string(g.height), bytes, largest, texel_bytes, 0.8,
             "at most 80%"};
 }
 

@@ -329,6 +329,32 @@ TEST_CASE_METHOD(GpuFixture, "Kernel: specialization constants set the workgroup
     CHECK(first_bad_tag() == gpu::kNoTag);
 }
 
+// A kernel's texel buffers are pushed descriptors, binding by binding (gpu/kernel.hpp): a
+// count other than the kernel's is an engine bug, refused before anything is recorded, and
+// every buffer gets one view per format, kept.
+TEST_CASE_METHOD(GpuFixture, "Recorder: texel buffers are refused in a count other than the kernel's", "[gpu][kernel]") {
+    using T = gpu::Buffer::Texel;
+    const gpu::Kernel k(*ctx, "diffuse", sizeof(grid::DiffusePush), 8, 8, {1u, grid::kScalar},
+                        {T::Float, T::Float, T::Float, T::Uint});
+    gpu::Buffer a(*ctx, 64);
+    CHECK(k.texels().size() == 4);
+    bool refused = false;
+    ctx->run_now([&](VkCommandBuffer cmd) {
+        gpu::Recorder rec(cmd, status.address());
+        try {
+            rec.texels(k, {&a, &a, &a});
+        } catch (const std::logic_error&) {
+            refused = true;
+        }
+    });
+    CHECK(refused);
+    gpu::Recorder dry = gpu::Recorder::dry();
+    CHECK_THROWS_AS(dry.texels(k, {&a}), std::logic_error);
+    CHECK(a.texel_view(T::Float) == a.texel_view(T::Float));
+    CHECK(a.texel_view(T::Float) != a.texel_view(T::Uint));
+    CHECK(ctx->validation_message_count() == 0);
+}
+
 // --- Recorder --------------------------------------------------------------------------------
 
 namespace {

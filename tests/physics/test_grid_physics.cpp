@@ -8,6 +8,7 @@
 #include <limits>
 #include <numbers>
 #include <random>
+#include <string_view>
 
 #include "support/analytic.hpp"
 #include "support/gpu_fixture.hpp"
@@ -253,6 +254,49 @@ TEST_CASE_METHOD(test::GpuFixture, "a non-finite value is reported with the pass
     REQUIRE(tag < passes.size());
     // The velocity step is clean; the first pass to touch the dye is its diffusion.
     CHECK(passes[tag].name == "diffuse_dye");
+}
+
+// The sweeps test for non-finite values on a solve's last sweep only (kernels/pressure.comp:
+// a non-finite value never turns finite in later sweeps). A NaN put in before the solve must
+// still be reported, by the solve's own pass, with either solver, with the residual stop (whose
+// cap of 5 is odd: the last sweep is the carrying kernel) and without; a clean field by none.
+TEST_CASE_METHOD(test::GpuFixture, "a NaN in a solve's input is reported by that solve although only its last sweep tests",
+                 "[stability][grid]") {
+    const std::uint32_t none = 0xffffffffu;
+    for (Solver solver : {Solver::Jacobi, Solver::RedBlackGaussSeidel})
+        for (float tolerance : {0.0f, 1e-4f})
+            for (bool poison : {false, true}) {
+                GridConfig cfg;
+                cfg.width = cfg.height = 16;
+                cfg.solver = solver;
+                cfg.pressure_tolerance = tolerance;
+                cfg.viscosity = 1e-3f;
+                cfg.emitters = {dormant_force()};
+                grid::GridFluid fluid(*ctx, cfg, 0.01f, {});
+                std::vector<float> div(std::size_t(fluid.cells()), 0.0f), vel(2 * std::size_t(fluid.cells()), 0.0f);
+                for (int j = 1; j <= 16; ++j)
+                    for (int i = 1; i <= 16; ++i) div[std::size_t(i + 18 * j)] = std::sin(0.3f * float(i * j));
+                if (poison) {
+                    div[std::size_t(5 + 18 * 7)] = std::numeric_limits<float>::quiet_NaN();
+                    vel[std::size_t(9 + 18 * 3)] = std::numeric_limits<float>::infinity();
+                }
+                for (const char* which : {"pressure", "diffuse"}) {
+                    INFO("solver " << int(solver) << ", tolerance " << tolerance << ", poisoned " << poison << ", " << which);
+                    clear_status();
+                    fluid.upload(grid::FieldId::Divergence, div);
+                    fluid.upload(grid::FieldId::Velocity, vel);
+                    ctx->run_now([&](VkCommandBuffer cmd) {
+                        gpu::Recorder rec(cmd, status.address());
+                        rec.pass("unrelated");
+                        rec.pass(which);
+                        if (std::string_view(which) == "pressure") fluid.record_pressure_solve(rec, 5, true);
+                        else fluid.record_diffuse(rec, grid::FieldId::Velocity, 5);
+                        rec.to_host();
+                    });
+                    CHECK(first_bad_tag() == (poison ? 1u : none));
+                }
+            }
+    CHECK(ctx->validation_message_count() == 0);
 }
 
 TEST_CASE("a blow-up stops the simulation and names the pass and step", "[stability][grid]") {

@@ -64,6 +64,26 @@ TEST_CASE("memory rule: a buffer beyond the device's largest allocation is refus
     CHECK_FALSE(frame::memory_refusal(sph::ParticleFluid::memory_need(p, p.domain), "dam.json", device(8 * kGiB, kGiB / 2)));
 }
 
+// The grid's solver sweeps read their fields as texel buffers (kernels/pressure.comp): a dye
+// stack of diffusing layers beyond the device's maxTexelBufferElements is refused up front.
+TEST_CASE("memory rule: a field beyond the device's largest texel buffer is refused, naming key, value and limit",
+          "[unit][memory]") {
+    DeviceInfo d = device(8 * kGiB, kGiB);
+    d.max_texel_buffer_elements = 1u << 22;   // 4,194,304 texels
+    GridConfig g = grid_of(1024, 4);
+    for (DyeLayer& l : g.layers) l.diffusion = 1e-4f;
+    const frame::MemoryNeed need = grid::GridFluid::memory_need(g);
+    CHECK(need.largest_texel_bytes == 4u * 1026u * 1026u * 4u);   // four layers of 1026^2 texels
+    const auto refused = frame::memory_refusal(need, "dyes.json", d);
+    REQUIRE(refused);
+    CHECK(*refused == "dyes.json: grid.size: 1024x1024 needs a texel buffer of 4210704 texels for the solver sweeps; "
+                      "allowed: at most 4194304 on tiny (maxTexelBufferElements)");
+    for (DyeLayer& l : g.layers) l.diffusion = 0;   // dye that does not diffuse is never a texel buffer
+    CHECK_FALSE(frame::memory_refusal(grid::GridFluid::memory_need(g), "dyes.json", d));
+    d.max_texel_buffer_elements = 1u << 27;   // lavapipe's and most GPUs' limit
+    CHECK_FALSE(frame::memory_refusal(need, "dyes.json", d));
+}
+
 TEST_CASE("memory rule: every usable device reports its largest allocation", "[unit][memory][gpu]") {
     const auto devices = list_devices();
     REQUIRE(devices);
@@ -73,6 +93,7 @@ TEST_CASE("memory rule: every usable device reports its largest allocation", "[u
         ++usable;
         INFO(d.name);
         CHECK(d.max_allocation_bytes >= kGiB);   // Vulkan 1.1 requires at least 2^30 bytes
+        CHECK(d.max_texel_buffer_elements >= 65536);   // Vulkan's minimum
     }
     CHECK(usable >= 1);
 }

@@ -18,6 +18,9 @@ struct DeviceInfo {
     std::uint64_t device_local_bytes = 0;
     // The largest single allocation the device allows (maxMemoryAllocationSize); 0 = unknown.
     std::uint64_t max_allocation_bytes = 0;
+    // The most texels a texel buffer may hold (maxTexelBufferElements): the grid's solver sweeps
+    // read their fields as texel buffers; 0 = unknown.
+    std::uint64_t max_texel_buffer_elements = 0;
 };
 
 // Every Vulkan device on this machine, usable or not (with the reason).
