@@ -11,6 +11,12 @@
 #include "sph_types.glsl"
 layout(local_size_x_id = 0) in;
 layout(push_constant) uniform Push { SPH_HEADER } pc;
+// The fluid loop's columns as texel buffers (sph_solver.glsl FLUID_TEXELS_BEGIN): 0 the lists,
+// 1 V0, 2 dkappa, 3 the cached gradients.
+#define SPH_TEXELS
+layout(set = 0, binding = 1, r32f) uniform readonly imageBuffer t_volume;
+layout(set = 0, binding = 2, r32f) uniform readonly imageBuffer t_dkappa;
+layout(set = 0, binding = 3, r32f) uniform readonly imageBuffer t_grad;
 #include "sph.glsl"
 #include "sph_solver.glsl"
 
@@ -21,8 +27,8 @@ void main() {
     float rho0_i = rest_density(i);
     vec2 ap = vec2(0.0), aw = vec2(0.0);
     float work = 0.0;
-    FLUID_BEGIN(i, j, k)
-        ap += pc.sys.volume.v[j] * (ki + pc.sys.dkappa.v[j]) * pc.sys.nbr_grad.v[k];
+    FLUID_TEXELS_BEGIN(i, j, k)
+        ap += imageLoad(t_volume, int(j)).r * (ki + imageLoad(t_dkappa, int(j)).r) * TEXEL_VEC2(t_grad, k);
     FLUID_END
     if (ki != 0.0) {
         float m_i = pc.sys.mass.v[i];

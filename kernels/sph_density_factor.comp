@@ -16,6 +16,13 @@
 layout(local_size_x_id = 0) in;
 layout(constant_id = 2) const bool SURFACE = false;   // some fluid has surface tension
 layout(push_constant) uniform Push { SPH_HEADER } pc;
+// The fluid loop's columns as texel buffers (sph_solver.glsl FLUID_TEXELS_BEGIN): 0 the lists,
+// 1 V0, 2 the positions, 3 kappa_v, 4 the gradients it caches (written).
+#define SPH_TEXELS
+layout(set = 0, binding = 1, r32f) uniform readonly imageBuffer t_volume;
+layout(set = 0, binding = 2, r32f) uniform readonly imageBuffer t_pos;
+layout(set = 0, binding = 3, r32f) uniform readonly imageBuffer t_kappa_v;
+layout(set = 0, binding = 4, r32f) uniform writeonly imageBuffer t_grad;
 #include "sph.glsl"
 #include "sph_solver.glsl"
 
@@ -27,16 +34,17 @@ void main() {
     float theta = V0_i * W_k(0.0), sum = 0.0;
     vec2 gf = vec2(0.0), gb = vec2(0.0), ap = vec2(0.0);
     float kv = 0.5 * pc.sys.kappa_v.v[i];
-    FLUID_BEGIN(i, j, k)
-        vec2 d = xi - pc.sys.pos.v[j];
+    FLUID_TEXELS_BEGIN(i, j, k)
+        vec2 d = xi - TEXEL_VEC2(t_pos, j);
         float r = length(d);
         vec2 g = r > 0.0 ? (dW_k(r) / r) * d : vec2(0.0);
-        pc.sys.nbr_grad.v[k] = g;
-        float V0_j = pc.sys.volume.v[j];
+        imageStore(t_grad, int(2u * k), vec4(g.x));
+        imageStore(t_grad, int(2u * k + 1u), vec4(g.y));
+        float V0_j = imageLoad(t_volume, int(j)).r;
         theta += V0_j * W_k(r);
         gf += V0_j * g;
         sum += V0_j * dot(g, g) / rest_density(j);
-        ap += V0_j * (kv + 0.5 * pc.sys.kappa_v.v[j]) * g;
+        ap += V0_j * (kv + 0.5 * imageLoad(t_kappa_v, int(j)).r) * g;
     FLUID_END
     vec2 aw = vec2(0.0);
     float work = 0.0, m_i = pc.sys.mass.v[i];

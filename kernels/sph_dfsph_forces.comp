@@ -17,6 +17,13 @@ layout(local_size_x_id = 0) in;
 layout(constant_id = 2) const bool VISCOSITY = false;
 layout(constant_id = 3) const bool SURFACE = false;   // some fluid has surface tension
 layout(push_constant) uniform Push { SPH_HEADER } pc;
+// The fluid loop's pressure columns as texel buffers (sph_solver.glsl FLUID_TEXELS_BEGIN): 0 the
+// lists, 1 V0, 2 kappa, 3 the cached gradients (surface tension and viscosity, when on, still
+// read theirs by address).
+#define SPH_TEXELS
+layout(set = 0, binding = 1, r32f) uniform readonly imageBuffer t_volume;
+layout(set = 0, binding = 2, r32f) uniform readonly imageBuffer t_kappa;
+layout(set = 0, binding = 3, r32f) uniform readonly imageBuffer t_grad;
 #include "sph.glsl"
 #include "sph_solver.glsl"
 
@@ -32,9 +39,9 @@ void main() {
     float rho_i = rho0_i * pc.sys.theta.v[i];
     vec2 ni = SURFACE ? pc.sys.pred.v[i] : vec2(0.0);
     float theta_i = pc.sys.theta.v[i];
-    FLUID_BEGIN(i, j, k)
-        vec2 g = pc.sys.nbr_grad.v[k];
-        ap += pc.sys.volume.v[j] * (ki + 0.5 * pc.sys.kappa.v[j]) * g;
+    FLUID_TEXELS_BEGIN(i, j, k)
+        vec2 g = TEXEL_VEC2(t_grad, k);
+        ap += imageLoad(t_volume, int(j)).r * (ki + 0.5 * imageLoad(t_kappa, int(j)).r) * g;
         if (SURFACE) {
             vec2 d = xi - pc.sys.pos.v[j];
             float r = length(d);

@@ -15,6 +15,12 @@
 #include "sph_types.glsl"
 layout(local_size_x_id = 0) in;
 layout(push_constant) uniform Push { SPH_HEADER uint flags; } pc;
+// The fluid loop's columns as texel buffers (sph_solver.glsl FLUID_TEXELS_BEGIN): 0 the lists,
+// 1 V0, 2 the velocities, 3 the cached gradients.
+#define SPH_TEXELS
+layout(set = 0, binding = 1, r32f) uniform readonly imageBuffer t_volume;
+layout(set = 0, binding = 2, r32f) uniform readonly imageBuffer t_vel;
+layout(set = 0, binding = 3, r32f) uniform readonly imageBuffer t_grad;
 #include "sph.glsl"
 #include "sph_solver.glsl"
 
@@ -23,8 +29,8 @@ void main() {
     if (i >= pc.count || pc.sys.mass.v[i] <= 0.0) return;
     vec2 vi = pc.sys.vel.v[i];
     float d = 0.0;
-    FLUID_BEGIN(i, j, k)
-        d += pc.sys.volume.v[j] * dot(vi - pc.sys.vel.v[j], pc.sys.nbr_grad.v[k]);
+    FLUID_TEXELS_BEGIN(i, j, k)
+        d += imageLoad(t_volume, int(j)).r * dot(vi - TEXEL_VEC2(t_vel, j), TEXEL_VEC2(t_grad, k));
     FLUID_END
     BOUNDARY_BEGIN(i, b, k)
         d += pc.sys.bvol.v[b] * dot(vi - pc.sys.bvel.v[b], pc.sys.nbr_grad.v[k]);

@@ -11,6 +11,13 @@
 #include "sph_types.glsl"
 layout(local_size_x_id = 0) in;
 layout(push_constant) uniform Push { SPH_HEADER } pc;
+// The fluid loop's columns as texel buffers (sph_solver.glsl FLUID_TEXELS_BEGIN): 0 the lists,
+// 1 V0, 2 theta, 3 the positions, 4 the velocities.
+#define SPH_TEXELS
+layout(set = 0, binding = 1, r32f) uniform readonly imageBuffer t_volume;
+layout(set = 0, binding = 2, r32f) uniform readonly imageBuffer t_theta;
+layout(set = 0, binding = 3, r32f) uniform readonly imageBuffer t_pos;
+layout(set = 0, binding = 4, r32f) uniform readonly imageBuffer t_vel;
 #include "sph.glsl"
 #include "sph_solver.glsl"
 
@@ -21,8 +28,9 @@ void main() {
     vec2 v = vi;
     if (pc.sys.xsph > 0.0) {
         vec2 sum = vec2(0.0);
-        FLUID_BEGIN(i, j, k)
-            sum += (pc.sys.volume.v[j] / pc.sys.theta.v[j] * W_k(length(xi - pc.sys.pos.v[j]))) * (pc.sys.vel.v[j] - vi);
+        FLUID_TEXELS_BEGIN(i, j, k)
+            sum += (imageLoad(t_volume, int(j)).r / imageLoad(t_theta, int(j)).r * W_k(length(xi - TEXEL_VEC2(t_pos, j)))) *
+                   (TEXEL_VEC2(t_vel, j) - vi);
         FLUID_END
         v += pc.sys.xsph * sum;
     }

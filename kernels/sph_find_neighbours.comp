@@ -9,6 +9,14 @@
 #include "sph_types.glsl"
 layout(local_size_x_id = 0) in;
 layout(push_constant) uniform Push { SPH_HEADER } pc;
+// The fluid search's columns as texel buffers (docs/architecture.md "Kernels on llvmpipe"):
+// 0 the lists (written), 1 the particles sorted by cell, 2 the cells' first entries, 3 their
+// counts, 4 the positions (two r32f texels a particle).
+layout(set = 0, binding = 0, r32ui) uniform writeonly uimageBuffer t_nbr;
+layout(set = 0, binding = 1, r32ui) uniform readonly uimageBuffer t_sorted;
+layout(set = 0, binding = 2, r32ui) uniform readonly uimageBuffer t_cell_start;
+layout(set = 0, binding = 3, r32ui) uniform readonly uimageBuffer t_cell_count;
+layout(set = 0, binding = 4, r32f) uniform readonly imageBuffer t_pos;
 #include "sph.glsl"
 
 void main() {
@@ -22,15 +30,24 @@ void main() {
     float h2 = pc.sys.h2;
     uint base = i * pc.sys.max_nbr, cap = pc.sys.max_nbr;
     uint n = 0u, wanted = 0u;
-    NEIGHBOURS_BEGIN(xi, j)
-        vec2 d = xi - pc.sys.pos.v[j];
-        if (j != i && dot(d, d) < h2) {
-            if (n < cap) pc.sys.nbr.v[base + n++] = j;
-            ++wanted;
-        }
-    NEIGHBOURS_END
-    uint nf = n;
+    // sph.glsl NEIGHBOURS_BEGIN's visit (the same cells, the same order) on the texel buffers.
     ivec2 c0 = cell_of(xi);
+    for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+            ivec2 c = c0 + ivec2(dx, dy);
+            if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, pc.sys.cells))) continue;
+            int ci = int(cell_index(c));
+            uint s = imageLoad(t_cell_start, ci).r, e = s + imageLoad(t_cell_count, ci).r;
+            for (uint k = s; k < e; ++k) {
+                uint j = imageLoad(t_sorted, int(k)).r;
+                vec2 d = xi - vec2(imageLoad(t_pos, int(2u * j)).r, imageLoad(t_pos, int(2u * j + 1u)).r);
+                if (j != i && dot(d, d) < h2) {
+                    if (n < cap) imageStore(t_nbr, int(base + n++), uvec4(j));
+                    ++wanted;
+                }
+            }
+        }
+    uint nf = n;
     for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
             ivec2 c = c0 + ivec2(dx, dy);
@@ -41,7 +58,7 @@ void main() {
                 uint b = pc.sys.bsorted.v[k];
                 vec2 d = xi - pc.sys.bpos.v[b];
                 if (dot(d, d) < h2) {
-                    if (n < cap) pc.sys.nbr.v[base + n++] = b;
+                    if (n < cap) imageStore(t_nbr, int(base + n++), uvec4(b));
                     ++wanted;
                 }
             }

@@ -69,6 +69,21 @@ vec2 surface_pair(uint i, uint j, vec2 d, float r, vec2 ni, float theta_i) {
         for (uint k = base_; k < base_ + nf_; ++k) {                                   \
             uint j = pc.sys.nbr.v[k];
 #define FLUID_END }}
+// The fluid loop of a kernel that reads its per-pair columns as storage texel buffers (pushed
+// descriptors; docs/architecture.md "Kernels on llvmpipe": llvmpipe loads a texel without the
+// per-lane loop of a load through an address). Define SPH_TEXELS before including this file;
+// binding 0 is then the neighbour lists, the kernel declares the rest from binding 1 on. A vec2
+// column is read through its r32f view, two texels an element (TEXEL_VEC2).
+#ifdef SPH_TEXELS
+layout(set = 0, binding = 0, r32ui) uniform readonly uimageBuffer t_nbr;
+#define TEXEL_VEC2(image, e) vec2(imageLoad(image, int(2u * (e))).r, imageLoad(image, int(2u * (e) + 1u)).r)
+#define FLUID_TEXELS_BEGIN(i, j, k)                                                    \
+    {                                                                                  \
+        uint nf_ = pc.sys.nbr_count.v[i] & 0xffffu;                                    \
+        uint base_ = (i) * pc.sys.max_nbr;                                             \
+        for (uint k = base_; k < base_ + nf_; ++k) {                                   \
+            uint j = imageLoad(t_nbr, int(k)).r;
+#endif
 #define BOUNDARY_BEGIN(i, b, k)                                                        \
     {                                                                                  \
         uint c_ = pc.sys.nbr_count.v[i];                                               \

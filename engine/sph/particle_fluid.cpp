@@ -316,6 +316,14 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
     auto kernel = [&](const char* name, std::uint32_t bytes, std::vector<std::uint32_t> constants = {}) {
         return std::make_unique<gpu::Kernel>(ctx, name, bytes, kLocal, 1, std::move(constants));
     };
+    // A kernel whose fluid loop reads `texels` columns as texel buffers after the neighbour
+    // lists (sph_solver.glsl FLUID_TEXELS_BEGIN; Recorder::texels before each dispatch).
+    auto texel_kernel = [&](const char* name, std::uint32_t bytes, std::size_t texels,
+                            std::vector<std::uint32_t> constants = {}) {
+        std::vector<gpu::Buffer::Texel> formats(texels + 1, gpu::Buffer::Texel::Float);
+        formats[0] = gpu::Buffer::Texel::Uint;
+        return std::make_unique<gpu::Kernel>(ctx, name, bytes, kLocal, 1, std::move(constants), std::move(formats));
+    };
     const bool surface = std::any_of(cfg.fluids.begin(), cfg.fluids.end(), [](const FluidType& f) { return f.surface_tension > 0; });
     const bool viscous = std::any_of(cfg.fluids.begin(), cfg.fluids.end(), [](const FluidType& f) { return f.viscosity > 0; });
     // Import and edit write the incompressible solvers' state only where it is allocated.
@@ -339,16 +347,21 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
                          {surface ? 1u : 0u, cfg.interface_tension > 0 ? 1u : 0u, viscous ? 1u : 0u});
         integrate_ = kernel("sph_integrate", sizeof(SphPush));
     } else {
-        find_neighbours_ = kernel("sph_find_neighbours", sizeof(SphPush));
+        {
+            using T = gpu::Buffer::Texel;
+            find_neighbours_ = std::make_unique<gpu::Kernel>(ctx, "sph_find_neighbours", sizeof(SphPush), kLocal, 1,
+                                                             std::vector<std::uint32_t>{},
+                                                             std::vector<T>{T::Uint, T::Uint, T::Uint, T::Uint, T::Float});
+        }
         if (state.reorders)
             reorder_k_ = kernel("sph_reorder", sizeof(ReorderPush), {state.predicted ? 1u : 0u, state.dfsph ? 1u : 0u});
         advect_ = kernel("sph_advect", sizeof(SphPush));
-        filter_ = kernel("sph_filter_velocity", sizeof(SphPush));
+        filter_ = texel_kernel("sph_filter_velocity", sizeof(SphPush), 4);
         if (cfg.solver == ParticleSolver::Dfsph) {
-            dfsph_forces_ = kernel("sph_dfsph_forces", sizeof(SphPush), {viscous ? 1u : 0u, surface ? 1u : 0u});
-            dfsph_solve_ = kernel("sph_dfsph_solve", sizeof(FlagsPush));
-            apply_pressure_ = kernel("sph_apply_pressure", sizeof(SphPush));
-            density_factor_ = kernel("sph_density_factor", sizeof(SphPush), {surface ? 1u : 0u});
+            dfsph_forces_ = texel_kernel("sph_dfsph_forces", sizeof(SphPush), 3, {viscous ? 1u : 0u, surface ? 1u : 0u});
+            dfsph_solve_ = texel_kernel("sph_dfsph_solve", sizeof(FlagsPush), 3);
+            apply_pressure_ = texel_kernel("sph_apply_pressure", sizeof(SphPush), 3);
+            density_factor_ = texel_kernel("sph_density_factor", sizeof(SphPush), 4, {surface ? 1u : 0u});
         } else if (cfg.solver == ParticleSolver::Pbf) {
             pbf_predict_ = kernel("sph_pbf_predict", sizeof(SphPush), {viscous ? 1u : 0u});
             pbf_solve_ = kernel("sph_pbf_solve", sizeof(PositionsPush));

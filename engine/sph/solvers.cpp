@@ -40,6 +40,7 @@ void ParticleFluid::record_bin_boundary(gpu::Recorder& rec) {
 }
 
 void ParticleFluid::record_find_neighbours(gpu::Recorder& rec) {
+    rec.texels(*find_neighbours_, {&nbr_, &sorted_, &cell_start_, &cell_count_, &pos_});
     rec.dispatch(*find_neighbours_, threads(), 1, push(rec));
 }
 
@@ -121,6 +122,7 @@ double ParticleFluid::monitor_budget() const {
 // --- dfsph -------------------------------------------------------------------------------
 
 void ParticleFluid::record_dfsph_forces(gpu::Recorder& rec, float dt) {
+    rec.texels(*dfsph_forces_, {&nbr_, &volume_, &kappa_, &nbr_grad_});
     rec.dispatch(*dfsph_forces_, threads(), 1, push(rec, dt));
     const bool viscous = std::any_of(cfg_.fluids.begin(), cfg_.fluids.end(), [](const FluidType& f) { return f.viscosity > 0; });
     if (viscous) copy_vec2(rec, aux_, vel_);
@@ -128,10 +130,12 @@ void ParticleFluid::record_dfsph_forces(gpu::Recorder& rec, float dt) {
 
 void ParticleFluid::record_dfsph_solve(gpu::Recorder& rec, float dt, bool divergence, bool first) {
     FlagsPush p{push(rec, dt, divergence ? 1u : 0u), first ? 1u : 0u, 0};
+    rec.texels(*dfsph_solve_, {&nbr_, &volume_, &vel_, &nbr_grad_});
     rec.dispatch(*dfsph_solve_, threads(), 1, p);
 }
 
 void ParticleFluid::record_apply_pressure(gpu::Recorder& rec, float dt) {
+    rec.texels(*apply_pressure_, {&nbr_, &volume_, &dkappa_, &nbr_grad_});
     rec.dispatch(*apply_pressure_, threads(), 1, push(rec, dt));
 }
 
@@ -140,10 +144,12 @@ void ParticleFluid::record_advect(gpu::Recorder& rec, float dt, bool wcsph) {
 }
 
 void ParticleFluid::record_density_factor(gpu::Recorder& rec, float dt, bool prep) {
+    rec.texels(*density_factor_, {&nbr_, &volume_, &pos_, &kappa_v_, &nbr_grad_});
     rec.dispatch(*density_factor_, threads(), 1, push(rec, dt, prep ? 1u : 0u));
 }
 
 void ParticleFluid::record_filter_velocity(gpu::Recorder& rec, float dt, bool friction) {
+    rec.texels(*filter_, {&nbr_, &volume_, &theta_, &pos_, &vel_});
     rec.dispatch(*filter_, threads(), 1, push(rec, dt, friction ? 1u : 0u));
     copy_vec2(rec, aux_, vel_);
 }
