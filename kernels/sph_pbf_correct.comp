@@ -12,6 +12,12 @@
 #include "sph_types.glsl"
 layout(local_size_x_id = 0) in;
 layout(push_constant) uniform Push { SPH_HEADER Vec2s P; Vec2s Q; float tensile; float inv_wdq; } pc;
+// The fluid loop's columns as texel buffers (sph_solver.glsl FLUID_TEXELS_BEGIN): 0 the lists,
+// 1 the positions P, 2 V0, 3 the lambdas.
+#define SPH_TEXELS
+layout(set = 0, binding = 1, r32f) uniform readonly imageBuffer t_P;
+layout(set = 0, binding = 2, r32f) uniform readonly imageBuffer t_volume;
+layout(set = 0, binding = 3, r32f) uniform readonly imageBuffer t_lambda;
 #include "sph.glsl"
 #include "sph_solver.glsl"
 
@@ -21,14 +27,14 @@ void main() {
     vec2 xi = pc.P.v[i];
     float li = pc.sys.factor.v[i], V0_i = pc.sys.volume.v[i];
     vec2 dx = vec2(0.0), dxw = vec2(0.0);
-    FLUID_BEGIN(i, j, k)
-        vec2 d = xi - pc.P.v[j];
-        float V0_j = pc.sys.volume.v[j], s = 0.0;
+    FLUID_TEXELS_BEGIN(i, j, k)
+        vec2 d = xi - TEXEL_VEC2(t_P, j);
+        float V0_j = imageLoad(t_volume, int(j)).r, s = 0.0;
         if (pc.tensile > 0.0) {
             float q = W_k(length(d)) * pc.inv_wdq, q2 = q * q;
             s = -pc.tensile * 0.5 * (V0_i + V0_j) * (q2 * q2);
         }
-        dx += (li * V0_j + pc.sys.factor.v[j] * V0_i + s) * grad_k(d);
+        dx += (li * V0_j + imageLoad(t_lambda, int(j)).r * V0_i + s) * grad_k(d);
     FLUID_END
     float work = 0.0;
     if (li != 0.0) {

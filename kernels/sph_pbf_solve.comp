@@ -12,6 +12,12 @@
 #include "sph_types.glsl"
 layout(local_size_x_id = 0) in;
 layout(push_constant) uniform Push { SPH_HEADER Vec2s P; } pc;
+// The fluid loop's columns as texel buffers (sph_solver.glsl FLUID_TEXELS_BEGIN): 0 the lists,
+// 1 the positions P, 2 V0, 3 the masses.
+#define SPH_TEXELS
+layout(set = 0, binding = 1, r32f) uniform readonly imageBuffer t_P;
+layout(set = 0, binding = 2, r32f) uniform readonly imageBuffer t_volume;
+layout(set = 0, binding = 3, r32f) uniform readonly imageBuffer t_mass;
 #include "sph.glsl"
 #include "sph_solver.glsl"
 
@@ -21,15 +27,15 @@ void main() {
     vec2 xi = pc.P.v[i];
     float theta = pc.sys.volume.v[i] * W_k(0.0), sum = 0.0;
     vec2 g = vec2(0.0);
-    FLUID_BEGIN(i, j, k)
-        vec2 d = xi - pc.P.v[j];
+    FLUID_TEXELS_BEGIN(i, j, k)
+        vec2 d = xi - TEXEL_VEC2(t_P, j);
         float r = length(d);
-        float V0_j = pc.sys.volume.v[j];
+        float V0_j = imageLoad(t_volume, int(j)).r;
         theta += V0_j * W_k(r);
         if (r > 0.0) {
             float dw = dW_k(r);
             g += (V0_j * dw / r) * d;
-            sum += V0_j * V0_j * dw * dw / pc.sys.mass.v[j];
+            sum += V0_j * V0_j * dw * dw / imageLoad(t_mass, int(j)).r;
         }
     FLUID_END
     BOUNDARY_BEGIN(i, b, k)

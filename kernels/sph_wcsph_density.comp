@@ -16,6 +16,12 @@ layout(local_size_x_id = 0) in;
 layout(constant_id = 2) const uint DENSITY_SUM = 0u;
 layout(constant_id = 3) const bool SURFACE = false;   // some fluid has surface tension
 layout(push_constant) uniform Push { SPH_HEADER } pc;
+// The fluid loops' columns as texel buffers (sph_solver.glsl FLUID_TEXELS_BEGIN): 0 the lists,
+// 1 the positions, 2 V0, 3 the masses.
+#define SPH_TEXELS
+layout(set = 0, binding = 1, r32f) uniform readonly imageBuffer t_pos;
+layout(set = 0, binding = 2, r32f) uniform readonly imageBuffer t_volume;
+layout(set = 0, binding = 3, r32f) uniform readonly imageBuffer t_mass;
 #include "sph.glsl"
 #include "sph_solver.glsl"
 
@@ -26,19 +32,19 @@ void main() {
     float theta;
     if (DENSITY_SUM == 0u) {
         theta = pc.sys.volume.v[i] * W_k(0.0);
-        FLUID_BEGIN(i, j, k)
-            theta += pc.sys.volume.v[j] * W_k(length(xi - pc.sys.pos.v[j]));
+        FLUID_TEXELS_BEGIN(i, j, k)
+            theta += imageLoad(t_volume, int(j)).r * W_k(length(xi - TEXEL_VEC2(t_pos, j)));
         FLUID_END
     } else if (DENSITY_SUM == 1u) {
         float delta = W_k(0.0);
-        FLUID_BEGIN(i, j, k)
-            delta += W_k(length(xi - pc.sys.pos.v[j]));
+        FLUID_TEXELS_BEGIN(i, j, k)
+            delta += W_k(length(xi - TEXEL_VEC2(t_pos, j)));
         FLUID_END
         theta = pc.sys.volume.v[i] * delta;
     } else {
         float rho = pc.sys.mass.v[i] * W_k(0.0);
-        FLUID_BEGIN(i, j, k)
-            rho += pc.sys.mass.v[j] * W_k(length(xi - pc.sys.pos.v[j]));
+        FLUID_TEXELS_BEGIN(i, j, k)
+            rho += imageLoad(t_mass, int(j)).r * W_k(length(xi - TEXEL_VEC2(t_pos, j)));
         FLUID_END
         theta = rho / rest_density(i);
     }
@@ -47,8 +53,8 @@ void main() {
     BOUNDARY_END
     if (SURFACE) {
         vec2 n = vec2(0.0);
-        FLUID_BEGIN(i, j, k)
-            n += pc.sys.volume.v[j] * grad_k(xi - pc.sys.pos.v[j]);
+        FLUID_TEXELS_BEGIN(i, j, k)
+            n += imageLoad(t_volume, int(j)).r * grad_k(xi - TEXEL_VEC2(t_pos, j));
         FLUID_END
         pc.sys.pred.v[i] = pc.sys.h * n;
     }

@@ -23,6 +23,16 @@ layout(constant_id = 2) const bool VISCOSITY = false;
 layout(constant_id = 3) const uint DENSITY_SUM = 0u;   // as sph_wcsph_density.comp
 layout(constant_id = 4) const bool SURFACE = false;    // some fluid has surface tension
 layout(push_constant) uniform Push { SPH_HEADER } pc;
+// The fluid loop's columns as texel buffers (sph_solver.glsl FLUID_TEXELS_BEGIN): 0 the lists,
+// 1 the positions, 2 V0, 3 kappa (p/theta^2), 4 the velocities, 5 theta, 6 the masses
+// (viscosity and surface tension, when on, still read theirs by address).
+#define SPH_TEXELS
+layout(set = 0, binding = 1, r32f) uniform readonly imageBuffer t_pos;
+layout(set = 0, binding = 2, r32f) uniform readonly imageBuffer t_volume;
+layout(set = 0, binding = 3, r32f) uniform readonly imageBuffer t_kappa;
+layout(set = 0, binding = 4, r32f) uniform readonly imageBuffer t_vel;
+layout(set = 0, binding = 5, r32f) uniform readonly imageBuffer t_theta;
+layout(set = 0, binding = 6, r32f) uniform readonly imageBuffer t_mass;
 #include "sph.glsl"
 #include "sph_solver.glsl"
 
@@ -39,32 +49,33 @@ void main() {
     vec2 ap = vec2(0.0), a = pc.sys.gravity;
     vec2 ni = SURFACE ? pc.sys.pred.v[i] : vec2(0.0);
     float theta_i = pc.sys.theta.v[i];
-    FLUID_BEGIN(i, j, k)
-        vec2 d = xi - pc.sys.pos.v[j];
+    FLUID_TEXELS_BEGIN(i, j, k)
+        vec2 d = xi - TEXEL_VEC2(t_pos, j);
         float r = length(d);
         if (r > 0.0) {
             vec2 g = (dW_k(r) / r) * d;
+            float kj = imageLoad(t_kappa, int(j)).r, m_j = imageLoad(t_mass, int(j)).r;
             if (DENSITY_SUM == 0u) {
-                ap += pc.sys.volume.v[j] * (ki + pc.sys.kappa.v[j]) * g;
+                ap += imageLoad(t_volume, int(j)).r * (ki + kj) * g;
             } else if (DENSITY_SUM == 1u) {
-                float vj = pc.sys.volume.v[j];
-                ap += (vi2 * ki + vj * vj * pc.sys.kappa.v[j]) * g;
+                float vj = imageLoad(t_volume, int(j)).r;
+                ap += (vi2 * ki + vj * vj * kj) * g;
             } else {
                 float r0j = rest_density(j);
-                ap += (pc.sys.mass.v[j] * (ki_m + pc.sys.kappa.v[j] / (r0j * r0j))) * g;
+                ap += (m_j * (ki_m + kj / (r0j * r0j))) * g;
             }
-            vec2 vij = vi - pc.sys.vel.v[j];
+            vec2 vij = vi - TEXEL_VEC2(t_vel, j);
             float vx = dot(vij, d);
-            float rho_j = rest_density(j) * pc.sys.theta.v[j];
+            float rho_j = rest_density(j) * imageLoad(t_theta, int(j)).r;
             if (vx < 0.0 && pc.sys.alpha > 0.0) {
                 float mu = hs * vx / (r * r + 0.01 * hs * hs);
                 float Pi = -pc.sys.alpha * pc.sys.c0 * mu / (0.5 * (rho_i + rho_j));
-                a -= (pc.sys.mass.v[j] * Pi) * g;
+                a -= (m_j * Pi) * g;
             }
             if (VISCOSITY) {
                 float mu_j = pc.sys.fluids.f[pc.sys.fluid.v[j]].viscosity;
                 if (mu_i + mu_j > 0.0)
-                    a += (pc.sys.mass.v[j] * (mu_i + mu_j) / (rho_i * rho_j) * dot(d, g) / (r * r + pc.sys.eta2)) * vij;
+                    a += (m_j * (mu_i + mu_j) / (rho_i * rho_j) * dot(d, g) / (r * r + pc.sys.eta2)) * vij;
             }
             if (SURFACE) a += surface_pair(i, j, d, r, ni, theta_i);
         }

@@ -364,13 +364,13 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
             density_factor_ = texel_kernel("sph_density_factor", sizeof(SphPush), 4, {surface ? 1u : 0u});
         } else if (cfg.solver == ParticleSolver::Pbf) {
             pbf_predict_ = kernel("sph_pbf_predict", sizeof(SphPush), {viscous ? 1u : 0u});
-            pbf_solve_ = kernel("sph_pbf_solve", sizeof(PositionsPush));
-            pbf_correct_ = kernel("sph_pbf_correct", sizeof(PositionsPush));
+            pbf_solve_ = texel_kernel("sph_pbf_solve", sizeof(PositionsPush), 3);
+            pbf_correct_ = texel_kernel("sph_pbf_correct", sizeof(PositionsPush), 3);
             pbf_update_ = kernel("sph_pbf_update", sizeof(PositionsPush));
         } else {
             const auto sum = std::uint32_t(cfg.density_sum);   // 0 rest volume, 1 number, 2 mass density
-            wcsph_density_ = kernel("sph_wcsph_density", sizeof(SphPush), {sum, surface ? 1u : 0u});
-            wcsph_forces_ = kernel("sph_wcsph_forces", sizeof(SphPush), {viscous ? 1u : 0u, sum, surface ? 1u : 0u});
+            wcsph_density_ = texel_kernel("sph_wcsph_density", sizeof(SphPush), 3, {sum, surface ? 1u : 0u});
+            wcsph_forces_ = texel_kernel("sph_wcsph_forces", sizeof(SphPush), 6, {viscous ? 1u : 0u, sum, surface ? 1u : 0u});
         }
     }
     scratch_stats_ = device(status_bytes());

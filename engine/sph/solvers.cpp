@@ -163,6 +163,7 @@ void ParticleFluid::record_pbf_predict(gpu::Recorder& rec, float dt) {
 
 void ParticleFluid::record_pbf_solve(gpu::Recorder& rec, int from) {
     PositionsPush p{push(rec), from ? aux_.address() : pos_.address(), 0, 0.0f, 0.0f};
+    rec.texels(*pbf_solve_, {&nbr_, from ? &aux_ : &pos_, &volume_, &mass_});
     rec.dispatch(*pbf_solve_, threads(), 1, p);
 }
 
@@ -172,6 +173,7 @@ void ParticleFluid::record_pbf_correct(gpu::Recorder& rec, float dt, int from) {
     const double w_dq = SmoothingKernel(cfg_.kernel, cfg_.h).W(kPbfTensileDq * double(cfg_.h));
     PositionsPush p{push(rec, dt), from ? aux_.address() : pos_.address(), from ? pos_.address() : aux_.address(),
                     float(double(cfg_.tensile) / d_lat), float(1.0 / w_dq)};
+    rec.texels(*pbf_correct_, {&nbr_, from ? &aux_ : &pos_, &volume_, &factor_});
     rec.dispatch(*pbf_correct_, threads(), 1, p);
 }
 
@@ -182,9 +184,13 @@ void ParticleFluid::record_pbf_update(gpu::Recorder& rec, float dt, int from) {
 
 // --- wcsph -------------------------------------------------------------------------------
 
-void ParticleFluid::record_wcsph_density(gpu::Recorder& rec) { rec.dispatch(*wcsph_density_, threads(), 1, push(rec)); }
+void ParticleFluid::record_wcsph_density(gpu::Recorder& rec) {
+    rec.texels(*wcsph_density_, {&nbr_, &pos_, &volume_, &mass_});
+    rec.dispatch(*wcsph_density_, threads(), 1, push(rec));
+}
 
 void ParticleFluid::record_wcsph_forces(gpu::Recorder& rec, float dt) {
+    rec.texels(*wcsph_forces_, {&nbr_, &pos_, &volume_, &kappa_, &vel_, &theta_, &mass_});
     rec.dispatch(*wcsph_forces_, threads(), 1, push(rec, dt));
 }
 
