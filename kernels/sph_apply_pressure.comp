@@ -11,19 +11,26 @@
 #include "sph_types.glsl"
 layout(local_size_x_id = 0) in;
 layout(push_constant) uniform Push { SPH_HEADER } pc;
-// The fluid loop's columns as texel buffers (sph_solver.glsl FLUID_TEXELS_BEGIN): 0 the lists,
-// 1 V0, 2 dkappa, 3 the cached gradients.
+// The columns as texel buffers (sph_solver.glsl FLUID_TEXELS_BEGIN): 0 the lists, 1 V0,
+// 2 dkappa, 3 the cached gradients, and the particle's own 4 mass, 5 velocity, 6 dv_wall,
+// 7 work (read and written).
 #define SPH_TEXELS
 layout(set = 0, binding = 1, r32f) uniform readonly imageBuffer t_volume;
 layout(set = 0, binding = 2, r32f) uniform readonly imageBuffer t_dkappa;
 layout(set = 0, binding = 3, r32f) uniform readonly imageBuffer t_grad;
+layout(set = 0, binding = 4, r32f) uniform readonly imageBuffer t_mass;
+layout(set = 0, binding = 5, r32f) uniform imageBuffer t_vel;
+layout(set = 0, binding = 6, r32f) uniform imageBuffer t_dv_wall;
+layout(set = 0, binding = 7, r32f) uniform imageBuffer t_work;
 #include "sph.glsl"
 #include "sph_solver.glsl"
 
 void main() {
     uint i = gl_GlobalInvocationID.x;
-    if (i >= pc.count || pc.sys.mass.v[i] <= 0.0) return;
-    float ki = pc.sys.dkappa.v[i];
+    if (i >= pc.count) return;
+    float m_i = imageLoad(t_mass, int(i)).r;
+    if (m_i <= 0.0) return;
+    float ki = imageLoad(t_dkappa, int(i)).r;
     float rho0_i = rest_density(i);
     vec2 ap = vec2(0.0), aw = vec2(0.0);
     float work = 0.0;
@@ -31,16 +38,18 @@ void main() {
         ap += imageLoad(t_volume, int(j)).r * (ki + imageLoad(t_dkappa, int(j)).r) * TEXEL_VEC2(t_grad, k);
     FLUID_END
     if (ki != 0.0) {
-        float m_i = pc.sys.mass.v[i];
-        BOUNDARY_BEGIN(i, b, k)
-            vec2 ab = -(pc.sys.wall_factor * ki * pc.sys.bvol.v[b] / rho0_i) * pc.sys.nbr_grad.v[k];
+        BOUNDARY_TEXELS_BEGIN(i, b, k)
+            vec2 ab = -(pc.sys.wall_factor * ki * pc.sys.bvol.v[b] / rho0_i) * TEXEL_VEC2(t_grad, k);
             aw += ab;
             work += m_i * pc.dt * dot(ab, pc.sys.bvel.v[b]);
         BOUNDARY_END
-        pc.sys.dv_wall.v[i] += pc.dt * aw;
-        pc.sys.work.v[i] += work;
+        vec2 dvw = TEXEL_VEC2(t_dv_wall, i) + pc.dt * aw;
+        imageStore(t_dv_wall, int(2u * i), vec4(dvw.x));
+        imageStore(t_dv_wall, int(2u * i + 1u), vec4(dvw.y));
+        imageStore(t_work, int(i), vec4(imageLoad(t_work, int(i)).r + work));
     }
-    vec2 v = pc.sys.vel.v[i] + pc.dt * (aw - ap / rho0_i);
-    pc.sys.vel.v[i] = v;
+    vec2 v = TEXEL_VEC2(t_vel, i) + pc.dt * (aw - ap / rho0_i);
+    imageStore(t_vel, int(2u * i), vec4(v.x));
+    imageStore(t_vel, int(2u * i + 1u), vec4(v.y));
     check_finite(v.x + v.y);
 }

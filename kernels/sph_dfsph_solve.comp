@@ -15,40 +15,47 @@
 #include "sph_types.glsl"
 layout(local_size_x_id = 0) in;
 layout(push_constant) uniform Push { SPH_HEADER uint flags; } pc;
-// The fluid loop's columns as texel buffers (sph_solver.glsl FLUID_TEXELS_BEGIN): 0 the lists,
-// 1 V0, 2 the velocities, 3 the cached gradients.
+// The columns as texel buffers (sph_solver.glsl FLUID_TEXELS_BEGIN): 0 the lists, 1 V0, 2 the
+// velocities, 3 the cached gradients, and the particle's own 4 mass, 5 D, 6 theta, 7 kappa,
+// 8 kappa_v, 9 dkappa.
 #define SPH_TEXELS
 layout(set = 0, binding = 1, r32f) uniform readonly imageBuffer t_volume;
 layout(set = 0, binding = 2, r32f) uniform readonly imageBuffer t_vel;
 layout(set = 0, binding = 3, r32f) uniform readonly imageBuffer t_grad;
+layout(set = 0, binding = 4, r32f) uniform readonly imageBuffer t_mass;
+layout(set = 0, binding = 5, r32f) uniform readonly imageBuffer t_factor;
+layout(set = 0, binding = 6, r32f) uniform readonly imageBuffer t_theta;
+layout(set = 0, binding = 7, r32f) uniform imageBuffer t_kappa;
+layout(set = 0, binding = 8, r32f) uniform imageBuffer t_kappa_v;
+layout(set = 0, binding = 9, r32f) uniform writeonly imageBuffer t_dkappa;
 #include "sph.glsl"
 #include "sph_solver.glsl"
 
 void main() {
     uint i = gl_GlobalInvocationID.x;
-    if (i >= pc.count || pc.sys.mass.v[i] <= 0.0) return;
-    vec2 vi = pc.sys.vel.v[i];
+    if (i >= pc.count || imageLoad(t_mass, int(i)).r <= 0.0) return;
+    vec2 vi = TEXEL_VEC2(t_vel, i);
     float d = 0.0;
     FLUID_TEXELS_BEGIN(i, j, k)
         d += imageLoad(t_volume, int(j)).r * dot(vi - TEXEL_VEC2(t_vel, j), TEXEL_VEC2(t_grad, k));
     FLUID_END
-    BOUNDARY_BEGIN(i, b, k)
-        d += pc.sys.bvol.v[b] * dot(vi - pc.sys.bvel.v[b], pc.sys.nbr_grad.v[k]);
+    BOUNDARY_TEXELS_BEGIN(i, b, k)
+        d += pc.sys.bvol.v[b] * dot(vi - pc.sys.bvel.v[b], TEXEL_VEC2(t_grad, k));
     BOUNDARY_END
-    float D = pc.sys.factor.v[i];
+    float D = imageLoad(t_factor, int(i)).r;
     bool divergence = pc.extra == 1u;
-    float kprev = divergence ? pc.sys.kappa_v.v[i] : pc.sys.kappa.v[i];
+    float kprev = divergence ? imageLoad(t_kappa_v, int(i)).r : imageLoad(t_kappa, int(i)).r;
     if ((pc.flags & 1u) != 0u) kprev *= 0.5;
     float total;
     if (divergence) {
-        if (pc.sys.theta.v[i] < pc.sys.theta_free) d = min(d, 0.0);
+        if (imageLoad(t_theta, int(i)).r < pc.sys.theta_free) d = min(d, 0.0);
         total = max(kprev + pc.sys.omega * d / (pc.dt * D), 0.0);
-        pc.sys.kappa_v.v[i] = total;
+        imageStore(t_kappa_v, int(i), vec4(total));
     } else {
-        float e = pc.sys.theta.v[i] + pc.dt * d - 1.0;
+        float e = imageLoad(t_theta, int(i)).r + pc.dt * d - 1.0;
         total = max(kprev + pc.sys.omega * e / (pc.dt * pc.dt * D), 0.0);
-        pc.sys.kappa.v[i] = total;
+        imageStore(t_kappa, int(i), vec4(total));
     }
-    pc.sys.dkappa.v[i] = total - kprev;
+    imageStore(t_dkappa, int(i), vec4(total - kprev));
     check_finite(total);
 }

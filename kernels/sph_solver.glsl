@@ -83,6 +83,12 @@ layout(set = 0, binding = 0, r32ui) uniform readonly uimageBuffer t_nbr;
         uint base_ = (i) * pc.sys.max_nbr;                                             \
         for (uint k = base_; k < base_ + nf_; ++k) {                                   \
             uint j = imageLoad(t_nbr, int(k)).r;
+#define BOUNDARY_TEXELS_BEGIN(i, b, k)                                                 \
+    {                                                                                  \
+        uint c_ = pc.sys.nbr_count.v[i];                                               \
+        uint base_ = (i) * pc.sys.max_nbr;                                             \
+        for (uint k = base_ + (c_ & 0xffffu); k < base_ + (c_ >> 16); ++k) {           \
+            uint b = imageLoad(t_nbr, int(k)).r;
 #endif
 #define BOUNDARY_BEGIN(i, b, k)                                                        \
     {                                                                                  \

@@ -87,12 +87,12 @@ void Recorder::dispatch_indirect_raw(const Kernel& k, const Buffer& args, std::s
 }
 
 void Recorder::texels(const Kernel& k, std::initializer_list<const Buffer*> buffers) {
-    if (buffers.size() != k.texels().size() || buffers.size() > 8)
+    if (buffers.size() != k.texels().size() || buffers.size() > kMaxTexels)
         throw std::logic_error("slosh: kernel " + k.name() + " takes " + std::to_string(k.texels().size()) +
                                " texel buffers, not " + std::to_string(buffers.size()));
     if (dry_run()) return;
-    VkBufferView views[8];
-    VkWriteDescriptorSet writes[8];
+    VkBufferView views[kMaxTexels];
+    VkWriteDescriptorSet writes[kMaxTexels];
     std::uint32_t b = 0;
     for (const Buffer* buffer : buffers) {
         views[b] = buffer->texel_view(k.texels()[b]);

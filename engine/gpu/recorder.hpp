@@ -74,6 +74,8 @@ public:
     }
     // The storage texel buffers the next dispatches of `k` read and write, binding by binding
     // in the kernel's order and formats (pushed descriptors: they hold until the next call).
+    // At most kMaxTexels (Vulkan guarantees 32 pushed descriptors, maxPushDescriptors).
+    static constexpr std::size_t kMaxTexels = 16;
     void texels(const Kernel& k, std::initializer_list<const Buffer*> buffers);
     void fill(const Buffer& b, std::uint32_t value);
     void fill(const Buffer& b, std::size_t offset, std::size_t bytes, std::uint32_t value);

@@ -359,8 +359,8 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
         filter_ = texel_kernel("sph_filter_velocity", sizeof(SphPush), 4);
         if (cfg.solver == ParticleSolver::Dfsph) {
             dfsph_forces_ = texel_kernel("sph_dfsph_forces", sizeof(SphPush), 3, {viscous ? 1u : 0u, surface ? 1u : 0u});
-            dfsph_solve_ = texel_kernel("sph_dfsph_solve", sizeof(FlagsPush), 3);
-            apply_pressure_ = texel_kernel("sph_apply_pressure", sizeof(SphPush), 3);
+            dfsph_solve_ = texel_kernel("sph_dfsph_solve", sizeof(FlagsPush), 9);
+            apply_pressure_ = texel_kernel("sph_apply_pressure", sizeof(SphPush), 7);
             density_factor_ = texel_kernel("sph_density_factor", sizeof(SphPush), 4, {surface ? 1u : 0u});
         } else if (cfg.solver == ParticleSolver::Pbf) {
             pbf_predict_ = kernel("sph_pbf_predict", sizeof(SphPush), {viscous ? 1u : 0u});

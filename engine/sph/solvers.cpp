@@ -130,12 +130,12 @@ void ParticleFluid::record_dfsph_forces(gpu::Recorder& rec, float dt) {
 
 void ParticleFluid::record_dfsph_solve(gpu::Recorder& rec, float dt, bool divergence, bool first) {
     FlagsPush p{push(rec, dt, divergence ? 1u : 0u), first ? 1u : 0u, 0};
-    rec.texels(*dfsph_solve_, {&nbr_, &volume_, &vel_, &nbr_grad_});
+    rec.texels(*dfsph_solve_, {&nbr_, &volume_, &vel_, &nbr_grad_, &mass_, &factor_, &theta_, &kappa_, &kappa_v_, &dkappa_});
     rec.dispatch(*dfsph_solve_, threads(), 1, p);
 }
 
 void ParticleFluid::record_apply_pressure(gpu::Recorder& rec, float dt) {
-    rec.texels(*apply_pressure_, {&nbr_, &volume_, &dkappa_, &nbr_grad_});
+    rec.texels(*apply_pressure_, {&nbr_, &volume_, &dkappa_, &nbr_grad_, &mass_, &vel_, &dv_wall_, &work_});
     rec.dispatch(*apply_pressure_, threads(), 1, push(rec, dt));
 }
 
