@@ -45,7 +45,7 @@ std::optional<std::string> memory_refusal(const MemoryNeed& need, const std::str
     const std::uint64_t texels = device.max_texel_buffer_elements;
     if (texels && need.largest_texel_bytes / 4 > texels)
         return label + ": " + need.key + ": " + need.value + " needs a texel buffer of " +
-               std::to_string(need.largest_texel_bytes / 4) + " texels for the solver sweeps; allowed: at most " +
+               std::to_string(need.largest_texel_bytes / 4) + " texels for the solver passes; allowed: at most " +
                std::to_string(texels) + " on " + device.name + " (maxTexelBufferElements)";
     return std::nullopt;
 }

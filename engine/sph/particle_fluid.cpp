@@ -125,7 +125,11 @@ frame::MemoryNeed ParticleFluid::memory_need(const ParticleConfig& cfg, glm::vec
     if (st.solver) per_slot = std::max<std::size_t>(kMaxNeighbours * 4, st.reorders ? reorder_bytes(st) : 0);
     if (st.dfsph) per_slot = kMaxNeighbours * 8;
     const std::size_t largest = std::max(std::size_t(cfg.capacity) * per_slot, cells * 4);
-    return {"particles.capacity", std::to_string(cfg.capacity), bytes, largest, 0, 0.5, "at most half"};
+    // The incompressible solvers' neighbour passes read the lists (and dfsph the cached
+    // gradients, two texels an entry) and the cell ranges as texel buffers.
+    const std::size_t texel_bytes =
+        st.solver ? std::max(std::size_t(cfg.capacity) * kMaxNeighbours * (st.dfsph ? 8 : 4), cells * 4) : 0;
+    return {"particles.capacity", std::to_string(cfg.capacity), bytes, largest, texel_bytes, 0.5, "at most half"};
 }
 
 double ParticleFluid::potential(glm::dvec2 x) const {

@@ -76,12 +76,34 @@ TEST_CASE("memory rule: a field beyond the device's largest texel buffer is refu
     CHECK(need.largest_texel_bytes == 4u * 1026u * 1026u * 4u);   // four layers of 1026^2 texels
     const auto refused = frame::memory_refusal(need, "dyes.json", d);
     REQUIRE(refused);
-    CHECK(*refused == "dyes.json: grid.size: 1024x1024 needs a texel buffer of 4210704 texels for the solver sweeps; "
+    CHECK(*refused == "dyes.json: grid.size: 1024x1024 needs a texel buffer of 4210704 texels for the solver passes; "
                       "allowed: at most 4194304 on tiny (maxTexelBufferElements)");
     for (DyeLayer& l : g.layers) l.diffusion = 0;   // dye that does not diffuse is never a texel buffer
     CHECK_FALSE(frame::memory_refusal(grid::GridFluid::memory_need(g), "dyes.json", d));
     d.max_texel_buffer_elements = 1u << 27;   // lavapipe's and most GPUs' limit
     CHECK_FALSE(frame::memory_refusal(need, "dyes.json", d));
+
+    // dfsph's cached gradients: 32 entries of two texels per slot, 2^28 texels at the largest
+    // capacity, twice lavapipe's limit; half the capacity fits.
+    ParticleConfig p;
+    p.domain = {1.0f, 1.0f};
+    p.capacity = kMaxParticles;
+    p.solver = ParticleSolver::Dfsph;
+    p.fluids = {FluidType{}};
+    const DeviceInfo big = [] {
+        DeviceInfo b = device(64 * kGiB, 4 * kGiB);
+        b.max_texel_buffer_elements = 1u << 27;
+        return b;
+    }();
+    const auto refused_grads = frame::memory_refusal(sph::ParticleFluid::memory_need(p, p.domain), "dam.json", big);
+    REQUIRE(refused_grads);
+    CHECK(*refused_grads == "dam.json: particles.capacity: 4194304 needs a texel buffer of 268435456 texels for the "
+                            "solver passes; allowed: at most 134217728 on tiny (maxTexelBufferElements)");
+    p.capacity = kMaxParticles / 2;
+    CHECK_FALSE(frame::memory_refusal(sph::ParticleFluid::memory_need(p, p.domain), "dam.json", big));
+    p.capacity = kMaxParticles;
+    p.solver = ParticleSolver::Muller;   // no neighbour lists, nothing read as texels
+    CHECK(sph::ParticleFluid::memory_need(p, p.domain).largest_texel_bytes == 0);
 }
 
 TEST_CASE("memory rule: every usable device reports its largest allocation", "[unit][memory][gpu]") {
