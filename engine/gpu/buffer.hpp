@@ -17,9 +17,9 @@ enum class Memory {
 
 // A storage buffer with its own memory and a device address (kernels reach buffers
 // through addresses in push constants, so there are no descriptor sets to churn), which the
-// solver sweeps also read and write as a storage texel buffer of 32-bit texels (texel_view;
-// docs/architecture.md "Kernels on llvmpipe": llvmpipe loads an image texel several times
-// faster than a buffer word).
+// grid's solver sweeps and the particles' neighbour passes also read and write as a storage
+// texel buffer of 32-bit texels (texel_view; docs/architecture.md "Kernels on llvmpipe":
+// llvmpipe loads a texel about twice as fast as a buffer word).
 class Buffer {
 public:
     Buffer() = default;
@@ -39,7 +39,7 @@ public:
     enum class Texel { Float, Uint };   // VK_FORMAT_R32_SFLOAT, VK_FORMAT_R32_UINT
     // The whole buffer as a storage texel buffer of that format, made on first use and kept.
     // The buffer's size must be a whole number of texels within maxTexelBufferElements
-    // (Simulation::create checks the grid's fields against it).
+    // (Simulation::create checks the grid's fields and the particles' lists against it).
     VkBufferView texel_view(Texel format) const;
 
     // Blocking copies through a temporary staging buffer: setup, tests and --dump only.
