@@ -41,22 +41,12 @@ float neighbour_sum(Floats x, int base, int c, uint kind) {
            tap(x, base, c - stride(), xc, kind, false) + tap(x, base, c + stride(), xc, kind, false);
 }
 
-// The solver sweeps' (diffuse, pressure) neighbour sum from the cell's flags word, precomputed on
-// the host (GridFluid::solver_flags_): bit 0 the cell is solid, bits 1-4 its W, E, S, N
-// neighbour is. Same taps, same order as neighbour_sum, but one load for the five solid tests
-// and every tap loaded unconditionally (a solid cell holds 0) and selected: no divergence.
-float neighbour_sum_flags(Floats x, int base, int c, uint kind, uint f) {
-    float xc = x.v[base + c];
-    float gx = kind == KIND_U ? -xc : xc, gy = kind == KIND_V ? -xc : xc;
-    float w = (f & 2u) != 0u ? gx : x.v[base + c - 1];
-    float e = (f & 4u) != 0u ? gx : x.v[base + c + 1];
-    float s = (f & 8u) != 0u ? gy : x.v[base + c - stride()];
-    float n = (f & 16u) != 0u ? gy : x.v[base + c + stride()];
-    return w + e + s + n;
-}
-
 #ifdef GRID_TEXELS
-// neighbour_sum_flags on the storage texel buffer `t_in` the including kernel declares.
+// The solver sweeps' (diffuse, pressure) neighbour sum of the storage texel buffer `t_in` the
+// including kernel declares, from the cell's flags word, precomputed on the host
+// (GridFluid::solver_flags_): bit 0 the cell is solid, bits 1-4 its W, E, S, N neighbour is.
+// Same taps, same order as neighbour_sum, but one load for the five solid tests and every tap
+// loaded unconditionally (a solid cell holds 0) and selected: no divergence.
 float texel_neighbour_sum(int base, int c, uint kind, uint f) {
     float xc = imageLoad(t_in, base + c).r;
     float gx = kind == KIND_U ? -xc : xc, gy = kind == KIND_V ? -xc : xc;

@@ -256,7 +256,7 @@ TEST_CASE_METHOD(GpuFixture, "Kernel: specialization constants set the workgroup
     for (auto& v : x0) v = d(rng);
     const float sentinel = -7.0f, c0 = 0.7f;
 
-    // The sweeps' flags word (kernels/grid.glsl neighbour_sum_flags): bit 0 solid, bits 1-4 the
+    // The sweeps' flags word (kernels/grid.glsl texel_neighbour_sum): bit 0 solid, bits 1-4 the
     // W, E, S, N neighbour solid; only interior cells are read.
     std::vector<std::uint32_t> flags(std::size_t(cells), 1u);
     for (int j = 1; j <= H; ++j)
