@@ -8,17 +8,21 @@
 //   BFECC_FINAL  dst = clamp(A(aux)) with aux the BFECC_MID field
 // A traces back from the cell centre through the velocity at the cell (RK2: at the midpoint
 // of the trace, sampled bilinearly over the fluid taps), A^R forward. The
-// clamp is to the four bilinear taps of src around the back trace. Near solids (a solid tap
-// in either 2x2 the stage reads) the stage falls back: to A(src) for MACCORMACK and
-// BFECC_FINAL, to src for BFECC_MID. A dispatch advects one group of planes (the layers that
-// share a scheme and interpolant); each buffer has its plane map (common.glsl group_plane). The cubic interpolant falls back to bilinear (renormalised
-// over the fluid taps, as advect.comp) when one of its 16 taps is solid.
+// clamp is to the four bilinear taps of src around the back trace. A solid tap of the bilinear
+// interpolant and of the clamp holds the boundary rule's ghost (docs/kernels.md "Advection
+// near solids"): its fluid neighbours' values, the velocity component normal to the shared
+// face reflected, so the schemes keep their correction up to walls and obstacles. Only where no tap of a 2x2 is fluid does a stage fall back: to A(src) for
+// MACCORMACK and BFECC_FINAL, to src for BFECC_MID. A dispatch advects one group of planes
+// (the layers that share a scheme and interpolant); each buffer has its plane map (common.glsl
+// group_plane). The cubic interpolant falls back to the ghost-filled bilinear when one of its
+// 16 taps is solid.
 #include "common.glsl"
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
 layout(constant_id = 2) const uint PLANES = 1u;
 layout(constant_id = 3) const uint CUBIC = 0u;   // 1: monotone cubic, 0: bilinear
 layout(constant_id = 4) const uint STAGE = 0u;
 layout(constant_id = 5) const uint RK2 = 0u;     // 1: midpoint back-trace, 0: Euler (Stam)
+layout(constant_id = 6) const uint KINDS = 0u;   // 2 bits per plane of the field: KIND_SCALAR, KIND_U, KIND_V
 layout(push_constant) uniform Push {
     GRID_HEADER
     Floats dst;
@@ -44,13 +48,15 @@ vec2 trace(ivec2 ij, int c, float dir) {
     return clamp(p, vec2(0.5), vec2(pc.W, pc.H) + 0.5);
 }
 
-// Where a point samples: its bilinear cell, weights over the fluid taps, whether all four are
-// fluid, and whether the 4x4 cubic stencil is available (inside the array, all fluid).
+// Where a point samples: its bilinear cell and weights, which taps are solid, whether any or
+// all four are fluid, and whether the 4x4 cubic stencil is available (inside the array, all
+// fluid).
 struct Taps {
     ivec2 i0;
     vec2 f;
-    vec4 w;      // (00, 10, 01, 11), solid taps 0
-    float wsum;
+    vec4 w;        // bilinear weights of (00, 10, 01, 11)
+    bvec4 solid;
+    bool any;
     bool fluid4;
     bool cubic;
 };
@@ -60,11 +66,10 @@ Taps taps_at(vec2 p) {
     t.i0 = ivec2(floor(p));
     t.f = p - vec2(t.i0);
     int c00 = idx(t.i0), c10 = c00 + 1, c01 = c00 + stride(), c11 = c01 + 1;
-    bool s00 = is_solid(c00), s10 = is_solid(c10), s01 = is_solid(c01), s11 = is_solid(c11);
-    t.w = vec4(s00 ? 0.0 : (1.0 - t.f.x) * (1.0 - t.f.y), s10 ? 0.0 : t.f.x * (1.0 - t.f.y),
-               s01 ? 0.0 : (1.0 - t.f.x) * t.f.y, s11 ? 0.0 : t.f.x * t.f.y);
-    t.wsum = t.w.x + t.w.y + t.w.z + t.w.w;
-    t.fluid4 = !(s00 || s10 || s01 || s11);
+    t.solid = bvec4(is_solid(c00), is_solid(c10), is_solid(c01), is_solid(c11));
+    t.w = vec4((1.0 - t.f.x) * (1.0 - t.f.y), t.f.x * (1.0 - t.f.y), (1.0 - t.f.x) * t.f.y, t.f.x * t.f.y);
+    t.any = !all(t.solid);
+    t.fluid4 = !any(t.solid);
     t.cubic = false;
     if (CUBIC != 0u && t.i0.x >= 1 && t.i0.y >= 1 && t.i0.x + 2 <= pc.W + 1 && t.i0.y + 2 <= pc.H + 1) {
         bool fluid = true;
@@ -88,7 +93,43 @@ float hermite(float f0, float f1, float f2, float f3, float t) {
     return (2.0 * t3 - 3.0 * t2 + 1.0) * f1 + (t3 - 2.0 * t2 + t) * m1 + (3.0 * t2 - 2.0 * t3) * f2 + (t3 - t2) * m2;
 }
 
-float interpolate(Floats x, int base, Taps t, float fallback) {
+// The value the interpolant reads at a solid cell (docs/kernels.md "Advection near solids"):
+// the mean over its fluid edge neighbours, the component normal to the shared face reflected;
+// with none, over its fluid diagonal neighbours, reflected across both; 0 with neither. As
+// reference::ghost_value: a function of the cell alone, so the interpolant stays continuous.
+float ghost_value(Floats x, int base, ivec2 ij, uint kind) {
+    float sx = kind == KIND_U ? -1.0 : 1.0, sy = kind == KIND_V ? -1.0 : 1.0;
+    float sum = 0.0;
+    int n = 0;
+    [[unroll]] for (int k = 0; k < 4; ++k) {
+        ivec2 d = ivec2(k == 0 ? -1 : k == 1 ? 1 : 0, k == 2 ? -1 : k == 3 ? 1 : 0);
+        ivec2 q = ij + d;
+        if (any(lessThan(q, ivec2(0))) || q.x > pc.W + 1 || q.y > pc.H + 1 || is_solid(idx(q))) continue;
+        sum += (k < 2 ? sx : sy) * x.v[base + idx(q)];
+        ++n;
+    }
+    if (n == 0) {
+        [[unroll]] for (int k = 0; k < 4; ++k) {
+            ivec2 q = ij + ivec2((k & 1) == 0 ? -1 : 1, k < 2 ? -1 : 1);
+            if (any(lessThan(q, ivec2(0))) || q.x > pc.W + 1 || q.y > pc.H + 1 || is_solid(idx(q))) continue;
+            sum += sx * sy * x.v[base + idx(q)];
+            ++n;
+        }
+    }
+    return n > 0 ? sum / float(n) : 0.0;
+}
+
+// The four taps' values (00, 10, 01, 11), a solid one holding its ghost.
+vec4 tap_values(Floats x, int base, Taps t, uint kind) {
+    int c00 = base + idx(t.i0), c01 = c00 + stride();
+    vec4 r = vec4(x.v[c00], x.v[c00 + 1], x.v[c01], x.v[c01 + 1]);
+    if (t.fluid4) return r;
+    [[unroll]] for (int k = 0; k < 4; ++k)
+        if (t.solid[k]) r[k] = ghost_value(x, base, t.i0 + ivec2(k & 1, k >> 1), kind);
+    return r;
+}
+
+float interpolate(Floats x, int base, Taps t, float fallback, uint kind) {
     if (t.cubic) {
         float row[4];
         [[unroll]] for (int k = 0; k < 4; ++k) {
@@ -97,9 +138,8 @@ float interpolate(Floats x, int base, Taps t, float fallback) {
         }
         return hermite(row[0], row[1], row[2], row[3], t.f.y);
     }
-    if (t.wsum < 1e-6) return fallback;
-    int c00 = base + idx(t.i0), c01 = c00 + stride();
-    return (t.w.x * x.v[c00] + t.w.y * x.v[c00 + 1] + t.w.z * x.v[c01] + t.w.w * x.v[c01 + 1]) / t.wsum;
+    if (!t.any) return fallback;
+    return dot(t.w, tap_values(x, base, t, kind));
 }
 
 // The velocity at a point: bilinear over the fluid taps, renormalised; `fallback` where no
@@ -119,10 +159,17 @@ vec2 velocity_at(vec2 p, vec2 fallback) {
     return vec2(u, v) / wsum;
 }
 
-vec2 tap_range(Floats x, int base, Taps t) {
-    int c00 = base + idx(t.i0), c01 = c00 + stride();
-    float a = x.v[c00], b = x.v[c00 + 1], c = x.v[c01], d = x.v[c01 + 1];
-    return vec2(min(min(a, b), min(c, d)), max(max(a, b), max(c, d)));
+// The limiter's range: the extrema of the fluid taps for a scalar (a dye gets no value its
+// neighbourhood does not hold), of the ghost-filled taps for a velocity component (the
+// reflected normal component bounds the flow towards a wall).
+vec2 tap_range(Floats x, int base, Taps t, uint kind) {
+    vec4 q = tap_values(x, base, t, kind);
+    vec4 lo = q, hi = q;
+    if (kind == KIND_SCALAR) {
+        lo = mix(q, vec4(3.0e38), t.solid);
+        hi = mix(q, vec4(-3.0e38), t.solid);
+    }
+    return vec2(min(min(lo.x, lo.y), min(lo.z, lo.w)), max(max(hi.x, hi.y), max(hi.z, hi.w)));
 }
 
 void main() {
@@ -134,27 +181,29 @@ void main() {
     Taps ahead = back;
     if (STAGE == STAGE_MACCORMACK || STAGE == STAGE_BFECC_MID) ahead = taps_at(trace(ij, c, 1.0));
     [[unroll]] for (uint p = 0u; p < PLANES; ++p) {
-        int b = group_plane(pc.src_map, p) * cells(), ba = group_plane(pc.aux_map, p) * cells();
+        int q = group_plane(pc.src_map, p);   // the plane of the field, whose kind it has
+        uint kind = (KINDS >> (2u * uint(q))) & 3u;
+        int b = q * cells(), ba = group_plane(pc.aux_map, p) * cells();
         float phi = pc.src.v[b + c];
         float value;
         if (STAGE == STAGE_FORWARD) {
-            value = interpolate(pc.src, b, back, phi);
+            value = interpolate(pc.src, b, back, phi, kind);
         } else if (STAGE == STAGE_MACCORMACK) {
             float forward = pc.aux.v[ba + c];
             value = forward;
-            if (back.fluid4 && ahead.fluid4) {
-                vec2 range = tap_range(pc.src, b, back);
-                value = clamp(forward + 0.5 * (phi - interpolate(pc.aux, ba, ahead, forward)), range.x, range.y);
+            if (back.any && ahead.any) {
+                vec2 range = tap_range(pc.src, b, back, kind);
+                value = clamp(forward + 0.5 * (phi - interpolate(pc.aux, ba, ahead, forward, kind)), range.x, range.y);
             }
         } else if (STAGE == STAGE_BFECC_MID) {
             value = phi;
-            if (ahead.fluid4) value = phi + 0.5 * (phi - interpolate(pc.aux, ba, ahead, pc.aux.v[ba + c]));
+            if (ahead.any) value = phi + 0.5 * (phi - interpolate(pc.aux, ba, ahead, pc.aux.v[ba + c], kind));
         } else {
-            if (back.fluid4) {
-                vec2 range = tap_range(pc.src, b, back);
-                value = clamp(interpolate(pc.aux, ba, back, pc.aux.v[ba + c]), range.x, range.y);
+            if (back.any) {
+                vec2 range = tap_range(pc.src, b, back, kind);
+                value = clamp(interpolate(pc.aux, ba, back, pc.aux.v[ba + c], kind), range.x, range.y);
             } else {
-                value = interpolate(pc.src, b, back, phi);
+                value = phi;
             }
         }
         pc.dst.v[group_plane(pc.dst_map, p) * cells() + c] = value;

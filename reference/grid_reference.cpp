@@ -174,20 +174,68 @@ std::pair<T, T> trace(const Grid<T>& g, int i, int j, const Plane<T>& u, const P
     return clamped(T(i) + sign * dt * vx / g.h, T(j) + sign * dt * vy / g.h);
 }
 
-// True when the four bilinear taps around (x, y) are all fluid; lo and hi get their extrema.
+// The value the schemes' interpolant reads at cell (i, j) (docs/kernels.md "Advection near
+// solids"): its own at a fluid cell; at a solid one the boundary rule's ghost (ghosted() above,
+// from the cell's side): the mean over its fluid edge neighbours of their values, the component
+// normal to the shared face reflected; with none, the mean over its fluid diagonal neighbours,
+// reflected across both faces; 0 with neither. A function of the cell alone, so the bilinear
+// interpolant over these values is continuous.
 template <class T>
-bool fluid_taps(const Grid<T>& g, const Plane<T>& x, std::pair<T, T> p, T& lo, T& hi) {
+T ghost_value(const Grid<T>& g, PlaneKind kind, const Plane<T>& x, int i, int j) {
+    if (!g.is_solid(i, j)) return x[std::size_t(g.idx(i, j))];
+    const T sx = kind == PlaneKind::U ? T(-1) : T(1), sy = kind == PlaneKind::V ? T(-1) : T(1);
+    auto fluid = [&](int a, int b) { return a >= 0 && b >= 0 && a <= g.W + 1 && b <= g.H + 1 && !g.is_solid(a, b); };
+    auto value = [&](int a, int b) { return x[std::size_t(g.idx(a, b))]; };
+    T sum = 0;
+    int n = 0;
+    for (int d : {-1, 1}) {
+        if (fluid(i + d, j)) sum += sx * value(i + d, j), ++n;
+        if (fluid(i, j + d)) sum += sy * value(i, j + d), ++n;
+    }
+    if (n > 0) return sum / T(n);
+    for (int dj : {-1, 1})
+        for (int di : {-1, 1})
+            if (fluid(i + di, j + dj)) sum += sx * sy * value(i + di, j + dj), ++n;
+    return n > 0 ? sum / T(n) : T(0);
+}
+
+// The four bilinear taps around p = (x, y) (00, 10, 01, 11), solid ones holding their ghost;
+// `any` is false when no tap is fluid.
+template <class T>
+struct GhostTaps {
+    T value[4];
+    T s, t;
+    bool any;
+};
+
+template <class T>
+GhostTaps<T> ghost_taps(const Grid<T>& g, PlaneKind kind, const Plane<T>& x, std::pair<T, T> p) {
+    const int i0 = int(std::floor(p.first)), j0 = int(std::floor(p.second));
+    GhostTaps<T> r{{}, p.first - T(i0), p.second - T(j0), false};
+    for (int k = 0; k < 4; ++k) {
+        const int i = i0 + (k & 1), j = j0 + (k >> 1);
+        r.value[k] = ghost_value(g, kind, x, i, j);
+        r.any = r.any || !g.is_solid(i, j);
+    }
+    return r;
+}
+
+// True when a tap around p is fluid; lo and hi get the limiter's range: the extrema of the
+// fluid taps for a scalar (a dye gets no value its neighbourhood does not hold), of the
+// ghost-filled taps for a velocity component (the reflected normal component bounds the flow
+// towards a wall).
+template <class T>
+bool tap_range(const Grid<T>& g, PlaneKind kind, const Plane<T>& x, std::pair<T, T> p, T& lo, T& hi) {
+    const GhostTaps<T> t = ghost_taps(g, kind, x, p);
     const int i0 = int(std::floor(p.first)), j0 = int(std::floor(p.second));
     lo = T(INFINITY);
     hi = T(-INFINITY);
-    for (int dj = 0; dj < 2; ++dj)
-        for (int di = 0; di < 2; ++di) {
-            if (g.is_solid(i0 + di, j0 + dj)) return false;
-            const T value = x[std::size_t(g.idx(i0 + di, j0 + dj))];
-            lo = std::min(lo, value);
-            hi = std::max(hi, value);
-        }
-    return true;
+    for (int k = 0; k < 4; ++k) {
+        if (kind == PlaneKind::Scalar && g.is_solid(i0 + (k & 1), j0 + (k >> 1))) continue;
+        lo = std::min(lo, t.value[k]);
+        hi = std::max(hi, t.value[k]);
+    }
+    return t.any;
 }
 
 template <class T>
@@ -223,6 +271,24 @@ T sample_or(const Grid<T>& g, const Plane<T>& src, std::pair<T, T> p, Interpolat
     return weight < T(1e-6) ? fallback : value / weight;
 }
 
+// The schemes' interpolant (advect with an AdvectScheme): monotone cubic where its 4x4 taps
+// are fluid, else bilinear over the ghost-filled taps; `fallback` where no tap is fluid.
+template <class T>
+T sample_ghosted(const Grid<T>& g, PlaneKind kind, const Plane<T>& src, std::pair<T, T> p, Interpolation interpolation,
+                 T fallback) {
+    const int i0 = int(std::floor(p.first)), j0 = int(std::floor(p.second));
+    if (interpolation == Interpolation::MonotoneCubic && i0 >= 1 && j0 >= 1 && i0 + 2 <= g.W + 1 && j0 + 2 <= g.H + 1) {
+        bool fluid = true;
+        for (int dj = -1; dj <= 2 && fluid; ++dj)
+            for (int di = -1; di <= 2; ++di) fluid = fluid && !g.is_solid(i0 + di, j0 + dj);
+        if (fluid) return sample_or(g, src, p, interpolation, fallback);
+    }
+    const GhostTaps<T> t = ghost_taps(g, kind, src, p);
+    if (!t.any) return fallback;
+    return (1 - t.s) * (1 - t.t) * t.value[0] + t.s * (1 - t.t) * t.value[1] + (1 - t.s) * t.t * t.value[2] +
+           t.s * t.t * t.value[3];
+}
+
 }  // namespace
 
 template <class T>
@@ -237,7 +303,7 @@ T monotone_hermite(T f0, T f1, T f2, T f3, T t) {
 
 template <class T>
 void advect(const Grid<T>& g, Plane<T>& dst, const Plane<T>& src, const Plane<T>& u,
-            const Plane<T>& v, T dt, const AdvectScheme& scheme) {
+            const Plane<T>& v, T dt, const AdvectScheme& scheme, PlaneKind kind) {
     if (scheme.advection == Advection::SemiLagrangian && scheme.interpolation == Interpolation::Linear &&
         scheme.backtrace == Backtrace::Euler) {
         advect(g, dst, src, u, v, dt);
@@ -245,12 +311,13 @@ void advect(const Grid<T>& g, Plane<T>& dst, const Plane<T>& src, const Plane<T>
     }
     const Interpolation I = scheme.interpolation;
     const auto n = std::size_t(g.cells());
+    auto at = [&](const Plane<T>& x, std::pair<T, T> p, T fallback) { return sample_ghosted(g, kind, x, p, I, fallback); };
     // A: the forward semi-Lagrangian step with the chosen interpolant.
     Plane<T> ahead(n, T(0));
     for (int j = 1; j <= g.H; ++j)
         for (int i = 1; i <= g.W; ++i) {
             const auto c = std::size_t(g.idx(i, j));
-            if (!g.solid[c]) ahead[c] = sample_or(g, src, trace(g, i, j, u, v, dt, T(-1), scheme.backtrace), I, src[c]);
+            if (!g.solid[c]) ahead[c] = at(src, trace(g, i, j, u, v, dt, T(-1), scheme.backtrace), src[c]);
         }
     if (scheme.advection == Advection::SemiLagrangian) {
         dst = std::move(ahead);
@@ -259,39 +326,38 @@ void advect(const Grid<T>& g, Plane<T>& dst, const Plane<T>& src, const Plane<T>
     dst.assign(n, T(0));
     T lo, hi, lo2, hi2;
     if (scheme.advection == Advection::MacCormack) {
-        // phi = A(phi_n) + (phi_n - A^R(A(phi_n))) / 2, clamped to phi_n's taps at the back
-        // trace; the plain A(phi_n) where either trace touches a solid tap.
+        // phi = A(phi_n) + (phi_n - A^R(A(phi_n))) / 2, clamped to phi_n's (ghost-filled) taps at
+        // the back trace; the plain A(phi_n) where either trace has no fluid tap.
         for (int j = 1; j <= g.H; ++j)
             for (int i = 1; i <= g.W; ++i) {
                 const auto c = std::size_t(g.idx(i, j));
                 if (g.solid[c]) continue;
                 const auto back = trace(g, i, j, u, v, dt, T(-1), scheme.backtrace), fwd = trace(g, i, j, u, v, dt, T(1), scheme.backtrace);
-                if (!fluid_taps(g, src, back, lo, hi) || !fluid_taps(g, ahead, fwd, lo2, hi2)) {
+                if (!tap_range(g, kind, src, back, lo, hi) || !tap_range(g, kind, ahead, fwd, lo2, hi2)) {
                     dst[c] = ahead[c];
                     continue;
                 }
-                const T corrected = ahead[c] + (src[c] - sample_or(g, ahead, fwd, I, ahead[c])) / 2;
+                const T corrected = ahead[c] + (src[c] - at(ahead, fwd, ahead[c])) / 2;
                 dst[c] = std::clamp(corrected, lo, hi);
             }
         return;
     }
-    // BFECC: phi~ = phi_n + (phi_n - A^R(A(phi_n))) / 2 (phi_n where the reverse trace touches a
-    // solid tap), then A(phi~) clamped to phi_n's taps; A(phi_n) where the back trace touches one.
+    // BFECC: phi~ = phi_n + (phi_n - A^R(A(phi_n))) / 2 (phi_n where the reverse trace has no
+    // fluid tap), then A(phi~) clamped to phi_n's taps; A(phi_n) where the back trace has none.
     Plane<T> mid(n, T(0));
     for (int j = 1; j <= g.H; ++j)
         for (int i = 1; i <= g.W; ++i) {
             const auto c = std::size_t(g.idx(i, j));
             if (g.solid[c]) continue;
             const auto fwd = trace(g, i, j, u, v, dt, T(1), scheme.backtrace);
-            mid[c] = fluid_taps(g, ahead, fwd, lo2, hi2) ? src[c] + (src[c] - sample_or(g, ahead, fwd, I, ahead[c])) / 2
-                                                         : src[c];
+            mid[c] = tap_range(g, kind, ahead, fwd, lo2, hi2) ? src[c] + (src[c] - at(ahead, fwd, ahead[c])) / 2 : src[c];
         }
     for (int j = 1; j <= g.H; ++j)
         for (int i = 1; i <= g.W; ++i) {
             const auto c = std::size_t(g.idx(i, j));
             if (g.solid[c]) continue;
             const auto back = trace(g, i, j, u, v, dt, T(-1), scheme.backtrace);
-            dst[c] = fluid_taps(g, src, back, lo, hi) ? std::clamp(sample_or(g, mid, back, I, mid[c]), lo, hi) : ahead[c];
+            dst[c] = tap_range(g, kind, src, back, lo, hi) ? std::clamp(at(mid, back, mid[c]), lo, hi) : ahead[c];
         }
 }
 
@@ -399,8 +465,8 @@ void vel_step(const Grid<T>& g, Plane<T>& u, Plane<T>& v, T viscosity, T dt,
     }
     if (step == VelocityStep::Reflection) {
         const Plane<T> u0 = u, v0 = v;
-        advect(g, u, u0, u0, v0, dt / 2, scheme);
-        advect(g, v, v0, u0, v0, dt / 2, scheme);
+        advect(g, u, u0, u0, v0, dt / 2, scheme, PlaneKind::U);
+        advect(g, v, v0, u0, v0, dt / 2, scheme, PlaneKind::V);
         const Plane<T> uh = u, vh = v;   // u_{1/2}
         project(g, u, v, pressure_iterations, solver, warm_first);
         const Plane<T> up = u, vp = v;   // its projection, the tracer of the second half
@@ -409,15 +475,15 @@ void vel_step(const Grid<T>& g, Plane<T>& u, Plane<T>& v, T viscosity, T dt,
             ur[c] = 2 * up[c] - uh[c];
             vr[c] = 2 * vp[c] - vh[c];
         }
-        advect(g, u, ur, up, vp, dt / 2, scheme);
-        advect(g, v, vr, up, vp, dt / 2, scheme);
+        advect(g, u, ur, up, vp, dt / 2, scheme, PlaneKind::U);
+        advect(g, v, vr, up, vp, dt / 2, scheme, PlaneKind::V);
         project(g, u, v, pressure_iterations, solver, warm_second);
         return;
     }
     project(g, u, v, pressure_iterations, solver, warm_first);
     const Plane<T> u0 = u, v0 = v;   // both components traced with the old velocity
-    advect(g, u, u0, u0, v0, dt, scheme);
-    advect(g, v, v0, u0, v0, dt, scheme);
+    advect(g, u, u0, u0, v0, dt, scheme, PlaneKind::U);
+    advect(g, v, v0, u0, v0, dt, scheme, PlaneKind::V);
     project(g, u, v, pressure_iterations, solver, warm_second);
 }
 
@@ -520,7 +586,7 @@ T fluid_sum(const Grid<T>& g, const Plane<T>& x) {
     template void advect<T>(const Grid<T>&, Plane<T>&, const Plane<T>&, const Plane<T>&,       \
                             const Plane<T>&, T);                                              \
     template void advect<T>(const Grid<T>&, Plane<T>&, const Plane<T>&, const Plane<T>&,       \
-                            const Plane<T>&, T, const AdvectScheme&);                         \
+                            const Plane<T>&, T, const AdvectScheme&, PlaneKind);                         \
     template T sample<T>(const Grid<T>&, const Plane<T>&, T, T, Interpolation);               \
     template T monotone_hermite<T>(T, T, T, T, T);                                            \
     template void conserve_total<T>(const Grid<T>&, Plane<T>&, T);                            \

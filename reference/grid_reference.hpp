@@ -51,9 +51,11 @@ struct AdvectScheme {
     Backtrace backtrace = Backtrace::Euler;
 };
 
+// `kind` is the plane's: a solid tap of the schemes' interpolant takes the boundary rule's ghost
+// (the normal component reflected), docs/kernels.md "Advection near solids".
 template <class T>
 void advect(const Grid<T>& g, Plane<T>& dst, const Plane<T>& src, const Plane<T>& u,
-            const Plane<T>& v, T dt, const AdvectScheme& scheme);
+            const Plane<T>& v, T dt, const AdvectScheme& scheme, PlaneKind kind = PlaneKind::Scalar);
 
 // src sampled at the point (x, y) in cell units (cell i's centre at x = i): bilinear over the
 // fluid taps (renormalised), or monotone cubic when its 4x4 taps are all fluid.

@@ -243,7 +243,7 @@ GridFluid::Field GridFluid::make_field(int planes, bool diffuses, const std::vec
             g.stages[st] = mac() ? std::make_unique<gpu::Kernel>(ctx_, "mac_advect", sizeof(AdvectHqPush), kLocal, kLocal,
                                                                  std::vector<std::uint32_t>{n, faces ? 1u : 0u, st, rk2, cubic})
                                  : std::make_unique<gpu::Kernel>(ctx_, "advect_hq", sizeof(AdvectHqPush), kLocal, kLocal,
-                                                                 std::vector<std::uint32_t>{n, cubic, st, rk2});
+                                                                 std::vector<std::uint32_t>{n, cubic, st, rk2, kinds});
     }
     if (advects && conserve != 0) {
         f.conserve = conserve;

@@ -271,8 +271,8 @@ TEST_CASE_METHOD(test::GpuFixture, "MacCormack, BFECC, the monotone cubic and th
         CHECK(max_diff(dye, l, ref) < 1e-5);
     }
     Plane<double> u, v;
-    reference::advect(s.g, u, u0f, u0f, v0f, double(s.dt), as);
-    reference::advect(s.g, v, v0f, u0f, v0f, double(s.dt), as);
+    reference::advect(s.g, u, u0f, u0f, v0f, double(s.dt), as, reference::PlaneKind::U);
+    reference::advect(s.g, v, v0f, u0f, v0f, double(s.dt), as, reference::PlaneKind::V);
     CHECK(max_diff(vel, 0, u) < 1e-5 * vmax);
     CHECK(max_diff(vel, 1, v) < 1e-5 * vmax);
 }

@@ -25,14 +25,26 @@ struct VortexRun {
     std::uint32_t dispatches = 0;  // per step, exact
 };
 
-// A viscous Taylor-Green vortex (one cell on the unit box, U 0.5 m/s, nu 1e-3 m^2/s) on n^2
-// stepped `steps` times at dt 1/60 with the knobs of `cfg` (size and viscosity set here).
-VortexRun taylor_green(gpu::Context& ctx, const gpu::Buffer& status, GridConfig cfg, int n, int steps) {
+// The two velocity cases of docs/accuracy.md, each with a known answer, on n^2 stepped `steps`
+// times at dt 1/60 with the knobs of `cfg` (size, viscosity and obstacles set here):
+// Vortex, a viscous Taylor-Green vortex (one cell on the unit box, U 0.5 m/s, nu 1e-3 m^2/s)
+// decaying as exp(-2 nu k^2 t); Obstacle, the inviscid Taylor-Green flow of 2 x 2 cells with
+// its top-right cell a solid box, whose faces are streamlines, so the flow is steady.
+enum class Case { Vortex, Obstacle };
+
+VortexRun taylor_green(gpu::Context& ctx, const gpu::Buffer& status, GridConfig cfg, int n, int steps,
+                       Case which = Case::Vortex) {
     cfg.width = cfg.height = n;
-    cfg.viscosity = 1e-3f;
+    cfg.viscosity = which == Case::Vortex ? 1e-3f : 0.0f;
     cfg.emitters = {dormant_force()};
+    if (which == Case::Obstacle) {
+        Obstacle box;
+        box.min = {0.5f, 0.5f};
+        box.max = {1.0f, 1.0f};
+        cfg.obstacles = {box};
+    }
     const double dt = 1.0 / 60;
-    const analytic::TaylorGreen tg{0.5, 1.0, double(cfg.viscosity)};
+    const analytic::TaylorGreen tg{0.5, which == Case::Vortex ? 1.0 : 0.5, double(cfg.viscosity)};
     const reference::Grid<double> g(cfg);
     const Plane<double> u0 = analytic::sample(g, [&](glm::dvec2 p) { return tg.u(p, 0); });
     const Plane<double> v0 = analytic::sample(g, [&](glm::dvec2 p) { return tg.v(p, 0); });
@@ -67,12 +79,33 @@ TEST_CASE_METHOD(test::GpuFixture, "the grid defaults beat Stam's settings on a 
     // 64^2, 100 steps (CFL 0.53): Stam's cold Jacobi leaves the low-mode pressure unsolved
     // (error 0.189); the warm start solves it across steps and MacCormack halves what the
     // semi-Lagrangian smoothing adds (0.0188 with Stam's split); the advection-reflection split
-    // removes most of the projection's energy loss (0.00695). Measured 27x on lavapipe (10.0x
-    // with Stam's split); 94x at 128^2 (slosh-bench accuracy). Bound: kRatio = 20.
-    constexpr double kRatio = 20.0;
+    // removes most of the projection's energy loss (0.00695), and MacCormack's correction kept
+    // up to the walls (ghost-filled taps) most of the rest (0.00243 in the double reference).
+    // Bound: kRatio = 40 (the issue asks 10).
+    constexpr double kRatio = 40.0;
     const int n = 64, steps = 100;
     const VortexRun s = taylor_green(*ctx, status, stam, n, steps);
     const VortexRun d = taylor_green(*ctx, status, defaults, n, steps);
+    INFO("Stam: error " << s.error << ", " << s.dispatches << " dispatches/step; defaults: error " << d.error << ", "
+                        << d.dispatches << " dispatches/step; ratio " << s.error / d.error);
+    CHECK(d.dispatches <= s.dispatches);
+    CHECK(d.error * kRatio <= s.error);
+}
+
+TEST_CASE_METHOD(test::GpuFixture, "the grid defaults beat Stam's settings on the steady flow round an obstacle at no more dispatches",
+                 "[physics][grid][defaults]") {
+    GridConfig stam;
+    apply_grid_preset(stam, GridPreset::Stam2003);
+    const GridConfig defaults;
+    // 64^2, 100 steps: Stam's settings leave 0.241. With the reflection the defaults left 0.0491,
+    // most of it in the first row of cells along the walls and the box, where MacCormack fell
+    // back to the semi-Lagrangian trace (53 % of the squared error there in the double
+    // reference); with the ghost-filled taps 0.00335 (6 % there). Bound: kRatio = 40 (the
+    // issue asks 10).
+    constexpr double kRatio = 40.0;
+    const int n = 64, steps = 100;
+    const VortexRun s = taylor_green(*ctx, status, stam, n, steps, Case::Obstacle);
+    const VortexRun d = taylor_green(*ctx, status, defaults, n, steps, Case::Obstacle);
     INFO("Stam: error " << s.error << ", " << s.dispatches << " dispatches/step; defaults: error " << d.error << ", "
                         << d.dispatches << " dispatches/step; ratio " << s.error / d.error);
     CHECK(d.dispatches <= s.dispatches);
