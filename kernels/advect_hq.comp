@@ -10,8 +10,9 @@
 // of the trace, sampled bilinearly over the fluid taps), A^R forward. The
 // clamp is to the four bilinear taps of src around the back trace. A solid tap of the bilinear
 // interpolant and of the clamp holds the boundary rule's ghost (docs/kernels.md "Advection
-// near solids"): its fluid neighbours' values, the velocity component normal to the shared
-// face reflected, so the schemes keep their correction up to walls and obstacles. Only where no tap of a 2x2 is fluid does a stage fall back: to A(src) for
+// near solids"), which ghost_fill.comp writes into src's and aux's solid cells around the
+// stages: its fluid neighbours' values, the velocity component normal to the shared face
+// reflected, so the schemes keep their correction up to walls and obstacles. Only where no tap of a 2x2 is fluid does a stage fall back: to A(src) for
 // MACCORMACK and BFECC_FINAL, to src for BFECC_MID. A dispatch advects one group of planes
 // (the layers that share a scheme and interpolant); each buffer has its plane map (common.glsl
 // group_plane). The cubic interpolant falls back to the ghost-filled bilinear when one of its
@@ -93,43 +94,14 @@ float hermite(float f0, float f1, float f2, float f3, float t) {
     return (2.0 * t3 - 3.0 * t2 + 1.0) * f1 + (t3 - 2.0 * t2 + t) * m1 + (3.0 * t2 - 2.0 * t3) * f2 + (t3 - t2) * m2;
 }
 
-// The value the interpolant reads at a solid cell (docs/kernels.md "Advection near solids"):
-// the mean over its fluid edge neighbours, the component normal to the shared face reflected;
-// with none, over its fluid diagonal neighbours, reflected across both; 0 with neither. As
-// reference::ghost_value: a function of the cell alone, so the interpolant stays continuous.
-float ghost_value(Floats x, int base, ivec2 ij, uint kind) {
-    float sx = kind == KIND_U ? -1.0 : 1.0, sy = kind == KIND_V ? -1.0 : 1.0;
-    float sum = 0.0;
-    int n = 0;
-    [[unroll]] for (int k = 0; k < 4; ++k) {
-        ivec2 d = ivec2(k == 0 ? -1 : k == 1 ? 1 : 0, k == 2 ? -1 : k == 3 ? 1 : 0);
-        ivec2 q = ij + d;
-        if (any(lessThan(q, ivec2(0))) || q.x > pc.W + 1 || q.y > pc.H + 1 || is_solid(idx(q))) continue;
-        sum += (k < 2 ? sx : sy) * x.v[base + idx(q)];
-        ++n;
-    }
-    if (n == 0) {
-        [[unroll]] for (int k = 0; k < 4; ++k) {
-            ivec2 q = ij + ivec2((k & 1) == 0 ? -1 : 1, k < 2 ? -1 : 1);
-            if (any(lessThan(q, ivec2(0))) || q.x > pc.W + 1 || q.y > pc.H + 1 || is_solid(idx(q))) continue;
-            sum += sx * sy * x.v[base + idx(q)];
-            ++n;
-        }
-    }
-    return n > 0 ? sum / float(n) : 0.0;
-}
-
-// The four taps' values (00, 10, 01, 11), a solid one holding its ghost.
-vec4 tap_values(Floats x, int base, Taps t, uint kind) {
+// The four taps' values (00, 10, 01, 11). A solid tap holds its ghost: ghost_fill.comp writes
+// them into the solid cells of src and aux before a stage reads them and clears them after.
+vec4 tap_values(Floats x, int base, Taps t) {
     int c00 = base + idx(t.i0), c01 = c00 + stride();
-    vec4 r = vec4(x.v[c00], x.v[c00 + 1], x.v[c01], x.v[c01 + 1]);
-    if (t.fluid4) return r;
-    [[unroll]] for (int k = 0; k < 4; ++k)
-        if (t.solid[k]) r[k] = ghost_value(x, base, t.i0 + ivec2(k & 1, k >> 1), kind);
-    return r;
+    return vec4(x.v[c00], x.v[c00 + 1], x.v[c01], x.v[c01 + 1]);
 }
 
-float interpolate(Floats x, int base, Taps t, float fallback, uint kind) {
+float interpolate(Floats x, int base, Taps t, float fallback) {
     if (t.cubic) {
         float row[4];
         [[unroll]] for (int k = 0; k < 4; ++k) {
@@ -139,7 +111,7 @@ float interpolate(Floats x, int base, Taps t, float fallback, uint kind) {
         return hermite(row[0], row[1], row[2], row[3], t.f.y);
     }
     if (!t.any) return fallback;
-    return dot(t.w, tap_values(x, base, t, kind));
+    return dot(t.w, tap_values(x, base, t));
 }
 
 // The velocity at a point: bilinear over the fluid taps, renormalised; `fallback` where no
@@ -163,7 +135,7 @@ vec2 velocity_at(vec2 p, vec2 fallback) {
 // neighbourhood does not hold), of the ghost-filled taps for a velocity component (the
 // reflected normal component bounds the flow towards a wall).
 vec2 tap_range(Floats x, int base, Taps t, uint kind) {
-    vec4 q = tap_values(x, base, t, kind);
+    vec4 q = tap_values(x, base, t);
     vec4 lo = q, hi = q;
     if (kind == KIND_SCALAR) {
         lo = mix(q, vec4(3.0e38), t.solid);
@@ -187,21 +159,21 @@ void main() {
         float phi = pc.src.v[b + c];
         float value;
         if (STAGE == STAGE_FORWARD) {
-            value = interpolate(pc.src, b, back, phi, kind);
+            value = interpolate(pc.src, b, back, phi);
         } else if (STAGE == STAGE_MACCORMACK) {
             float forward = pc.aux.v[ba + c];
             value = forward;
             if (back.any && ahead.any) {
                 vec2 range = tap_range(pc.src, b, back, kind);
-                value = clamp(forward + 0.5 * (phi - interpolate(pc.aux, ba, ahead, forward, kind)), range.x, range.y);
+                value = clamp(forward + 0.5 * (phi - interpolate(pc.aux, ba, ahead, forward)), range.x, range.y);
             }
         } else if (STAGE == STAGE_BFECC_MID) {
             value = phi;
-            if (ahead.any) value = phi + 0.5 * (phi - interpolate(pc.aux, ba, ahead, pc.aux.v[ba + c], kind));
+            if (ahead.any) value = phi + 0.5 * (phi - interpolate(pc.aux, ba, ahead, pc.aux.v[ba + c]));
         } else {
             if (back.any) {
                 vec2 range = tap_range(pc.src, b, back, kind);
-                value = clamp(interpolate(pc.aux, ba, back, pc.aux.v[ba + c], kind), range.x, range.y);
+                value = clamp(interpolate(pc.aux, ba, back, pc.aux.v[ba + c]), range.x, range.y);
             } else {
                 value = phi;
             }

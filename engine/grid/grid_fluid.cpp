@@ -33,6 +33,41 @@ std::size_t sharp_layers(const GridConfig& cfg) {
     return n;
 }
 
+// Whether a field's scheme runs advect_hq.comp's stages (not Stam's advect.comp); on the
+// collocated layout those read solid taps as ghosts (docs/kernels.md "Advection near solids").
+bool runs_stages(const GridConfig& cfg, Advection a, Interpolation i) {
+    return cfg.layout == GridLayout::Mac || a != Advection::SemiLagrangian || i != Interpolation::Linear ||
+           cfg.backtrace != Backtrace::Euler;
+}
+bool uses_ghosts(const GridConfig& cfg) {
+    if (cfg.layout == GridLayout::Mac || !cfg.has_velocity()) return false;
+    if (runs_stages(cfg, cfg.advection_of_velocity(), cfg.interpolation)) return true;
+    for (std::size_t l = 0; l < cfg.layers.size(); ++l)
+        if (runs_stages(cfg, cfg.advection_of_layer(l), cfg.interpolation_of_layer(l))) return true;
+    return false;
+}
+
+// ghost_fill.comp's list: every solid cell with a fluid edge or diagonal neighbour (inside the
+// array), as its storage index and its fluid neighbours (bits 0-3 the edges -x, +x, -y, +y;
+// bits 4-7 the diagonals (-1,-1), (+1,-1), (-1,+1), (+1,+1)).
+std::vector<std::uint32_t> ghost_list(const GridConfig& cfg, const std::vector<std::uint8_t>& mask) {
+    const int S = cfg.width + 2, R = cfg.height + 2;
+    auto fluid = [&](int i, int j) { return i >= 0 && j >= 0 && i < S && j < R && mask[std::size_t(i + S * j)] == 0; };
+    std::vector<std::uint32_t> list;
+    for (int j = 0; j < R; ++j)
+        for (int i = 0; i < S; ++i) {
+            if (fluid(i, j)) continue;
+            const std::uint32_t edges = (fluid(i - 1, j) ? 1u : 0u) | (fluid(i + 1, j) ? 2u : 0u) |
+                                        (fluid(i, j - 1) ? 4u : 0u) | (fluid(i, j + 1) ? 8u : 0u);
+            const std::uint32_t diagonal = (fluid(i - 1, j - 1) ? 1u : 0u) | (fluid(i + 1, j - 1) ? 2u : 0u) |
+                                           (fluid(i - 1, j + 1) ? 4u : 0u) | (fluid(i + 1, j + 1) ? 8u : 0u);
+            if ((edges | diagonal) == 0) continue;
+            list.push_back(std::uint32_t(i + S * j));
+            list.push_back(edges | (diagonal << 4));
+        }
+    return list;
+}
+
 std::uint32_t conserve_mask(const GridConfig& cfg) {
     std::uint32_t mask = 0;
     for (std::size_t l = 0; l < cfg.layers.size(); ++l)
@@ -74,6 +109,7 @@ frame::MemoryNeed GridFluid::memory_need(const GridConfig& g) {
     if (g.has_velocity() && conserve_mask(g) != 0) bytes += conserve_rows(g) * 2 * g.layers.size() * sizeof(float);
     if (g.has_velocity() && g.pressure_tolerance > 0)
         bytes += residual_groups(g) * 2 * sizeof(float) + kControlBytes + 2 * StopTable::kBytes;
+    if (uses_ghosts(g)) bytes += ghost_list(g, geometry::solid_mask(g)).size() * sizeof(std::uint32_t);
     // The largest buffer: the dye field holds every layer in one plane stack.
     const std::size_t largest = cells * sizeof(float) * std::max<std::size_t>(2, g.layers.size());
     // The sweeps (diffuse.comp, pressure.comp) read the fields as texel buffers: the dye's
@@ -148,6 +184,21 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
                           cfg.has_velocity() ? conserve_mask(cfg) : 0);
     }
 
+    // The sharper schemes on the collocated layout read solid taps as ghosts (docs/kernels.md
+    // "Advection near solids"): list every solid cell with a fluid edge or diagonal neighbour.
+    // The sharper schemes on the collocated layout read solid taps as ghosts, which
+    // ghost_fill.comp writes around their stages from this list (docs/kernels.md "Advection
+    // near solids").
+    if (uses_ghosts(cfg)) {
+        const std::vector<std::uint32_t> list = ghost_list(cfg, mask_);
+        ghost_count_ = std::uint32_t(list.size() / 2);
+        if (ghost_count_ > 0) {
+            ghost_list_.emplace(ctx, list.size() * 4);
+            ghost_list_->upload(list);
+            ghost_fill_ = std::make_unique<gpu::Kernel>(ctx, "ghost_fill", sizeof(GhostPush), 64, 1);
+        }
+    }
+
     std::vector<glm::vec3> colors;
     for (const DyeLayer& l : cfg.layers) colors.push_back(l.color);
     const render::RenderParams params = render::make_params(render, colors);
@@ -217,6 +268,7 @@ GridFluid::Field GridFluid::make_field(int planes, bool diffuses, const std::vec
             it->scheme = schemes[std::size_t(p)];
         }
         it->map |= std::uint32_t(p) << (4 * it->planes);
+        it->kinds |= ((kinds >> (2 * p)) & 3u) << (2 * it->planes);
         ++it->planes;
     }
     const std::uint32_t rk2 = cfg_.backtrace == Backtrace::Rk2 ? 1u : 0u;
@@ -283,6 +335,7 @@ std::size_t GridFluid::device_bytes() const {
         for (const gpu::Buffer& b : f->buffers) total += b.size();
     if (dye_.partials) total += dye_.partials->size();
     if (multigrid_) total += multigrid_->device_bytes();
+    if (ghost_list_) total += ghost_list_->size();
     return total;
 }
 
@@ -734,22 +787,65 @@ void GridFluid::record_advect_buffers(gpu::Recorder& rec, const Field& f, int sr
             f.compact_scratch ? address(scratch) + std::size_t(g.scratch_first) * std::size_t(cells()) * sizeof(float)
                               : (f.buffers.size() >= 3 ? address(scratch) : 0);
         const std::uint32_t scratch_map = f.compact_scratch ? kIdentityPlanes : g.map;
-        enum Where { Result, Scratch };
+        enum Where { Source, Result, Scratch };
+        auto at = [&](Where w) { return w == Source ? address(src) : w == Result ? address(a) : scratch_at; };
+        auto map_of = [&](Where w) { return w == Scratch ? scratch_map : g.map; };
         auto stage = [&](AdvectStage st, Where dst, Where aux) {
-            AdvectHqPush p{header(rec), dst == Result ? address(a) : scratch_at, address(src),
-                           aux == Result ? address(a) : scratch_at, velocity, dt, g.map,
-                           dst == Result ? g.map : scratch_map, aux == Result ? g.map : scratch_map};
+            AdvectHqPush p{header(rec), at(dst), address(src), at(aux), velocity, dt, g.map, map_of(dst), map_of(aux)};
             rec.dispatch(*g.stages[st], W, H, p);
         };
-        if (g.scheme.advection == Advection::MacCormack) {
+        // Collocated: the solid cells beside fluid of each buffer a stage interpolates hold
+        // their ghosts while it does (ghost_fill.comp), and 0 again after the last stage.
+        auto fill = [&](Where w) {
+            if (!ghost_fill_) return;
+            rec.dispatch(*ghost_fill_, ghost_count_, 1,
+                         GhostPush{header(rec), at(w), 0, 0, ghost_list_->address(), ghost_count_, g.kinds, 0, 1,
+                                   map_of(w), 0, 0, std::uint32_t(g.planes)});
+        };
+        auto clear = [&](std::initializer_list<Where> ws) {
+            if (!ghost_fill_) return;
+            GhostPush p{header(rec), 0, 0, 0, ghost_list_->address(), ghost_count_, g.kinds, 1, 0,
+                        0, 0, 0, std::uint32_t(g.planes)};
+            VkDeviceAddress* slot[3] = {&p.a, &p.b, &p.c};
+            std::uint32_t* map[3] = {&p.map_a, &p.map_b, &p.map_c};
+            int k = 0;
+            for (Where w : ws) {
+                *slot[k] = at(w);
+                *map[k] = map_of(w);
+                p.buffers |= 1u << k;
+                ++k;
+            }
+            rec.dispatch(*ghost_fill_, ghost_count_, 1, p);
+        };
+        if (mac()) {
+            if (g.scheme.advection == Advection::MacCormack) {
+                stage(kForward, Scratch, Result);
+                stage(kMacCormack, Result, Scratch);
+            } else if (g.scheme.advection == Advection::Bfecc) {
+                stage(kForward, Result, Result);
+                stage(kBfeccMid, Scratch, Result);
+                stage(kBfeccFinal, Result, Scratch);
+            } else {
+                stage(kForward, Result, Result);
+            }
+        } else if (g.scheme.advection == Advection::MacCormack) {
+            fill(Source);
             stage(kForward, Scratch, Result);    // S = A(phi^n) (aux unused)
+            fill(Scratch);
             stage(kMacCormack, Result, Scratch); // A = limited MacCormack
+            clear({Source, Scratch});
         } else if (g.scheme.advection == Advection::Bfecc) {
+            fill(Source);
             stage(kForward, Result, Result);     // A = A(phi^n)
+            fill(Result);
             stage(kBfeccMid, Scratch, Result);   // S = phi~
-            stage(kBfeccFinal, Result, Scratch); // A = limited A(phi~)
+            fill(Scratch);
+            stage(kBfeccFinal, Result, Scratch); // A = limited A(phi~); its solid cells still hold ghosts
+            clear({Source, Scratch, Result});
         } else {
+            fill(Source);
             stage(kForward, Result, Result);     // semi-Lagrangian: cubic or RK2
+            clear({Source});
         }
     }
 }

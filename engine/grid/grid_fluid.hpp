@@ -147,6 +147,7 @@ private:
         int planes = 0;
         std::uint32_t map = 0;
         int scratch_first = 0;   // MacCormack, BFECC: its planes' first in a compact scratch buffer
+        std::uint32_t kinds = 0;  // 2 bits per plane of the group: kScalar, kU, kV
         std::unique_ptr<gpu::Kernel> advect;   // Stam's advect.comp, or null
         // The stages of advect_hq.comp (mac_advect.comp) the scheme uses (AdvectStage order; null otherwise).
         std::array<std::unique_ptr<gpu::Kernel>, 4> stages;
@@ -252,6 +253,11 @@ private:
     std::unique_ptr<gpu::Kernel> mac_add_source_;   // MAC: the velocity half of the sources
     std::unique_ptr<gpu::Kernel> add_source_, divergence_, pressure_, subtract_gradient_, render_;
     std::unique_ptr<gpu::Kernel> pressure_carry_;   // Jacobi under a pressure_tolerance: pressure.comp STOP 2
+    // Collocated advect_hq.comp: the solid cells beside fluid, with their fluid neighbours
+    // (ghost_fill.comp's list), and the kernel that fills and clears their ghosts.
+    std::unique_ptr<gpu::Kernel> ghost_fill_;
+    std::optional<gpu::Buffer> ghost_list_;
+    std::uint32_t ghost_count_ = 0;
     // grid.pressure_tolerance only: the residual check (pressure_residual.comp, its two modes),
     // its per-workgroup partial sums, and 4 control words per projection.
     std::unique_ptr<gpu::Kernel> residual_partials_, residual_final_;

@@ -104,6 +104,16 @@ struct AdvectHqPush {
 };
 static_assert(offsetof(AdvectHqPush, dt) == 64 && offsetof(AdvectHqPush, aux_map) == 76 && sizeof(AdvectHqPush) == 80);
 
+// ghost_fill.comp: the solid cells beside fluid of up to three buffers, filled with the
+// boundary rule's ghosts (mode 0, buffer a) or cleared to 0 (mode 1, the buffers named).
+struct GhostPush {
+    GridHeader g;
+    VkDeviceAddress a, b, c, list;
+    std::uint32_t count, kinds, mode, buffers;
+    std::uint32_t map_a, map_b, map_c, planes;
+};
+static_assert(offsetof(GhostPush, count) == 64 && offsetof(GhostPush, planes) == 92 && sizeof(GhostPush) == 96);
+
 struct ConserveSumPush {
     GridHeader g;
     VkDeviceAddress before, after, partials;

@@ -112,14 +112,16 @@ TEST_CASE("memory is allocated only for what the scene names", "[passes][grid]")
     CHECK((*moving)->device_bytes() == cells + 2 * 2 * cells + 2 * cells + cells + 2 * 3 * cells + cells + 176);
 
     // The defaults add: a third buffer per advected field (MacCormack: velocity 2 planes, the
-    // dye's third buffer exists already for its diffusion) and a second pressure field (warm
-    // start: 2 planes).
+    // dye's third buffer exists already for its diffusion), a second pressure field (warm
+    // start: 2 planes) and the ghost list of the solid cells beside fluid (ghost_fill.comp:
+    // here the wall ring, 66^2 - 64^2 cells, 8 bytes each).
     cfg.pressure_warm_start = true;
     cfg.advection = Advection::MacCormack;
     scene.grid = cfg;
     auto defaults = Simulation::create(scene, {.validation = true});
     REQUIRE(defaults);
-    CHECK((*defaults)->device_bytes() == cells + 2 * 3 * cells + 2 * 2 * cells + cells + 2 * 3 * cells + cells + 176);
+    const std::size_t ghosts = (66 * 66 - 64 * 64) * 8;
+    CHECK((*defaults)->device_bytes() == cells + 2 * 3 * cells + 2 * 2 * cells + cells + 2 * 3 * cells + cells + 176 + ghosts);
 
     // The advection-reflection split (the defaults' velocity step) keeps one more buffer of the
     // velocity's 2 planes: the projected tracer beside the reflected field.
@@ -154,11 +156,16 @@ TEST_CASE("a scheme per dye layer: one scheme costs the dispatches it always did
         return std::make_pair(dispatches, (*sim)->device_bytes());
     };
     const std::size_t plane = 34 * 34 * 4;
-    // grid.advection "bfecc" for every layer: 3 stages + the conservative correction's 2.
+    // The sharp schemes' ghost passes (ghost_fill.comp, docs/kernels.md "Advection near
+    // solids"): BFECC 4 (fill phi^n, A, phi~; clear), MacCormack 3, and the ghost list of the
+    // wall ring (34^2 - 32^2 cells, 8 bytes each) in every scene with a sharp scheme.
+    const std::size_t ghosts = (34 * 34 - 32 * 32) * 8;
+    // grid.advection "bfecc" for every layer: 3 stages + 4 ghost passes + the conservative
+    // correction's 2.
     GridConfig bfecc = cfg;
     bfecc.advection = Advection::Bfecc;
     const auto [uniform, uniform_bytes] = measure(bfecc);
-    CHECK(uniform == 5);
+    CHECK(uniform == 3 + 4 + 2);
     // The same scheme given per layer over a semi-Lagrangian grid: the same dispatches.
     GridConfig per_layer = cfg;
     for (DyeLayer& l : per_layer.layers) l.advection = Advection::Bfecc;
@@ -170,18 +177,18 @@ TEST_CASE("a scheme per dye layer: one scheme costs the dispatches it always did
     GridConfig mixed = cfg;
     mixed.layers[1].advection = Advection::Bfecc;
     const auto [two, two_bytes] = measure(mixed);
-    CHECK(two == 1 + 3 + 2);
+    CHECK(two == 1 + (3 + 4) + 2);
     mixed.layers[2].advection = Advection::MacCormack;
     mixed.layers[2].interpolation = Interpolation::MonotoneCubic;
     const auto [three, three_bytes] = measure(mixed);
-    CHECK(three == 1 + 3 + 2 + 2);
+    CHECK(three == 1 + (3 + 4) + 2 + (2 + 3));
     // Memory: the dye's two buffers hold 3 planes each; the scratch holds only the sharp layers'
     // planes (1, then 2), the velocity has no third buffer (semi-Lagrangian) in every scene but
     // the first two.
-    CHECK(two_bytes == stam_bytes + plane);
-    CHECK(three_bytes == stam_bytes + 2 * plane);
+    CHECK(two_bytes == stam_bytes + plane + ghosts);
+    CHECK(three_bytes == stam_bytes + 2 * plane + ghosts);
     CHECK(spelled_bytes == uniform_bytes - 2 * plane);   // velocity semi-Lagrangian: no third buffer of 2 planes
-    CHECK(uniform_bytes == stam_bytes + 3 * plane + 2 * plane);
+    CHECK(uniform_bytes == stam_bytes + 3 * plane + 2 * plane + ghosts);
 }
 
 TEST_CASE("the same scene gives identical frames", "[determinism][grid]") {

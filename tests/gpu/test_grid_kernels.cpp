@@ -199,7 +199,16 @@ TEST_CASE_METHOD(test::GpuFixture, "whole steps match the reference GridSolver",
 }
 
 TEST_CASE_METHOD(test::GpuFixture, "solid cells stay exactly zero on the GPU", "[kernels][grid]") {
+    // Every scheme: the sharper ones hold ghosts in the solid cells while their stages run
+    // (ghost_fill.comp) and must leave none behind in any buffer a field reads next.
+    const Advection scheme = GENERATE(Advection::SemiLagrangian, Advection::MacCormack, Advection::Bfecc);
+    const Interpolation interp = GENERATE(Interpolation::Linear, Interpolation::MonotoneCubic);
+    const VelocityStep split = GENERATE(VelocityStep::Stam, VelocityStep::Reflection);
+    INFO("scheme " << int(scheme) << ", interpolation " << int(interp) << ", velocity step " << int(split));
     Setup s(Solver::Jacobi);
+    s.cfg.advection = scheme;
+    s.cfg.interpolation = interp;
+    s.cfg.velocity_step = split;
     s.cfg.emitters[0].layer = 0;
     s.cfg.emitters[0].rate = 4.0f;
     grid::GridFluid fluid(*ctx, s.cfg, s.dt, {});
