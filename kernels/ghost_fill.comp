@@ -2,10 +2,13 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
 // The boundary rule's ghosts for the sharper advection schemes (docs/kernels.md "Advection near
-// solids"), on the collocated layout. `list` holds every solid cell with a fluid neighbour
-// (edge or diagonal, inside the array), two words each: the cell's storage index, and its
-// fluid edge neighbours (bits 0-3: -x, +x, -y, +y) and fluid diagonal neighbours (bits 4-7:
-// (-1,-1), (+1,-1), (-1,+1), (+1,+1)), built once on the host (grid_fluid.cpp).
+// solids"). `list` holds, two words each, a storage index and the neighbours a ghost there reads:
+// kept edge neighbours in bits 0-3 (-x, +x, -y, +y), kept diagonal neighbours in bits 4-7
+// ((-1,-1), (+1,-1), (-1,+1), (+1,+1)), built once on the host (grid_fluid.cpp ghost_list):
+//   per_entry 0: every solid cell with a fluid neighbour (a cell field: the collocated velocity,
+//     any dye), the same entry for every plane of the group;
+//   per_entry 1: the MAC velocity's faces inside the solids with a kept neighbour face, the
+//     face's plane (0 u, 1 v) in bits 8-11 of the second word.
 //   mode 0 (fill): the solid cell of each plane of buffer a gets the mean over its fluid edge
 //     neighbours, the velocity component normal to the shared face reflected (-u across an x
 //     face, -v across a y face), scalars copied; with none, the mean over its fluid diagonal
@@ -27,6 +30,7 @@ layout(push_constant) uniform Push {
     uint buffers;   // clear: bit k set when buffer k (a, b, c) is cleared
     uint map_a, map_b, map_c;   // each buffer's plane map (common.glsl group_plane)
     uint planes;
+    uint per_entry;   // 1: each entry names its plane
 } pc;
 #include "grid.glsl"
 
@@ -55,7 +59,9 @@ void main() {
     int cell = int(pc.list.v[2u * e]);
     uint masks = pc.list.v[2u * e + 1u];
     int n = cells();
-    for (uint p = 0u; p < pc.planes; ++p) {
+    uint first = pc.per_entry != 0u ? (masks >> 8) & 15u : 0u;
+    uint last = pc.per_entry != 0u ? first + 1u : pc.planes;
+    for (uint p = first; p < last; ++p) {
         if (pc.mode == 0u) {
             int base = group_plane(pc.map_a, p) * n;
             pc.a.v[base + cell] = ghost(base, cell, masks & 15u, (masks >> 4) & 15u, (pc.kinds >> (2u * p)) & 3u);

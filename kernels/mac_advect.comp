@@ -9,15 +9,17 @@
 //   FACES 1: the u, v face planes (self-advection), each traced from its own face (maps unused).
 // The velocity at a point is each face plane sampled bilinearly at the point (mac.glsl's
 // offsets; the face range clamped, taps inside solids dropped, weights renormalised; the faces
-// on a solid's boundary hold 0 and count). A face plane is sampled the same way; a cell field as
-// advect.comp (solid cells dropped). Solid faces are written 0. Near solids (a tap that is not
-// fluid in either 2x2 the stage reads) the stage falls back as advect_hq.comp's.
+// on a solid's boundary hold 0 and count). The advected plane is sampled over all four taps,
+// a dropped one (a face inside the solids, a solid cell) holding the boundary rule's ghost,
+// which ghost_fill.comp writes around the stages (docs/kernels.md "Advection near solids");
+// a stage falls back as advect_hq.comp's only where no tap is kept. Solid faces are written 0.
 // CUBIC: the advected plane (never the tracing velocity) is sampled by advect_hq.comp's
 // monotone cubic (Fritsch-Carlson limited Hermite, rows then the column) over the 4x4 taps
 // around the point on that plane's own lattice: the cell centres for dye, the u or v faces for
 // the face planes. It falls back to the bilinear above when the 4x4 leaves the lattice (cells
 // [0, W+1] x [0, H+1]; faces [0, W] x [0, H]) or one tap is dropped (a solid cell; a face
-// inside the solids). The limiter's clamp stays the 2x2 bilinear taps' range.
+// inside the solids). The limiter's clamp stays the 2x2 bilinear taps' range (a dye's kept
+// taps only).
 #include "common.glsl"
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
 layout(constant_id = 2) const uint PLANES = 1u;
@@ -43,12 +45,14 @@ const uint STAGE_BFECC_MID = 2u;
 const uint STAGE_BFECC_FINAL = 3u;
 
 struct Taps {
-    int c00;     // storage index of the lower-left tap
-    vec2 f;      // the point's fraction past it
-    vec4 w;      // (00, 10, 01, 11), dropped taps 0
+    int c00;       // storage index of the lower-left tap
+    vec2 f;        // the point's fraction past it
+    vec4 w;        // (00, 10, 01, 11), dropped taps 0 (the tracing velocity's renormalised taps)
     float wsum;
-    bool fluid4; // all four taps fluid (cells) or fluid faces
-    bool cubic;  // the 4x4 monotone cubic applies
+    vec4 wb;       // the plain bilinear weights (the stages: dropped taps hold their ghosts)
+    bvec4 dropped; // a face inside the solids, a solid cell
+    bool any;      // a tap is kept
+    bool cubic;    // the 4x4 monotone cubic applies
 };
 
 // Face plane `axis` at grid point p: its index-space point, clamped to the face range
@@ -68,7 +72,9 @@ Taps taps_face(vec2 p, int axis, bool cubic) {
     t.w = vec4(face_inside(t.c00, axis) ? 0.0 : (1.0 - f.x) * (1.0 - f.y), face_inside(c10, axis) ? 0.0 : f.x * (1.0 - f.y),
                face_inside(c01, axis) ? 0.0 : (1.0 - f.x) * f.y, face_inside(c11, axis) ? 0.0 : f.x * f.y);
     t.wsum = t.w.x + t.w.y + t.w.z + t.w.w;
-    t.fluid4 = !(face_solid(t.c00, axis) || face_solid(c10, axis) || face_solid(c01, axis) || face_solid(c11, axis));
+    t.wb = vec4((1.0 - f.x) * (1.0 - f.y), f.x * (1.0 - f.y), (1.0 - f.x) * f.y, f.x * f.y);
+    t.dropped = bvec4(face_inside(t.c00, axis), face_inside(c10, axis), face_inside(c01, axis), face_inside(c11, axis));
+    t.any = !all(t.dropped);
     t.cubic = false;
     if (CUBIC != 0u && cubic && i0.x >= 1 && i0.y >= 1 && i0.x + 2 <= pc.W && i0.y + 2 <= pc.H) {
         bool kept = true;
@@ -91,7 +97,9 @@ Taps taps_cell(vec2 p) {
     t.w = vec4(s00 ? 0.0 : (1.0 - f.x) * (1.0 - f.y), s10 ? 0.0 : f.x * (1.0 - f.y), s01 ? 0.0 : (1.0 - f.x) * f.y,
                s11 ? 0.0 : f.x * f.y);
     t.wsum = t.w.x + t.w.y + t.w.z + t.w.w;
-    t.fluid4 = !(s00 || s10 || s01 || s11);
+    t.wb = vec4((1.0 - f.x) * (1.0 - f.y), f.x * (1.0 - f.y), (1.0 - f.x) * f.y, f.x * f.y);
+    t.dropped = bvec4(s00, s10, s01, s11);
+    t.any = !all(t.dropped);
     t.cubic = false;
     if (CUBIC != 0u && i0.x >= 1 && i0.y >= 1 && i0.x + 2 <= pc.W + 1 && i0.y + 2 <= pc.H + 1) {
         bool fluid = true;
@@ -116,6 +124,13 @@ float hermite(float f0, float f1, float f2, float f3, float t) {
     return (2.0 * t3 - 3.0 * t2 + 1.0) * f1 + (t3 - 2.0 * t2 + t) * m1 + (3.0 * t2 - 2.0 * t3) * f2 + (t3 - t2) * m2;
 }
 
+vec4 tap_values(Floats x, int base, Taps t) {
+    int c00 = base + t.c00, c01 = c00 + stride();
+    return vec4(x.v[c00], x.v[c00 + 1], x.v[c01], x.v[c01 + 1]);
+}
+
+// The stages' interpolant: the cubic, else bilinear over the four taps, a dropped one holding
+// its ghost (ghost_fill.comp writes them around the stages); `fallback` where none is kept.
 float interpolate(Floats x, int base, Taps t, float fallback) {
     if (t.cubic) {
         float row[4];
@@ -125,20 +140,32 @@ float interpolate(Floats x, int base, Taps t, float fallback) {
         }
         return hermite(row[0], row[1], row[2], row[3], t.f.y);
     }
+    if (!t.any) return fallback;
+    return dot(t.wb, tap_values(x, base, t));
+}
+
+// The tracing velocity's interpolant: bilinear over the kept taps, renormalised.
+float interpolate_kept(Floats x, int base, Taps t, float fallback) {
     if (t.wsum < 1e-6) return fallback;
     int c00 = base + t.c00, c01 = c00 + stride();
     return (t.w.x * x.v[c00] + t.w.y * x.v[c00 + 1] + t.w.z * x.v[c01] + t.w.w * x.v[c01 + 1]) / t.wsum;
 }
 
+// The limiter's range: a face plane's four taps with their ghosts (the reflected normal
+// component bounds the flow towards a solid), a cell plane's (a dye's) kept taps only.
 vec2 tap_range(Floats x, int base, Taps t) {
-    int c00 = base + t.c00, c01 = c00 + stride();
-    float a = x.v[c00], b = x.v[c00 + 1], c = x.v[c01], d = x.v[c01 + 1];
-    return vec2(min(min(a, b), min(c, d)), max(max(a, b), max(c, d)));
+    vec4 q = tap_values(x, base, t);
+    vec4 lo = q, hi = q;
+    if (FACES == 0u) {
+        lo = mix(q, vec4(3.0e38), t.dropped);
+        hi = mix(q, vec4(-3.0e38), t.dropped);
+    }
+    return vec2(min(min(lo.x, lo.y), min(lo.z, lo.w)), max(max(hi.x, hi.y), max(hi.z, hi.w)));
 }
 
 vec2 velocity_at(vec2 p, vec2 fallback) {
-    return vec2(interpolate(pc.velocity, 0, taps_face(p, 0, false), fallback.x),
-                interpolate(pc.velocity, cells(), taps_face(p, 1, false), fallback.y));
+    return vec2(interpolate_kept(pc.velocity, 0, taps_face(p, 0, false), fallback.x),
+                interpolate_kept(pc.velocity, cells(), taps_face(p, 1, false), fallback.y));
 }
 
 vec2 clamp_domain(vec2 p) { return clamp(p, vec2(0.5), vec2(pc.W, pc.H) + 0.5); }
@@ -155,15 +182,15 @@ float stage_value(int base, int abase, int k, Taps back, Taps ahead) {
     if (STAGE == STAGE_FORWARD) return interpolate(pc.src, base, back, phi);
     if (STAGE == STAGE_MACCORMACK) {
         float forward = pc.aux.v[abase + k];
-        if (!(back.fluid4 && ahead.fluid4)) return forward;
+        if (!(back.any && ahead.any)) return forward;
         vec2 range = tap_range(pc.src, base, back);
         return clamp(forward + 0.5 * (phi - interpolate(pc.aux, abase, ahead, forward)), range.x, range.y);
     }
     if (STAGE == STAGE_BFECC_MID) {
-        if (!ahead.fluid4) return phi;
+        if (!ahead.any) return phi;
         return phi + 0.5 * (phi - interpolate(pc.aux, abase, ahead, pc.aux.v[abase + k]));
     }
-    if (!back.fluid4) return interpolate(pc.src, base, back, phi);
+    if (!back.any) return phi;
     vec2 range = tap_range(pc.src, base, back);
     return clamp(interpolate(pc.aux, abase, back, pc.aux.v[abase + k]), range.x, range.y);
 }

@@ -109,9 +109,38 @@ struct Taps {
     T s = 0, r = 0;
     T w[4] = {0, 0, 0, 0};   // (i0, j0), (i0+1, j0), (i0, j0+1), (i0+1, j0+1)
     T wsum = 0;
-    bool fluid4 = false;
     bool cubic = false;
+    int axis = -1;       // the plane sampled: 0 u faces, 1 v faces, -1 cells
+    bool dropped[4] = {false, false, false, false};   // a face inside the solids, or a solid cell
+    bool any = false;    // a tap is kept
 };
+
+// The value the schemes' interpolant reads at a dropped tap (docs/kernels.md "Advection near
+// solids"), as grid_reference.cpp's ghost_value for a cell: the mean over its kept edge
+// neighbours on the same lattice, a neighbour along the plane's own axis reflected (the normal
+// component across a solid face) and one across it copied; with none, the kept diagonal
+// neighbours, reflected; 0 with neither. Cells (axis -1): a scalar's ghost, copied.
+template <class T>
+T ghost_tap(const Grid<T>& g, const Plane<T>& x, int axis, int i, int j) {
+    if (axis < 0) return ghost_value(g, PlaneKind::Scalar, x, i, j);
+    auto kept = [&](int a, int b) {
+        const int a2 = axis == 0 ? a + 1 : a, b2 = axis == 0 ? b : b + 1;
+        if (a < 0 || b < 0 || a2 > g.W + 1 || b2 > g.H + 1) return false;
+        return !(g.is_solid(a, b) && g.is_solid(a2, b2));
+    };
+    auto value = [&](int a, int b) { return x[std::size_t(g.idx(a, b))]; };
+    const T sx = axis == 0 ? T(-1) : T(1), sy = axis == 1 ? T(-1) : T(1);
+    T sum = 0;
+    int n = 0;
+    const int di[4] = {-1, 1, 0, 0}, dj[4] = {0, 0, -1, 1};
+    for (int k = 0; k < 4; ++k)
+        if (kept(i + di[k], j + dj[k])) sum += (k < 2 ? sx : sy) * value(i + di[k], j + dj[k]), ++n;
+    if (n > 0) return sum / T(n);
+    for (int dy : {-1, 1})
+        for (int dx : {-1, 1})
+            if (kept(i + dx, j + dy)) sum += sx * sy * value(i + dx, j + dy), ++n;
+    return n > 0 ? sum / T(n) : T(0);
+}
 
 // Whether the 4x4 around (i0, j0) lies in the lattice [lo, hi_i] x [lo, hi_j] and `dropped`
 // drops none of its taps.
@@ -142,12 +171,13 @@ Taps<T> face_taps(const Grid<T>& g, int axis, T x, T y, bool cubic = false) {
         const int i2 = axis == 0 ? i + 1 : i, j2 = axis == 0 ? j : j + 1;
         return g.is_solid(i, j) && g.is_solid(i2, j2);
     };
-    t.fluid4 = true;
+    t.axis = axis;
     for (int k = 0; k < 4; ++k) {
         const int i = t.i0 + (k & 1), j = t.j0 + (k >> 1);
-        t.w[k] = inside(i, j) ? T(0) : w[k];
+        t.dropped[k] = inside(i, j);
+        t.w[k] = t.dropped[k] ? T(0) : w[k];
         t.wsum += t.w[k];
-        t.fluid4 = t.fluid4 && !mac_face_solid(g, axis, i, j);
+        t.any = t.any || !t.dropped[k];
     }
     t.cubic = cubic && cubic_taps(t.i0, t.j0, 0, g.W, g.H, inside);
     return t;
@@ -164,21 +194,23 @@ Taps<T> cell_taps(const Grid<T>& g, T x, T y, bool cubic) {
     t.s = s;
     t.r = r;
     const T w[4] = {(1 - s) * (1 - r), s * (1 - r), (1 - s) * r, s * r};
-    t.fluid4 = true;
     for (int k = 0; k < 4; ++k) {
         const bool solid = g.is_solid(t.i0 + (k & 1), t.j0 + (k >> 1));
+        t.dropped[k] = solid;
         t.w[k] = solid ? T(0) : w[k];
         t.wsum += t.w[k];
-        t.fluid4 = t.fluid4 && !solid;
+        t.any = t.any || !solid;
     }
     t.cubic = cubic && cubic_taps(t.i0, t.j0, 0, g.W + 1, g.H + 1, [&](int i, int j) { return g.is_solid(i, j); });
     return t;
 }
 
-// The monotone cubic over the 4x4 taps when they are kept, else bilinear over the kept taps
-// (renormalised), `fallback` where none is.
+// The monotone cubic over the 4x4 taps when they are kept, else bilinear: over the kept taps
+// renormalised (the tracing velocity, `ghosts` false), or over all four with the dropped ones
+// holding their ghost_tap (the advected plane in the schemes' stages); `fallback` where no tap
+// is kept.
 template <class T>
-T interpolate(const Grid<T>& g, const Plane<T>& x, const Taps<T>& t, T fallback) {
+T interpolate(const Grid<T>& g, const Plane<T>& x, const Taps<T>& t, T fallback, bool ghosts = false) {
     if (t.cubic) {
         T column[4];
         for (int k = 0; k < 4; ++k) {
@@ -187,17 +219,31 @@ T interpolate(const Grid<T>& g, const Plane<T>& x, const Taps<T>& t, T fallback)
         }
         return monotone_hermite(column[0], column[1], column[2], column[3], t.r);
     }
+    if (ghosts) {
+        if (!t.any) return fallback;
+        const T w[4] = {(1 - t.s) * (1 - t.r), t.s * (1 - t.r), (1 - t.s) * t.r, t.s * t.r};
+        T value = 0;
+        for (int k = 0; k < 4; ++k) {
+            const int i = t.i0 + (k & 1), j = t.j0 + (k >> 1);
+            value += w[k] * (t.dropped[k] ? ghost_tap(g, x, t.axis, i, j) : x[std::size_t(g.idx(i, j))]);
+        }
+        return value;
+    }
     if (t.wsum < T(1e-6)) return fallback;
     T value = 0;
     for (int k = 0; k < 4; ++k) value += t.w[k] * x[std::size_t(g.idx(t.i0 + (k & 1), t.j0 + (k >> 1)))];
     return value / t.wsum;
 }
 
+// The limiter's range: a velocity plane's four taps with their ghosts (the reflected normal
+// component bounds the flow towards a solid), a cell plane's (a dye's) kept taps only.
 template <class T>
 std::pair<T, T> tap_range(const Grid<T>& g, const Plane<T>& x, const Taps<T>& t) {
     T lo = T(INFINITY), hi = T(-INFINITY);
     for (int k = 0; k < 4; ++k) {
-        const T value = x[std::size_t(g.idx(t.i0 + (k & 1), t.j0 + (k >> 1)))];
+        const int i = t.i0 + (k & 1), j = t.j0 + (k >> 1);
+        if (t.dropped[k] && t.axis < 0) continue;
+        const T value = t.dropped[k] ? ghost_tap(g, x, t.axis, i, j) : x[std::size_t(g.idx(i, j))];
         lo = std::min(lo, value);
         hi = std::max(hi, value);
     }
@@ -240,7 +286,7 @@ void advect_points(const Grid<T>& g, Plane<T>& dst, const Plane<T>& src, const P
     for (int j = 1; j <= g.H; ++j)
         for (int i = 1; i <= g.W; ++i) {
             const auto c = std::size_t(g.idx(i, j));
-            if (!solid(i, j)) ahead[c] = interpolate(g, src, traced(i, j, T(-1)), src[c]);
+            if (!solid(i, j)) ahead[c] = interpolate(g, src, traced(i, j, T(-1)), src[c], true);
         }
     if (scheme.advection == Advection::SemiLagrangian) {
         dst = std::move(ahead);
@@ -253,12 +299,12 @@ void advect_points(const Grid<T>& g, Plane<T>& dst, const Plane<T>& src, const P
                 const auto c = std::size_t(g.idx(i, j));
                 if (solid(i, j)) continue;
                 const Taps<T> back = traced(i, j, T(-1)), fwd = traced(i, j, T(1));
-                if (!(back.fluid4 && fwd.fluid4)) {
+                if (!(back.any && fwd.any)) {
                     dst[c] = ahead[c];
                     continue;
                 }
                 const auto range = tap_range(g, src, back);
-                dst[c] = std::clamp(ahead[c] + (src[c] - interpolate(g, ahead, fwd, ahead[c])) / 2, range.first, range.second);
+                dst[c] = std::clamp(ahead[c] + (src[c] - interpolate(g, ahead, fwd, ahead[c], true)) / 2, range.first, range.second);
             }
         return;
     }
@@ -268,19 +314,19 @@ void advect_points(const Grid<T>& g, Plane<T>& dst, const Plane<T>& src, const P
             const auto c = std::size_t(g.idx(i, j));
             if (solid(i, j)) continue;
             const Taps<T> fwd = traced(i, j, T(1));
-            mid[c] = fwd.fluid4 ? src[c] + (src[c] - interpolate(g, ahead, fwd, ahead[c])) / 2 : src[c];
+            mid[c] = fwd.any ? src[c] + (src[c] - interpolate(g, ahead, fwd, ahead[c], true)) / 2 : src[c];
         }
     for (int j = 1; j <= g.H; ++j)
         for (int i = 1; i <= g.W; ++i) {
             const auto c = std::size_t(g.idx(i, j));
             if (solid(i, j)) continue;
             const Taps<T> back = traced(i, j, T(-1));
-            if (!back.fluid4) {
+            if (!back.any) {
                 dst[c] = ahead[c];
                 continue;
             }
             const auto range = tap_range(g, src, back);
-            dst[c] = std::clamp(interpolate(g, mid, back, mid[c]), range.first, range.second);
+            dst[c] = std::clamp(interpolate(g, mid, back, mid[c], true), range.first, range.second);
         }
 }
 

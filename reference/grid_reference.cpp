@@ -25,6 +25,31 @@ template <class T>
 Grid<T>::Grid(const GridConfig& cfg)
     : W(cfg.width), H(cfg.height), h(T(cfg.h())), solid(geometry::solid_mask(cfg)) {}
 
+// The value the schemes' interpolant reads at cell (i, j) (docs/kernels.md "Advection near
+// solids"): its own at a fluid cell; at a solid one the boundary rule's ghost (ghosted() below,
+// from the cell's side): the mean over its fluid edge neighbours of their values, the component
+// normal to the shared face reflected; with none, the mean over its fluid diagonal neighbours,
+// reflected across both faces; 0 with neither. A function of the cell alone, so the bilinear
+// interpolant over these values is continuous.
+template <class T>
+T ghost_value(const Grid<T>& g, PlaneKind kind, const Plane<T>& x, int i, int j) {
+    if (!g.is_solid(i, j)) return x[std::size_t(g.idx(i, j))];
+    const T sx = kind == PlaneKind::U ? T(-1) : T(1), sy = kind == PlaneKind::V ? T(-1) : T(1);
+    auto fluid = [&](int a, int b) { return a >= 0 && b >= 0 && a <= g.W + 1 && b <= g.H + 1 && !g.is_solid(a, b); };
+    auto value = [&](int a, int b) { return x[std::size_t(g.idx(a, b))]; };
+    T sum = 0;
+    int n = 0;
+    for (int d : {-1, 1})   // -x, +x, -y, +y: the GPU's order (ghost_fill.comp)
+        if (fluid(i + d, j)) sum += sx * value(i + d, j), ++n;
+    for (int d : {-1, 1})
+        if (fluid(i, j + d)) sum += sy * value(i, j + d), ++n;
+    if (n > 0) return sum / T(n);
+    for (int dj : {-1, 1})
+        for (int di : {-1, 1})
+            if (fluid(i + di, j + dj)) sum += sx * sy * value(i + di, j + dj), ++n;
+    return n > 0 ? sum / T(n) : T(0);
+}
+
 namespace {
 
 // docs/kernels.md "Boundary rule": what a stencil centred on fluid cell c reads for its
@@ -172,31 +197,6 @@ std::pair<T, T> trace(const Grid<T>& g, int i, int j, const Plane<T>& u, const P
         vy = sample_or(g, v, mid, Interpolation::Linear, v[c]);
     }
     return clamped(T(i) + sign * dt * vx / g.h, T(j) + sign * dt * vy / g.h);
-}
-
-// The value the schemes' interpolant reads at cell (i, j) (docs/kernels.md "Advection near
-// solids"): its own at a fluid cell; at a solid one the boundary rule's ghost (ghosted() above,
-// from the cell's side): the mean over its fluid edge neighbours of their values, the component
-// normal to the shared face reflected; with none, the mean over its fluid diagonal neighbours,
-// reflected across both faces; 0 with neither. A function of the cell alone, so the bilinear
-// interpolant over these values is continuous.
-template <class T>
-T ghost_value(const Grid<T>& g, PlaneKind kind, const Plane<T>& x, int i, int j) {
-    if (!g.is_solid(i, j)) return x[std::size_t(g.idx(i, j))];
-    const T sx = kind == PlaneKind::U ? T(-1) : T(1), sy = kind == PlaneKind::V ? T(-1) : T(1);
-    auto fluid = [&](int a, int b) { return a >= 0 && b >= 0 && a <= g.W + 1 && b <= g.H + 1 && !g.is_solid(a, b); };
-    auto value = [&](int a, int b) { return x[std::size_t(g.idx(a, b))]; };
-    T sum = 0;
-    int n = 0;
-    for (int d : {-1, 1}) {
-        if (fluid(i + d, j)) sum += sx * value(i + d, j), ++n;
-        if (fluid(i, j + d)) sum += sy * value(i, j + d), ++n;
-    }
-    if (n > 0) return sum / T(n);
-    for (int dj : {-1, 1})
-        for (int di : {-1, 1})
-            if (fluid(i + di, j + dj)) sum += sx * sy * value(i + di, j + dj), ++n;
-    return n > 0 ? sum / T(n) : T(0);
 }
 
 // The four bilinear taps around p = (x, y) (00, 10, 01, 11), solid ones holding their ghost;
@@ -588,6 +588,7 @@ T fluid_sum(const Grid<T>& g, const Plane<T>& x) {
     template void advect<T>(const Grid<T>&, Plane<T>&, const Plane<T>&, const Plane<T>&,       \
                             const Plane<T>&, T, const AdvectScheme&, PlaneKind);                         \
     template T sample<T>(const Grid<T>&, const Plane<T>&, T, T, Interpolation);               \
+    template T ghost_value<T>(const Grid<T>&, PlaneKind, const Plane<T>&, int, int);           \
     template T monotone_hermite<T>(T, T, T, T, T);                                            \
     template void conserve_total<T>(const Grid<T>&, Plane<T>&, T);                            \
     template void divergence<T>(const Grid<T>&, const Plane<T>&, const Plane<T>&, Plane<T>&);  \

@@ -57,6 +57,13 @@ template <class T>
 void advect(const Grid<T>& g, Plane<T>& dst, const Plane<T>& src, const Plane<T>& u,
             const Plane<T>& v, T dt, const AdvectScheme& scheme, PlaneKind kind = PlaneKind::Scalar);
 
+// The value the sharper schemes' interpolant reads at cell (i, j): its own at a fluid cell, the
+// boundary rule's ghost at a solid one (the mean over its fluid edge neighbours, the component
+// normal to the shared face reflected; else over its fluid diagonal neighbours, reflected
+// across both; 0 with neither). docs/kernels.md "Advection near solids".
+template <class T>
+T ghost_value(const Grid<T>& g, PlaneKind kind, const Plane<T>& x, int i, int j);
+
 // src sampled at the point (x, y) in cell units (cell i's centre at x = i): bilinear over the
 // fluid taps (renormalised), or monotone cubic when its 4x4 taps are all fluid.
 template <class T>

@@ -33,38 +33,64 @@ std::size_t sharp_layers(const GridConfig& cfg) {
     return n;
 }
 
-// Whether a field's scheme runs advect_hq.comp's stages (not Stam's advect.comp); on the
-// collocated layout those read solid taps as ghosts (docs/kernels.md "Advection near solids").
+// Whether a field's scheme runs the stages of advect_hq.comp (mac_advect.comp: always), not
+// Stam's advect.comp. The stages read solid taps as ghosts (docs/kernels.md "Advection near
+// solids"), which ghost_fill.comp writes around them from the lists below.
 bool runs_stages(const GridConfig& cfg, Advection a, Interpolation i) {
     return cfg.layout == GridLayout::Mac || a != Advection::SemiLagrangian || i != Interpolation::Linear ||
            cfg.backtrace != Backtrace::Euler;
 }
-bool uses_ghosts(const GridConfig& cfg) {
-    if (cfg.layout == GridLayout::Mac || !cfg.has_velocity()) return false;
-    if (runs_stages(cfg, cfg.advection_of_velocity(), cfg.interpolation)) return true;
+// The cell list: the collocated velocity's or any dye layer's stages.
+bool uses_cell_ghosts(const GridConfig& cfg) {
+    if (!cfg.has_velocity()) return false;
+    if (cfg.layout == GridLayout::Collocated && runs_stages(cfg, cfg.advection_of_velocity(), cfg.interpolation)) return true;
     for (std::size_t l = 0; l < cfg.layers.size(); ++l)
         if (runs_stages(cfg, cfg.advection_of_layer(l), cfg.interpolation_of_layer(l))) return true;
     return false;
 }
 
-// ghost_fill.comp's list: every solid cell with a fluid edge or diagonal neighbour (inside the
-// array), as its storage index and its fluid neighbours (bits 0-3 the edges -x, +x, -y, +y;
-// bits 4-7 the diagonals (-1,-1), (+1,-1), (-1,+1), (+1,+1)).
-std::vector<std::uint32_t> ghost_list(const GridConfig& cfg, const std::vector<std::uint8_t>& mask) {
+// The two words of a list entry: a storage index, and its kept edge neighbours (bits 0-3:
+// -x, +x, -y, +y), kept diagonal neighbours (bits 4-7: (-1,-1), (+1,-1), (-1,+1), (+1,+1)) and
+// plane (bits 8-11) when it has any kept neighbour.
+template <class Kept>
+void add_ghost(std::vector<std::uint32_t>& list, int S, int i, int j, std::uint32_t plane, Kept kept) {
+    const std::uint32_t edges = (kept(i - 1, j) ? 1u : 0u) | (kept(i + 1, j) ? 2u : 0u) | (kept(i, j - 1) ? 4u : 0u) |
+                                (kept(i, j + 1) ? 8u : 0u);
+    const std::uint32_t diagonal = (kept(i - 1, j - 1) ? 1u : 0u) | (kept(i + 1, j - 1) ? 2u : 0u) |
+                                   (kept(i - 1, j + 1) ? 4u : 0u) | (kept(i + 1, j + 1) ? 8u : 0u);
+    if ((edges | diagonal) == 0) return;
+    list.push_back(std::uint32_t(i + S * j));
+    list.push_back(edges | (diagonal << 4) | (plane << 8));
+}
+
+// ghost_fill.comp's cell list: every solid cell with a fluid edge or diagonal neighbour.
+std::vector<std::uint32_t> ghost_cells(const GridConfig& cfg, const std::vector<std::uint8_t>& mask) {
     const int S = cfg.width + 2, R = cfg.height + 2;
     auto fluid = [&](int i, int j) { return i >= 0 && j >= 0 && i < S && j < R && mask[std::size_t(i + S * j)] == 0; };
     std::vector<std::uint32_t> list;
     for (int j = 0; j < R; ++j)
-        for (int i = 0; i < S; ++i) {
-            if (fluid(i, j)) continue;
-            const std::uint32_t edges = (fluid(i - 1, j) ? 1u : 0u) | (fluid(i + 1, j) ? 2u : 0u) |
-                                        (fluid(i, j - 1) ? 4u : 0u) | (fluid(i, j + 1) ? 8u : 0u);
-            const std::uint32_t diagonal = (fluid(i - 1, j - 1) ? 1u : 0u) | (fluid(i + 1, j - 1) ? 2u : 0u) |
-                                           (fluid(i - 1, j + 1) ? 4u : 0u) | (fluid(i + 1, j + 1) ? 8u : 0u);
-            if ((edges | diagonal) == 0) continue;
-            list.push_back(std::uint32_t(i + S * j));
-            list.push_back(edges | (diagonal << 4));
-        }
+        for (int i = 0; i < S; ++i)
+            if (!fluid(i, j)) add_ghost(list, S, i, j, 0, fluid);
+    return list;
+}
+
+// The MAC velocity's face list: every face inside the solids (both its cells solid) that the
+// bilinear taps reach (u: [0, W] x [1, H], v: [1, W] x [0, H]) with a kept neighbour face.
+std::vector<std::uint32_t> ghost_faces(const GridConfig& cfg, const std::vector<std::uint8_t>& mask) {
+    const int S = cfg.width + 2, R = cfg.height + 2;
+    std::vector<std::uint32_t> list;
+    if (cfg.layout != GridLayout::Mac || !cfg.has_velocity()) return list;
+    for (int axis = 0; axis < 2; ++axis) {
+        auto inside = [&](int i, int j) {
+            const int i2 = axis == 0 ? i + 1 : i, j2 = axis == 0 ? j : j + 1;
+            if (i < 0 || j < 0 || i2 >= S || j2 >= R) return true;
+            return mask[std::size_t(i + S * j)] != 0 && mask[std::size_t(i2 + S * j2)] != 0;
+        };
+        auto kept = [&](int i, int j) { return !inside(i, j); };
+        for (int j = axis == 0 ? 1 : 0; j <= cfg.height; ++j)
+            for (int i = axis == 0 ? 0 : 1; i <= cfg.width; ++i)
+                if (inside(i, j)) add_ghost(list, S, i, j, std::uint32_t(axis), kept);
+    }
     return list;
 }
 
@@ -109,7 +135,11 @@ frame::MemoryNeed GridFluid::memory_need(const GridConfig& g) {
     if (g.has_velocity() && conserve_mask(g) != 0) bytes += conserve_rows(g) * 2 * g.layers.size() * sizeof(float);
     if (g.has_velocity() && g.pressure_tolerance > 0)
         bytes += residual_groups(g) * 2 * sizeof(float) + kControlBytes + 2 * StopTable::kBytes;
-    if (uses_ghosts(g)) bytes += ghost_list(g, geometry::solid_mask(g)).size() * sizeof(std::uint32_t);
+    if (uses_cell_ghosts(g) || g.layout == GridLayout::Mac) {
+        const std::vector<std::uint8_t> mask = geometry::solid_mask(g);
+        if (uses_cell_ghosts(g)) bytes += ghost_cells(g, mask).size() * sizeof(std::uint32_t);
+        bytes += ghost_faces(g, mask).size() * sizeof(std::uint32_t);
+    }
     // The largest buffer: the dye field holds every layer in one plane stack.
     const std::size_t largest = cells * sizeof(float) * std::max<std::size_t>(2, g.layers.size());
     // The sweeps (diffuse.comp, pressure.comp) read the fields as texel buffers: the dye's
@@ -184,20 +214,18 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
                           cfg.has_velocity() ? conserve_mask(cfg) : 0);
     }
 
-    // The sharper schemes on the collocated layout read solid taps as ghosts (docs/kernels.md
-    // "Advection near solids"): list every solid cell with a fluid edge or diagonal neighbour.
-    // The sharper schemes on the collocated layout read solid taps as ghosts, which
-    // ghost_fill.comp writes around their stages from this list (docs/kernels.md "Advection
-    // near solids").
-    if (uses_ghosts(cfg)) {
-        const std::vector<std::uint32_t> list = ghost_list(cfg, mask_);
-        ghost_count_ = std::uint32_t(list.size() / 2);
-        if (ghost_count_ > 0) {
-            ghost_list_.emplace(ctx, list.size() * 4);
-            ghost_list_->upload(list);
-            ghost_fill_ = std::make_unique<gpu::Kernel>(ctx, "ghost_fill", sizeof(GhostPush), 64, 1);
-        }
-    }
+    // The schemes' stages read solid taps as ghosts, which ghost_fill.comp writes around them
+    // from these lists (docs/kernels.md "Advection near solids").
+    auto make_list = [&](GhostList& l, const std::vector<std::uint32_t>& words) {
+        l.count = std::uint32_t(words.size() / 2);
+        if (l.count == 0) return;
+        l.buffer.emplace(ctx, words.size() * 4);
+        l.buffer->upload(words);
+    };
+    if (uses_cell_ghosts(cfg)) make_list(ghost_cells_, ghost_cells(cfg, mask_));
+    make_list(ghost_faces_, ghost_faces(cfg, mask_));
+    if (ghost_cells_.count > 0 || ghost_faces_.count > 0)
+        ghost_fill_ = std::make_unique<gpu::Kernel>(ctx, "ghost_fill", sizeof(GhostPush), 64, 1);
 
     std::vector<glm::vec3> colors;
     for (const DyeLayer& l : cfg.layers) colors.push_back(l.color);
@@ -335,7 +363,8 @@ std::size_t GridFluid::device_bytes() const {
         for (const gpu::Buffer& b : f->buffers) total += b.size();
     if (dye_.partials) total += dye_.partials->size();
     if (multigrid_) total += multigrid_->device_bytes();
-    if (ghost_list_) total += ghost_list_->size();
+    for (const GhostList* l : {&ghost_cells_, &ghost_faces_})
+        if (l->buffer) total += l->buffer->size();
     return total;
 }
 
@@ -794,18 +823,33 @@ void GridFluid::record_advect_buffers(gpu::Recorder& rec, const Field& f, int sr
             AdvectHqPush p{header(rec), at(dst), address(src), at(aux), velocity, dt, g.map, map_of(dst), map_of(aux)};
             rec.dispatch(*g.stages[st], W, H, p);
         };
-        // Collocated: the solid cells beside fluid of each buffer a stage interpolates hold
-        // their ghosts while it does (ghost_fill.comp), and 0 again after the last stage.
+        // The dropped taps (solid cells, MAC faces inside the solids) of each buffer a stage
+        // interpolates hold their ghosts while it does (ghost_fill.comp), and 0 again after the
+        // last stage. The MAC velocity's list is of faces, each entry naming its plane.
+        const bool faces = mac() && &f == &velocity_;
+        const GhostList& list = faces ? ghost_faces_ : ghost_cells_;
+        const std::uint32_t kinds = faces ? (kU | (kV << 2)) : g.kinds;
+        auto ghosts = [&](std::uint32_t mode) {
+            GhostPush p{};
+            p.g = header(rec);
+            p.list = list.buffer->address();
+            p.count = list.count;
+            p.kinds = kinds;
+            p.mode = mode;
+            p.planes = std::uint32_t(g.planes);
+            p.per_entry = faces ? 1u : 0u;
+            return p;
+        };
         auto fill = [&](Where w) {
-            if (!ghost_fill_) return;
-            rec.dispatch(*ghost_fill_, ghost_count_, 1,
-                         GhostPush{header(rec), at(w), 0, 0, ghost_list_->address(), ghost_count_, g.kinds, 0, 1,
-                                   map_of(w), 0, 0, std::uint32_t(g.planes)});
+            if (list.count == 0) return;
+            GhostPush p = ghosts(0);
+            p.a = at(w);
+            p.map_a = map_of(w);
+            rec.dispatch(*ghost_fill_, list.count, 1, p);
         };
         auto clear = [&](std::initializer_list<Where> ws) {
-            if (!ghost_fill_) return;
-            GhostPush p{header(rec), 0, 0, 0, ghost_list_->address(), ghost_count_, g.kinds, 1, 0,
-                        0, 0, 0, std::uint32_t(g.planes)};
+            if (list.count == 0) return;
+            GhostPush p = ghosts(1);
             VkDeviceAddress* slot[3] = {&p.a, &p.b, &p.c};
             std::uint32_t* map[3] = {&p.map_a, &p.map_b, &p.map_c};
             int k = 0;
@@ -815,20 +859,9 @@ void GridFluid::record_advect_buffers(gpu::Recorder& rec, const Field& f, int sr
                 p.buffers |= 1u << k;
                 ++k;
             }
-            rec.dispatch(*ghost_fill_, ghost_count_, 1, p);
+            rec.dispatch(*ghost_fill_, list.count, 1, p);
         };
-        if (mac()) {
-            if (g.scheme.advection == Advection::MacCormack) {
-                stage(kForward, Scratch, Result);
-                stage(kMacCormack, Result, Scratch);
-            } else if (g.scheme.advection == Advection::Bfecc) {
-                stage(kForward, Result, Result);
-                stage(kBfeccMid, Scratch, Result);
-                stage(kBfeccFinal, Result, Scratch);
-            } else {
-                stage(kForward, Result, Result);
-            }
-        } else if (g.scheme.advection == Advection::MacCormack) {
+        if (g.scheme.advection == Advection::MacCormack) {
             fill(Source);
             stage(kForward, Scratch, Result);    // S = A(phi^n) (aux unused)
             fill(Scratch);
@@ -844,7 +877,7 @@ void GridFluid::record_advect_buffers(gpu::Recorder& rec, const Field& f, int sr
             clear({Source, Scratch, Result});
         } else {
             fill(Source);
-            stage(kForward, Result, Result);     // semi-Lagrangian: cubic or RK2
+            stage(kForward, Result, Result);     // semi-Lagrangian: cubic, RK2, or any on MAC
             clear({Source});
         }
     }

@@ -253,11 +253,15 @@ private:
     std::unique_ptr<gpu::Kernel> mac_add_source_;   // MAC: the velocity half of the sources
     std::unique_ptr<gpu::Kernel> add_source_, divergence_, pressure_, subtract_gradient_, render_;
     std::unique_ptr<gpu::Kernel> pressure_carry_;   // Jacobi under a pressure_tolerance: pressure.comp STOP 2
-    // Collocated advect_hq.comp: the solid cells beside fluid, with their fluid neighbours
-    // (ghost_fill.comp's list), and the kernel that fills and clears their ghosts.
+    // The schemes' stages read their dropped taps as ghosts (docs/kernels.md "Advection near
+    // solids"): ghost_fill.comp's lists of the solid cells beside fluid (cell fields) and of the
+    // MAC velocity's faces inside the solids, and the kernel that fills and clears them.
+    struct GhostList {
+        std::optional<gpu::Buffer> buffer;
+        std::uint32_t count = 0;
+    };
+    GhostList ghost_cells_, ghost_faces_;
     std::unique_ptr<gpu::Kernel> ghost_fill_;
-    std::optional<gpu::Buffer> ghost_list_;
-    std::uint32_t ghost_count_ = 0;
     // grid.pressure_tolerance only: the residual check (pressure_residual.comp, its two modes),
     // its per-workgroup partial sums, and 4 control words per projection.
     std::unique_ptr<gpu::Kernel> residual_partials_, residual_final_;

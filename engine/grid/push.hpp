@@ -111,8 +111,9 @@ struct GhostPush {
     VkDeviceAddress a, b, c, list;
     std::uint32_t count, kinds, mode, buffers;
     std::uint32_t map_a, map_b, map_c, planes;
+    std::uint32_t per_entry, pad;
 };
-static_assert(offsetof(GhostPush, count) == 64 && offsetof(GhostPush, planes) == 92 && sizeof(GhostPush) == 96);
+static_assert(offsetof(GhostPush, count) == 64 && offsetof(GhostPush, per_entry) == 96 && sizeof(GhostPush) == 104);
 
 struct ConserveSumPush {
     GridHeader g;

@@ -9,6 +9,7 @@
 #include "support/gpu_fixture.hpp"
 #include "support/grid.hpp"
 #include "grid/grid_fluid.hpp"
+#include "reference/grid_mac.hpp"
 #include "reference/grid_reference.hpp"
 
 using namespace slosh;
@@ -204,11 +205,14 @@ TEST_CASE_METHOD(test::GpuFixture, "solid cells stay exactly zero on the GPU", "
     const Advection scheme = GENERATE(Advection::SemiLagrangian, Advection::MacCormack, Advection::Bfecc);
     const Interpolation interp = GENERATE(Interpolation::Linear, Interpolation::MonotoneCubic);
     const VelocityStep split = GENERATE(VelocityStep::Stam, VelocityStep::Reflection);
-    INFO("scheme " << int(scheme) << ", interpolation " << int(interp) << ", velocity step " << int(split));
+    const GridLayout layout = GENERATE(GridLayout::Collocated, GridLayout::Mac);   // MAC: its faces inside the solids
+    INFO("scheme " << int(scheme) << ", interpolation " << int(interp) << ", velocity step " << int(split) << ", layout "
+                   << int(layout));
     Setup s(Solver::Jacobi);
     s.cfg.advection = scheme;
     s.cfg.interpolation = interp;
     s.cfg.velocity_step = split;
+    s.cfg.layout = layout;
     s.cfg.emitters[0].layer = 0;
     s.cfg.emitters[0].rate = 4.0f;
     grid::GridFluid fluid(*ctx, s.cfg, s.dt, {});
@@ -222,8 +226,14 @@ TEST_CASE_METHOD(test::GpuFixture, "solid cells stay exactly zero on the GPU", "
     for (std::size_t c = 0; c < n; ++c)
         if (s.g.solid[c]) {
             for (int p = 0; p < 3; ++p) nonzero += dye[std::size_t(p) * n + c] != 0.0f;
-            for (int p = 0; p < 2; ++p) nonzero += vel[std::size_t(p) * n + c] != 0.0f;
+            if (layout == GridLayout::Collocated)
+                for (int p = 0; p < 2; ++p) nonzero += vel[std::size_t(p) * n + c] != 0.0f;
         }
+    if (layout == GridLayout::Mac)   // every solid face (either of its cells solid) holds 0
+        for (int j = 0; j < s.g.H + 2; ++j)
+            for (int i = 0; i < s.g.W + 2; ++i)
+                for (int p = 0; p < 2; ++p)
+                    if (reference::mac_face_solid(s.g, p, i, j)) nonzero += vel[std::size_t(p) * n + std::size_t(s.g.idx(i, j))] != 0.0f;
     CHECK(nonzero == 0);
 }
 

@@ -46,8 +46,15 @@ VortexRun taylor_green(gpu::Context& ctx, const gpu::Buffer& status, GridConfig 
     const double dt = 1.0 / 60;
     const analytic::TaylorGreen tg{0.5, which == Case::Vortex ? 1.0 : 0.5, double(cfg.viscosity)};
     const reference::Grid<double> g(cfg);
-    const Plane<double> u0 = analytic::sample(g, [&](glm::dvec2 p) { return tg.u(p, 0); });
-    const Plane<double> v0 = analytic::sample(g, [&](glm::dvec2 p) { return tg.v(p, 0); });
+    const bool mac = cfg.layout == GridLayout::Mac;
+    // The exact field where the layout keeps it: cell centres, or the faces (solid faces 0).
+    auto exact = [&](double t) {
+        auto fu = [&](glm::dvec2 p) { return tg.u(p, t); };
+        auto fv = [&](glm::dvec2 p) { return tg.v(p, t); };
+        if (mac) return analytic::sample_faces(g, fu, fv);
+        return std::make_pair(analytic::sample(g, fu), analytic::sample(g, fv));
+    };
+    const auto [u0, v0] = exact(0);
     grid::GridFluid fluid(ctx, cfg, float(dt), {});
     fluid.upload(grid::FieldId::Velocity, to_float({&u0, &v0}));
     VortexRun r;
@@ -61,11 +68,17 @@ VortexRun taylor_green(gpu::Context& ctx, const gpu::Buffer& status, GridConfig 
     const double T = steps * dt;
     const std::vector<float> vel = fluid.download(grid::FieldId::Velocity);
     const Plane<double> u = plane_of(vel, 0, g.cells()), v = plane_of(vel, 1, g.cells());
-    const double eu = analytic::l2_error(g, u, [&](glm::dvec2 p) { return tg.u(p, T); });
-    const double ev = analytic::l2_error(g, v, [&](glm::dvec2 p) { return tg.v(p, T); });
-    const double nu = analytic::l2_error(g, Plane<double>(u.size(), 0.0), [&](glm::dvec2 p) { return tg.u(p, T); });
-    const double nv = analytic::l2_error(g, Plane<double>(v.size(), 0.0), [&](glm::dvec2 p) { return tg.v(p, T); });
-    r.error = std::sqrt((eu * eu + ev * ev) / (nu * nu + nv * nv));
+    // Relative L2 of (u, v) over what the layout stores (solid cells and faces hold 0 in both).
+    const auto [ue, ve] = exact(T);
+    double num = 0, den = 0;
+    for (int j = 0; j < g.H + 2; ++j)
+        for (int i = 0; i < g.W + 2; ++i) {
+            const auto c = std::size_t(g.idx(i, j));
+            if (!mac && g.solid[c]) continue;
+            num += (u[c] - ue[c]) * (u[c] - ue[c]) + (v[c] - ve[c]) * (v[c] - ve[c]);
+            den += ue[c] * ue[c] + ve[c] * ve[c];
+        }
+    r.error = std::sqrt(num / den);
     return r;
 }
 
@@ -109,6 +122,24 @@ TEST_CASE_METHOD(test::GpuFixture, "the grid defaults beat Stam's settings on th
     INFO("Stam: error " << s.error << ", " << s.dispatches << " dispatches/step; defaults: error " << d.error << ", "
                         << d.dispatches << " dispatches/step; ratio " << s.error / d.error);
     CHECK(d.dispatches <= s.dispatches);
+    CHECK(d.error * kRatio <= s.error);
+}
+
+TEST_CASE_METHOD(test::GpuFixture, "on the MAC layout the defaults beat Stam's settings round the obstacle as on the collocated one",
+                 "[physics][grid][defaults][mac]") {
+    GridConfig stam;
+    apply_grid_preset(stam, GridPreset::Stam2003);
+    stam.layout = GridLayout::Mac;
+    GridConfig defaults;
+    defaults.layout = GridLayout::Mac;
+    // 64^2, 100 steps: Stam's knobs on MAC leave 0.241 (as collocated); the defaults left 0.0317,
+    // renormalising away the faces inside the box; with those faces holding their ghosts 0.00347
+    // in the double reference, the collocated layout's 0.00335. Bound: kRatio = 40.
+    constexpr double kRatio = 40.0;
+    const VortexRun s = taylor_green(*ctx, status, stam, 64, 100, Case::Obstacle);
+    const VortexRun d = taylor_green(*ctx, status, defaults, 64, 100, Case::Obstacle);
+    INFO("Stam on MAC: error " << s.error << ", " << s.dispatches << " dispatches/step; defaults on MAC: error " << d.error
+                               << ", " << d.dispatches << " dispatches/step; ratio " << s.error / d.error);
     CHECK(d.error * kRatio <= s.error);
 }
 
