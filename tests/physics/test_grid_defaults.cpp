@@ -82,65 +82,50 @@ VortexRun taylor_green(gpu::Context& ctx, const gpu::Buffer& status, GridConfig 
     return r;
 }
 
+// Stam's settings and the defaults on one case and layout at 64^2, 100 steps: the defaults'
+// error at least kRatio times smaller (the issue asks 10), at no more dispatches per step.
+void check_defaults_beat_stam(gpu::Context& ctx, const gpu::Buffer& status, Case which, GridLayout layout) {
+    constexpr double kRatio = 40.0;
+    GridConfig stam;
+    apply_grid_preset(stam, GridPreset::Stam2003);
+    stam.layout = layout;
+    GridConfig defaults;
+    defaults.layout = layout;
+    const VortexRun s = taylor_green(ctx, status, stam, 64, 100, which);
+    const VortexRun d = taylor_green(ctx, status, defaults, 64, 100, which);
+    INFO("Stam: error " << s.error << ", " << s.dispatches << " dispatches/step; defaults: error " << d.error << ", "
+                        << d.dispatches << " dispatches/step; ratio " << s.error / d.error);
+    CHECK(d.dispatches <= s.dispatches);
+    CHECK(d.error * kRatio <= s.error);
+}
+
 }  // namespace
 
 TEST_CASE_METHOD(test::GpuFixture, "the grid defaults beat Stam's settings on a decaying vortex at no more dispatches",
                  "[physics][grid][defaults]") {
-    GridConfig stam;
-    apply_grid_preset(stam, GridPreset::Stam2003);
-    const GridConfig defaults;
     // 64^2, 100 steps (CFL 0.53): Stam's cold Jacobi leaves the low-mode pressure unsolved
     // (error 0.189); the warm start solves it across steps and MacCormack halves what the
     // semi-Lagrangian smoothing adds (0.0188 with Stam's split); the advection-reflection split
     // removes most of the projection's energy loss (0.00695), and MacCormack's correction kept
-    // up to the walls (ghost-filled taps) most of the rest (0.00243 in the double reference).
-    // Bound: kRatio = 40 (the issue asks 10).
-    constexpr double kRatio = 40.0;
-    const int n = 64, steps = 100;
-    const VortexRun s = taylor_green(*ctx, status, stam, n, steps);
-    const VortexRun d = taylor_green(*ctx, status, defaults, n, steps);
-    INFO("Stam: error " << s.error << ", " << s.dispatches << " dispatches/step; defaults: error " << d.error << ", "
-                        << d.dispatches << " dispatches/step; ratio " << s.error / d.error);
-    CHECK(d.dispatches <= s.dispatches);
-    CHECK(d.error * kRatio <= s.error);
+    // up to the walls (ghost-filled taps) most of the rest (0.00243: 78x).
+    check_defaults_beat_stam(*ctx, status, Case::Vortex, GridLayout::Collocated);
 }
 
 TEST_CASE_METHOD(test::GpuFixture, "the grid defaults beat Stam's settings on the steady flow round an obstacle at no more dispatches",
                  "[physics][grid][defaults]") {
-    GridConfig stam;
-    apply_grid_preset(stam, GridPreset::Stam2003);
-    const GridConfig defaults;
     // 64^2, 100 steps: Stam's settings leave 0.241. With the reflection the defaults left 0.0491,
     // most of it in the first row of cells along the walls and the box, where MacCormack fell
     // back to the semi-Lagrangian trace (53 % of the squared error there in the double
-    // reference); with the ghost-filled taps 0.00335 (6 % there). Bound: kRatio = 40 (the
-    // issue asks 10).
-    constexpr double kRatio = 40.0;
-    const int n = 64, steps = 100;
-    const VortexRun s = taylor_green(*ctx, status, stam, n, steps, Case::Obstacle);
-    const VortexRun d = taylor_green(*ctx, status, defaults, n, steps, Case::Obstacle);
-    INFO("Stam: error " << s.error << ", " << s.dispatches << " dispatches/step; defaults: error " << d.error << ", "
-                        << d.dispatches << " dispatches/step; ratio " << s.error / d.error);
-    CHECK(d.dispatches <= s.dispatches);
-    CHECK(d.error * kRatio <= s.error);
+    // reference); with the ghost-filled taps 0.00335 (6 % there; 72x).
+    check_defaults_beat_stam(*ctx, status, Case::Obstacle, GridLayout::Collocated);
 }
 
-TEST_CASE_METHOD(test::GpuFixture, "on the MAC layout the defaults beat Stam's settings round the obstacle as on the collocated one",
+TEST_CASE_METHOD(test::GpuFixture, "on the MAC layout the defaults beat Stam's settings round the obstacle at no more dispatches",
                  "[physics][grid][defaults][mac]") {
-    GridConfig stam;
-    apply_grid_preset(stam, GridPreset::Stam2003);
-    stam.layout = GridLayout::Mac;
-    GridConfig defaults;
-    defaults.layout = GridLayout::Mac;
-    // 64^2, 100 steps: Stam's knobs on MAC leave 0.241 (as collocated); the defaults left 0.0317,
-    // renormalising away the faces inside the box; with those faces holding their ghosts 0.00347
-    // in the double reference, the collocated layout's 0.00335. Bound: kRatio = 40.
-    constexpr double kRatio = 40.0;
-    const VortexRun s = taylor_green(*ctx, status, stam, 64, 100, Case::Obstacle);
-    const VortexRun d = taylor_green(*ctx, status, defaults, 64, 100, Case::Obstacle);
-    INFO("Stam on MAC: error " << s.error << ", " << s.dispatches << " dispatches/step; defaults on MAC: error " << d.error
-                               << ", " << d.dispatches << " dispatches/step; ratio " << s.error / d.error);
-    CHECK(d.error * kRatio <= s.error);
+    // Stam's knobs on MAC leave 0.241 (as collocated); the defaults left 0.0317, renormalising
+    // away the faces inside the box; with those faces holding their ghosts 0.00347 (69x), the
+    // collocated layout's 0.00335, at 75 dispatches a step against Stam's 87.
+    check_defaults_beat_stam(*ctx, status, Case::Obstacle, GridLayout::Mac);
 }
 
 TEST_CASE_METHOD(test::GpuFixture, "grid preset stam2003 reproduces the old defaults' step exactly", "[physics][grid][defaults]") {
