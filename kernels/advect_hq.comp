@@ -12,8 +12,9 @@
 // interpolant and of the clamp holds the boundary rule's ghost (docs/kernels.md "Advection
 // near solids"), which ghost_fill.comp writes into src's and aux's solid cells around the
 // stages: its fluid neighbours' values, the velocity component normal to the shared face
-// reflected, so the schemes keep their correction up to walls and obstacles. Only where no tap of a 2x2 is fluid does a stage fall back: to A(src) for
-// MACCORMACK and BFECC_FINAL, to src for BFECC_MID. A dispatch advects one group of planes
+// reflected, so the schemes keep their correction up to walls and obstacles. Only where no
+// tap of a 2x2 is fluid does a stage fall back: to A(src) for MACCORMACK and BFECC_FINAL, to
+// src for BFECC_MID. A dispatch advects one group of planes
 // (the layers that share a scheme and interpolant); each buffer has its plane map (common.glsl
 // group_plane). The cubic interpolant falls back to the ghost-filled bilinear when one of its
 // 16 taps is solid.
@@ -49,16 +50,14 @@ vec2 trace(ivec2 ij, int c, float dir) {
     return clamp(p, vec2(0.5), vec2(pc.W, pc.H) + 0.5);
 }
 
-// Where a point samples: its bilinear cell and weights, which taps are solid, whether any or
-// all four are fluid, and whether the 4x4 cubic stencil is available (inside the array, all
-// fluid).
+// Where a point samples: its bilinear cell and weights, which taps are solid, whether any is
+// fluid, and whether the 4x4 cubic stencil is available (inside the array, all fluid).
 struct Taps {
     ivec2 i0;
     vec2 f;
     vec4 w;        // bilinear weights of (00, 10, 01, 11)
     bvec4 solid;
     bool any;
-    bool fluid4;
     bool cubic;
 };
 
@@ -70,7 +69,6 @@ Taps taps_at(vec2 p) {
     t.solid = bvec4(is_solid(c00), is_solid(c10), is_solid(c01), is_solid(c11));
     t.w = vec4((1.0 - t.f.x) * (1.0 - t.f.y), t.f.x * (1.0 - t.f.y), (1.0 - t.f.x) * t.f.y, t.f.x * t.f.y);
     t.any = !all(t.solid);
-    t.fluid4 = !any(t.solid);
     t.cubic = false;
     if (CUBIC != 0u && t.i0.x >= 1 && t.i0.y >= 1 && t.i0.x + 2 <= pc.W + 1 && t.i0.y + 2 <= pc.H + 1) {
         bool fluid = true;
