@@ -129,17 +129,7 @@ T ghost_tap(const Grid<T>& g, const Plane<T>& x, int axis, int i, int j) {
         return !(g.is_solid(a, b) && g.is_solid(a2, b2));
     };
     auto value = [&](int a, int b) { return x[std::size_t(g.idx(a, b))]; };
-    const T sx = axis == 0 ? T(-1) : T(1), sy = axis == 1 ? T(-1) : T(1);
-    T sum = 0;
-    int n = 0;
-    const int di[4] = {-1, 1, 0, 0}, dj[4] = {0, 0, -1, 1};
-    for (int k = 0; k < 4; ++k)
-        if (kept(i + di[k], j + dj[k])) sum += (k < 2 ? sx : sy) * value(i + di[k], j + dj[k]), ++n;
-    if (n > 0) return sum / T(n);
-    for (int dy : {-1, 1})
-        for (int dx : {-1, 1})
-            if (kept(i + dx, j + dy)) sum += sx * sy * value(i + dx, j + dy), ++n;
-    return n > 0 ? sum / T(n) : T(0);
+    return ghost_mean(i, j, axis == 0 ? T(-1) : T(1), axis == 1 ? T(-1) : T(1), kept, value);
 }
 
 // Whether the 4x4 around (i0, j0) lies in the lattice [lo, hi_i] x [lo, hi_j] and `dropped`

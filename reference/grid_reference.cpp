@@ -34,20 +34,9 @@ Grid<T>::Grid(const GridConfig& cfg)
 template <class T>
 T ghost_value(const Grid<T>& g, PlaneKind kind, const Plane<T>& x, int i, int j) {
     if (!g.is_solid(i, j)) return x[std::size_t(g.idx(i, j))];
-    const T sx = kind == PlaneKind::U ? T(-1) : T(1), sy = kind == PlaneKind::V ? T(-1) : T(1);
     auto fluid = [&](int a, int b) { return a >= 0 && b >= 0 && a <= g.W + 1 && b <= g.H + 1 && !g.is_solid(a, b); };
     auto value = [&](int a, int b) { return x[std::size_t(g.idx(a, b))]; };
-    T sum = 0;
-    int n = 0;
-    for (int d : {-1, 1})   // -x, +x, -y, +y: the GPU's order (ghost_fill.comp)
-        if (fluid(i + d, j)) sum += sx * value(i + d, j), ++n;
-    for (int d : {-1, 1})
-        if (fluid(i, j + d)) sum += sy * value(i, j + d), ++n;
-    if (n > 0) return sum / T(n);
-    for (int dj : {-1, 1})
-        for (int di : {-1, 1})
-            if (fluid(i + di, j + dj)) sum += sx * sy * value(i + di, j + dj), ++n;
-    return n > 0 ? sum / T(n) : T(0);
+    return ghost_mean(i, j, kind == PlaneKind::U ? T(-1) : T(1), kind == PlaneKind::V ? T(-1) : T(1), fluid, value);
 }
 
 namespace {
@@ -238,24 +227,29 @@ bool tap_range(const Grid<T>& g, PlaneKind kind, const Plane<T>& x, std::pair<T,
     return t.any;
 }
 
+// Whether the monotone cubic's 4x4 taps around (i0, j0) (i0 - 1 .. i0 + 2, the same for j) lie in
+// the array and are all fluid.
+template <class T>
+bool cubic_fluid(const Grid<T>& g, int i0, int j0) {
+    if (!(i0 >= 1 && j0 >= 1 && i0 + 2 <= g.W + 1 && j0 + 2 <= g.H + 1)) return false;
+    for (int dj = -1; dj <= 2; ++dj)
+        for (int di = -1; di <= 2; ++di)
+            if (g.is_solid(i0 + di, j0 + dj)) return false;
+    return true;
+}
+
 template <class T>
 T sample_or(const Grid<T>& g, const Plane<T>& src, std::pair<T, T> p, Interpolation interpolation, T fallback) {
     const T x = p.first, y = p.second;
     const int i0 = int(std::floor(x)), j0 = int(std::floor(y));
     const T s = x - T(i0), t = y - T(j0);
-    if (interpolation == Interpolation::MonotoneCubic && i0 >= 1 && j0 >= 1 && i0 + 2 <= g.W + 1 &&
-        j0 + 2 <= g.H + 1) {
-        bool fluid = true;
-        for (int dj = -1; dj <= 2 && fluid; ++dj)
-            for (int di = -1; di <= 2; ++di) fluid = fluid && !g.is_solid(i0 + di, j0 + dj);
-        if (fluid) {
-            T row[4];
-            for (int k = 0; k < 4; ++k) {
-                auto at = [&](int di) { return src[std::size_t(g.idx(i0 + di, j0 - 1 + k))]; };
-                row[k] = hermite(at(-1), at(0), at(1), at(2), s);
-            }
-            return hermite(row[0], row[1], row[2], row[3], t);
+    if (interpolation == Interpolation::MonotoneCubic && cubic_fluid(g, i0, j0)) {
+        T row[4];
+        for (int k = 0; k < 4; ++k) {
+            auto at = [&](int di) { return src[std::size_t(g.idx(i0 + di, j0 - 1 + k))]; };
+            row[k] = hermite(at(-1), at(0), at(1), at(2), s);
         }
+        return hermite(row[0], row[1], row[2], row[3], t);
     }
     // Bilinear over the fluid taps, renormalised (Stam's advect with the solid rule).
     T value = 0, weight = 0;
@@ -276,13 +270,9 @@ T sample_or(const Grid<T>& g, const Plane<T>& src, std::pair<T, T> p, Interpolat
 template <class T>
 T sample_ghosted(const Grid<T>& g, PlaneKind kind, const Plane<T>& src, std::pair<T, T> p, Interpolation interpolation,
                  T fallback) {
-    const int i0 = int(std::floor(p.first)), j0 = int(std::floor(p.second));
-    if (interpolation == Interpolation::MonotoneCubic && i0 >= 1 && j0 >= 1 && i0 + 2 <= g.W + 1 && j0 + 2 <= g.H + 1) {
-        bool fluid = true;
-        for (int dj = -1; dj <= 2 && fluid; ++dj)
-            for (int di = -1; di <= 2; ++di) fluid = fluid && !g.is_solid(i0 + di, j0 + dj);
-        if (fluid) return sample_or(g, src, p, interpolation, fallback);
-    }
+    if (interpolation == Interpolation::MonotoneCubic &&
+        cubic_fluid(g, int(std::floor(p.first)), int(std::floor(p.second))))
+        return sample_or(g, src, p, interpolation, fallback);
     const GhostTaps<T> t = ghost_taps(g, kind, src, p);
     if (!t.any) return fallback;
     return (1 - t.s) * (1 - t.t) * t.value[0] + t.s * (1 - t.t) * t.value[1] + (1 - t.s) * t.t * t.value[2] +

@@ -57,6 +57,26 @@ template <class T>
 void advect(const Grid<T>& g, Plane<T>& dst, const Plane<T>& src, const Plane<T>& u,
             const Plane<T>& v, T dt, const AdvectScheme& scheme, PlaneKind kind = PlaneKind::Scalar);
 
+// The boundary rule's ghost at lattice point (i, j) from its kept neighbours (docs/kernels.md
+// "Advection near solids"), on cells or on MAC faces alike: the mean over the kept edge
+// neighbours, an x neighbour's value times sx and a y neighbour's times sy (-1: the component
+// normal to that face, reflected); with none, over the kept diagonal neighbours times sx sy; 0
+// with neither. The sums run in ghost_fill.comp's order (-x, +x, -y, +y; then (-1,-1), (+1,-1),
+// (-1,+1), (+1,+1)).
+template <class T, class Kept, class Value>
+T ghost_mean(int i, int j, T sx, T sy, Kept kept, Value value) {
+    T sum = 0;
+    int n = 0;
+    const int di[4] = {-1, 1, 0, 0}, dj[4] = {0, 0, -1, 1};
+    for (int k = 0; k < 4; ++k)
+        if (kept(i + di[k], j + dj[k])) sum += (k < 2 ? sx : sy) * value(i + di[k], j + dj[k]), ++n;
+    if (n > 0) return sum / T(n);
+    for (int dy : {-1, 1})
+        for (int dx : {-1, 1})
+            if (kept(i + dx, j + dy)) sum += sx * sy * value(i + dx, j + dy), ++n;
+    return n > 0 ? sum / T(n) : T(0);
+}
+
 // The value the sharper schemes' interpolant reads at cell (i, j): its own at a fluid cell, the
 // boundary rule's ghost at a solid one (the mean over its fluid edge neighbours, the component
 // normal to the shared face reflected; else over its fluid diagonal neighbours, reflected
