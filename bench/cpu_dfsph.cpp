@@ -26,6 +26,7 @@ CpuDfsph::CpuDfsph(const ParticleConfig& cfg, glm::vec2 domain, const sph::Bound
     : cfg_(cfg), domain_(domain), bx_(boundary.x), bv_(boundary.v), bV_(boundary.V) {
     h_ = cfg.h;
     h2_ = cfg.h * cfg.h;
+    inv_h_ = 1.0f / cfg.h;
     wendland_ = cfg.kernel == ParticleKernel::Wendland;
     sigma_ = wendland_ ? 7.0f / (kPi * h2_) : 40.0f / (7.0f * kPi * h2_);
     skin_ = 0.1f * cfg.h;
@@ -45,15 +46,39 @@ CpuDfsph::CpuDfsph(const ParticleConfig& cfg, glm::vec2 domain, const sph::Bound
     }
     origin_ = lo - glm::vec2(h_);
     cells_ = glm::ivec2(glm::ceil((hi - origin_) / h_)) + 2;
+    // The boundary is still: sorted by cell once, its cell ranges kept.
+    const std::size_t ncells = std::size_t(cells_.x) * std::size_t(cells_.y), nb = bx_.size();
+    bcell_start_.assign(ncells + 1, 0);
+    for (glm::vec2 b : bx_) ++bcell_start_[cell_of(b) + 1];
+    for (std::size_t c = 0; c < ncells; ++c) bcell_start_[c + 1] += bcell_start_[c];
+    std::vector<std::uint32_t> fill(bcell_start_.begin(), bcell_start_.end() - 1);
+    std::vector<glm::vec2> sx(nb), sv(nb);
+    std::vector<float> sV(nb);
+    for (std::size_t b = 0; b < nb; ++b) {
+        const std::uint32_t k = fill[cell_of(bx_[b])]++;
+        sx[k] = bx_[b];
+        sv[k] = bv_[b];
+        sV[k] = bV_[b];
+    }
+    bx_ = std::move(sx);
+    bv_ = std::move(sv);
+    bV_ = std::move(sV);
+}
+
+std::size_t CpuDfsph::cell_of(glm::vec2 p) const {
+    const glm::ivec2 c = glm::clamp(glm::ivec2(glm::floor((p - origin_) / h_)), glm::ivec2(0), cells_ - 1);
+    return std::size_t(c.y) * std::size_t(cells_.x) + std::size_t(c.x);
 }
 
 void CpuDfsph::add(const std::vector<sph::NewParticle>& particles) {
     for (const sph::NewParticle& q : particles) {
+        id.push_back(std::uint32_t(id.size()));
         x.push_back(glm::vec2(q.x));
         v.push_back(glm::vec2(q.v));
         m.push_back(float(q.m));
         fluid.push_back(std::uint32_t(q.fluid));
         V0.push_back(float(q.m) / rest_density_[std::size_t(q.fluid)]);
+        inv_rho0_.push_back(1.0f / rest_density_[std::size_t(q.fluid)]);
         theta.push_back(1.0f);
         D.push_back(0.0f);
         kappa.push_back(0.0f);
@@ -68,117 +93,200 @@ float CpuDfsph::max_speed() const {
     return s;
 }
 
-float CpuDfsph::W(float r) const {
-    const float q = r / h_;
-    if (q >= 1.0f) return 0.0f;
-    const float t = 1.0f - q;
-    if (wendland_) return sigma_ * t * t * t * t * (1.0f + 4.0f * q);
-    return q <= 0.5f ? sigma_ * (6.0f * q * q * q - 6.0f * q * q + 1.0f) : 2.0f * sigma_ * t * t * t;
+// W(r) and dW/dr / r (grad W = that times the offset), without a branch on the cubic's two
+// pieces: a lattice's nearest neighbours sit at q = 1/2, so the branch would be a coin toss.
+inline void CpuDfsph::kernel(float r, float& w, float& dw_r) const {
+    const float q = r * inv_h_, t = 1.0f - q;
+    if (wendland_) {
+        const float t3 = t * t * t;
+        w = sigma_ * t3 * t * (1.0f + 4.0f * q);
+        dw_r = -20.0f * sigma_ * inv_h_ * inv_h_ * t3;
+        return;
+    }
+    const bool inner = q <= 0.5f;
+    const float w_in = sigma_ * (6.0f * q * q * q - 6.0f * q * q + 1.0f), w_out = 2.0f * sigma_ * t * t * t;
+    const float d_in = sigma_ * inv_h_ * inv_h_ * (18.0f * q - 12.0f);
+    const float d_out = r > 0.0f ? -6.0f * sigma_ * inv_h_ * t * t / r : 0.0f;
+    w = inner ? w_in : w_out;
+    dw_r = inner ? d_in : d_out;
 }
 
-float CpuDfsph::dW(float r) const {
-    const float q = r / h_;
-    if (q >= 1.0f) return 0.0f;
-    const float t = 1.0f - q;
-    if (wendland_) return -20.0f * sigma_ / h_ * q * t * t * t;
-    return q <= 0.5f ? sigma_ / h_ * (18.0f * q * q - 12.0f * q) : -6.0f * sigma_ / h_ * t * t;
+template <class T>
+void CpuDfsph::permute(std::vector<T>& a) const {
+    std::vector<T> sorted(a.size());
+    for (std::size_t i = 0; i < a.size(); ++i) sorted[i] = a[order_[i]];
+    a.swap(sorted);
 }
 
 void CpuDfsph::lists() {
-    const std::size_t n = x.size(), nbnd = bx_.size();
+    const std::size_t n = x.size();
     const std::size_t ncells = std::size_t(cells_.x) * std::size_t(cells_.y);
-    auto cell_of = [&](glm::vec2 p) {
-        const glm::ivec2 c = glm::clamp(glm::ivec2(glm::floor((p - origin_) / h_)), glm::ivec2(0), cells_ - 1);
-        return std::size_t(c.y) * std::size_t(cells_.x) + std::size_t(c.x);
-    };
-    // Counting sort of fluid and boundary particles together.
+    // Counting sort of the fluid particles by cell, the particles' own data moved with them
+    // (every per-slot array the next substeps read), so a cell's particles are one range.
     cell_start_.assign(ncells + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of(x[i]) + 1];
-    for (std::size_t b = 0; b < nbnd; ++b) ++cell_start_[cell_of(bx_[b]) + 1];
+    cell_key_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        cell_key_[i] = std::uint32_t(cell_of(x[i]));
+        ++cell_start_[cell_key_[i] + 1];
+    }
     for (std::size_t c = 0; c < ncells; ++c) cell_start_[c + 1] += cell_start_[c];
     cell_fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
-    sorted_.resize(n + nbnd);
-    for (std::size_t i = 0; i < n; ++i) sorted_[cell_fill_[cell_of(x[i])]++] = std::uint32_t(i);
-    for (std::size_t b = 0; b < nbnd; ++b) sorted_[cell_fill_[cell_of(bx_[b])]++] = std::uint32_t(n + b);
+    order_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) order_[cell_fill_[cell_key_[i]]++] = std::uint32_t(i);
+    permute(x);
+    permute(v);
+    permute(m);
+    permute(V0);
+    permute(inv_rho0_);
+    permute(kappa);
+    permute(kappa_v);
+    permute(fluid);
+    permute(id);
+    if (dv_wall_.size() == n) permute(dv_wall_);
 
-    nf_start_.assign(n + 1, 0);
+    fp_start_.assign(n + 1, 0);
     nb_start_.assign(n + 1, 0);
-    nf_j_.clear();
-    nf_g_.clear();
-    nf_w_.clear();
+    fp_j_.clear();
+    fp_g_.clear();
+    fp_w_.clear();
     nb_b_.clear();
     nb_g_.clear();
     nb_w_.clear();
-    theta.assign(n, 0.0f);
-    D.assign(n, 0.0f);
+    // Each fluid pair once, as (i, j > i) in the sorted order: i's own cell after i, the next
+    // cell of its row, and the three cells of the row above (the cells before i's hold the
+    // pairs their own particles list). The pair's kernel value and gradient serve both ends
+    // (W_ji = W_ij, grad W_ji = -grad W_ij), so j's sums are scattered from i's loop.
+    float w0, dw0;
+    kernel(0.0f, w0, dw0);   // at r = 0 the gradient is 0 (the offset is)
+    std::vector<glm::vec2>& gf = scratch_v_;
+    gf.assign(n, glm::vec2(0.0f));
+    dk_.assign(n, 0.0f);   // here: sum_j V0_j |grad W_ij|^2 / rho0_j
+    for (std::size_t i = 0; i < n; ++i) theta[i] = V0[i] * w0;
+    candidates_.resize(n + bx_.size());
     for (std::size_t i = 0; i < n; ++i) {
         const glm::vec2 xi = x[i];
-        const glm::ivec2 c = glm::clamp(glm::ivec2(glm::floor((xi - origin_) / h_)), glm::ivec2(0), cells_ - 1);
-        float th = V0[i] * W(0.0f), sum = 0.0f;
-        glm::vec2 gf(0.0f), gb(0.0f);
-        for (int cy = std::max(0, c.y - 1); cy <= std::min(cells_.y - 1, c.y + 1); ++cy) {
-            // The three cells of a row are one contiguous range of the sort.
-            const std::size_t row = std::size_t(cy) * std::size_t(cells_.x);
-            const std::uint32_t begin = cell_start_[row + std::size_t(std::max(0, c.x - 1))];
-            const std::uint32_t end = cell_start_[row + std::size_t(std::min(cells_.x - 1, c.x + 1)) + 1];
+        const float V0i = V0[i], inv_rho_i = inv_rho0_[i];
+        const std::size_t key = cell_key_[order_[i]];
+        const int cx = int(key % std::size_t(cells_.x)), cy = int(key / std::size_t(cells_.x));
+        const std::size_t row = std::size_t(cy) * std::size_t(cells_.x);
+        // The candidates within h, gathered without a branch per candidate.
+        std::uint32_t count = 0;
+        auto gather = [&](std::uint32_t begin, std::uint32_t end) {
             for (std::uint32_t k = begin; k < end; ++k) {
-                const std::uint32_t s = sorted_[k];
-                if (s < n) {
-                    if (s == i) continue;
-                    const glm::vec2 d = xi - x[s];
-                    const float r2 = glm::dot(d, d);
-                    if (r2 >= h2_) continue;
-                    const float r = std::sqrt(r2), w = W(r);
-                    const glm::vec2 g = r > 0.0f ? (dW(r) / r) * d : glm::vec2(0.0f);
-                    nf_j_.push_back(s);
-                    nf_g_.push_back(g);
-                    nf_w_.push_back(w);
-                    th += V0[s] * w;
-                    gf += V0[s] * g;
-                    sum += V0[s] * glm::dot(g, g) / rest_density_[fluid[s]];
-                } else {
-                    const std::size_t b = s - n;
-                    const glm::vec2 d = xi - bx_[b];
-                    const float r2 = glm::dot(d, d);
-                    if (r2 >= h2_) continue;
-                    const float r = std::sqrt(r2), w = W(r);
-                    const glm::vec2 g = r > 0.0f ? (dW(r) / r) * d : glm::vec2(0.0f);
-                    nb_b_.push_back(std::uint32_t(b));
-                    nb_g_.push_back(g);
-                    nb_w_.push_back(w);
-                    th += bV_[b] * w;
-                    gb += bV_[b] * g;
-                }
+                const glm::vec2 d = xi - x[k];
+                candidates_[count] = k;
+                count += glm::dot(d, d) < h2_ ? 1u : 0u;
+            }
+        };
+        gather(std::uint32_t(i + 1), cell_start_[row + std::size_t(std::min(cells_.x - 1, cx + 1)) + 1]);
+        if (cy + 1 < cells_.y) {
+            const std::size_t up = row + std::size_t(cells_.x);
+            gather(cell_start_[up + std::size_t(std::max(0, cx - 1))], cell_start_[up + std::size_t(std::min(cells_.x - 1, cx + 1)) + 1]);
+        }
+        float th = 0.0f, sum = 0.0f;
+        glm::vec2 gfi(0.0f), gb(0.0f);
+        for (std::uint32_t q = 0; q < count; ++q) {
+            const std::uint32_t s = candidates_[q];
+            const glm::vec2 d = xi - x[s];
+            float w, dw_r;
+            kernel(std::sqrt(glm::dot(d, d)), w, dw_r);
+            const glm::vec2 g = dw_r * d;
+            fp_j_.push_back(s);
+            fp_g_.push_back(g);
+            fp_w_.push_back(w);
+            const float V0j = V0[s], gg = glm::dot(g, g);
+            th += V0j * w;
+            theta[s] += V0i * w;
+            gfi += V0j * g;
+            gf[s] -= V0i * g;
+            sum += V0j * gg * inv_rho0_[s];
+            dk_[s] += V0i * gg * inv_rho_i;
+        }
+        // The boundary particles of the 3 x 3 cells (they are not fluid: no half).
+        count = 0;
+        for (int y = std::max(0, cy - 1); y <= std::min(cells_.y - 1, cy + 1); ++y) {
+            const std::size_t r0 = std::size_t(y) * std::size_t(cells_.x);
+            const std::uint32_t begin = bcell_start_[r0 + std::size_t(std::max(0, cx - 1))];
+            const std::uint32_t end = bcell_start_[r0 + std::size_t(std::min(cells_.x - 1, cx + 1)) + 1];
+            for (std::uint32_t k = begin; k < end; ++k) {
+                const glm::vec2 d = xi - bx_[k];
+                candidates_[count] = k;
+                count += glm::dot(d, d) < h2_ ? 1u : 0u;
             }
         }
-        nf_start_[i + 1] = std::uint32_t(nf_j_.size());
+        for (std::uint32_t q = 0; q < count; ++q) {
+            const std::uint32_t b = candidates_[q];
+            const glm::vec2 d = xi - bx_[b];
+            float w, dw_r;
+            kernel(std::sqrt(glm::dot(d, d)), w, dw_r);
+            const glm::vec2 g = dw_r * d;
+            nb_b_.push_back(b);
+            nb_g_.push_back(g);
+            nb_w_.push_back(w);
+            th += bV_[b] * w;
+            gb += bV_[b] * g;
+        }
+        fp_start_[i + 1] = std::uint32_t(fp_j_.size());
         nb_start_[i + 1] = std::uint32_t(nb_b_.size());
-        theta[i] = th;
-        const float d = glm::dot(gf + gamma_ * gb, gf + gb) / rest_density_[fluid[i]] + V0[i] * sum;
+        theta[i] += th;
+        gf[i] += gfi;
+        dk_[i] += sum;
+        // i's sums are complete: every j < i has scattered into them already.
+        const glm::vec2 gi = gf[i];
+        const float d = glm::dot(gi + gamma_ * gb, gi + gb) * inv_rho_i + V0i * dk_[i];
         D[i] = std::max(d, d_floor_);
     }
     valid_ = true;
 }
 
-float CpuDfsph::divergence(std::size_t i) const {
-    float d = 0.0f;
-    for (std::uint32_t q = nf_start_[i]; q < nf_start_[i + 1]; ++q) d += V0[nf_j_[q]] * glm::dot(v[i] - v[nf_j_[q]], nf_g_[q]);
-    for (std::uint32_t q = nb_start_[i]; q < nb_start_[i + 1]; ++q) d += bV_[nb_b_[q]] * glm::dot(v[i] - bv_[nb_b_[q]], nb_g_[q]);
-    return d;
+// The two sweeps every solve iteration makes, on raw pointers: with the vectors' own, the
+// compiler reloads their data pointers after every scattered store.
+void CpuDfsph::divergences(std::vector<float>& out) const {
+    const std::size_t n = x.size();
+    out.assign(n, 0.0f);
+    float* __restrict d = out.data();
+    const glm::vec2* __restrict vel = v.data();
+    const float* __restrict V = V0.data();
+    const std::uint32_t *__restrict start = fp_start_.data(), *__restrict js = fp_j_.data();
+    const glm::vec2* __restrict grad = fp_g_.data();
+    for (std::size_t i = 0; i < n; ++i) {
+        const glm::vec2 vi = vel[i];
+        const float V0i = V[i];
+        float di = 0.0f;
+        for (std::uint32_t q = start[i], e = start[i + 1]; q < e; ++q) {
+            const std::uint32_t j = js[q];
+            const float t = glm::dot(vi - vel[j], grad[q]);   // (v_j - v_i) . grad W_ji alike
+            di += V[j] * t;
+            d[j] += V0i * t;
+        }
+        for (std::uint32_t q = nb_start_[i]; q < nb_start_[i + 1]; ++q) di += bV_[nb_b_[q]] * glm::dot(vi - bv_[nb_b_[q]], nb_g_[q]);
+        d[i] += di;
+    }
 }
 
-void CpuDfsph::apply(const std::vector<float>& k, float dt) {
-    // Every change from the same v: a depends on k only.
+void CpuDfsph::apply(const std::vector<float>& kappa_change, float dt) {
+    // Every change from the same k (Jacobi): the accelerations depend on k only, so each pair
+    // changes both ends' velocities at once.
     const std::size_t n = x.size();
+    glm::vec2* __restrict vel = v.data();
+    glm::vec2* __restrict wall = dv_wall_.data();
+    const float *__restrict k = kappa_change.data(), *__restrict V = V0.data(), *__restrict inv_rho = inv_rho0_.data();
+    const std::uint32_t *__restrict start = fp_start_.data(), *__restrict js = fp_j_.data();
+    const glm::vec2* __restrict grad = fp_g_.data();
     for (std::size_t i = 0; i < n; ++i) {
-        const float ki = k[i];
+        const float ki = k[i], V0i = dt * V[i];
         glm::vec2 a(0.0f), aw(0.0f);
-        for (std::uint32_t q = nf_start_[i]; q < nf_start_[i + 1]; ++q) a -= V0[nf_j_[q]] * (ki + k[nf_j_[q]]) * nf_g_[q];
+        for (std::uint32_t q = start[i], e = start[i + 1]; q < e; ++q) {
+            const std::uint32_t j = js[q];
+            const glm::vec2 f = (ki + k[j]) * grad[q];
+            a -= V[j] * f;
+            vel[j] += (V0i * inv_rho[j]) * f;
+        }
         if (ki != 0.0f)
             for (std::uint32_t q = nb_start_[i]; q < nb_start_[i + 1]; ++q) aw -= gamma_ * ki * bV_[nb_b_[q]] * nb_g_[q];
-        const float inv = dt / rest_density_[fluid[i]];
-        v[i] += inv * (a + aw);
-        dv_wall_[i] += inv * aw;
+        const float inv = dt * inv_rho[i];
+        vel[i] += inv * (a + aw);
+        wall[i] += inv * aw;
     }
 }
 
@@ -187,10 +295,10 @@ void CpuDfsph::solve(bool divergence_solve, float dt) {
     std::vector<float>& k = divergence_solve ? kappa_v : kappa;
     for (float& ki : k) ki *= 0.5f;   // the warm start
     apply(k, dt);
-    dk_.assign(n, 0.0f);
     for (int it = 0; it < cfg_.iterations; ++it) {
+        divergences(div_);
         for (std::size_t i = 0; i < n; ++i) {
-            float d = divergence(i), total;
+            float d = div_[i], total;
             if (divergence_solve) {
                 if (theta[i] < theta_free_) d = std::min(d, 0.0f);
                 total = std::max(k[i] + omega_ * d / (dt * D[i]), 0.0f);
@@ -199,8 +307,8 @@ void CpuDfsph::solve(bool divergence_solve, float dt) {
                 total = std::max(k[i] + omega_ * e / (dt * dt * D[i]), 0.0f);
             }
             dk_[i] = total - k[i];
+            k[i] = total;
         }
-        for (std::size_t i = 0; i < n; ++i) k[i] += dk_[i];
         apply(dk_, dt);
     }
 }
@@ -229,19 +337,23 @@ void CpuDfsph::substep(float dt) {
     const glm::vec2 g = cfg_.gravity;
     if (viscous_) {
         scratch_v_ = v;
+        std::vector<glm::vec2>& a = acc_;
+        a.assign(n, g);
         for (std::size_t i = 0; i < n; ++i) {
-            glm::vec2 a = g;
             const float mu_i = viscosity_[fluid[i]], rho_i = rest_density_[fluid[i]] * theta[i];
-            for (std::uint32_t q = nf_start_[i]; q < nf_start_[i + 1]; ++q) {
-                const std::uint32_t j = nf_j_[q];
+            for (std::uint32_t q = fp_start_[i]; q < fp_start_[i + 1]; ++q) {
+                const std::uint32_t j = fp_j_[q];
                 const float mu = mu_i + viscosity_[fluid[j]];
                 if (mu <= 0.0f) continue;
                 const glm::vec2 d = x[i] - x[j];
                 const float rho_j = rest_density_[fluid[j]] * theta[j];
-                a += m[j] * mu / (rho_i * rho_j) * glm::dot(d, nf_g_[q]) / (glm::dot(d, d) + eta2_) * (scratch_v_[i] - scratch_v_[j]);
+                // Symmetric in i and j but for the mass: a_j gets m_i times the opposite sign.
+                const glm::vec2 f = mu / (rho_i * rho_j) * glm::dot(d, fp_g_[q]) / (glm::dot(d, d) + eta2_) * (scratch_v_[i] - scratch_v_[j]);
+                a[i] += m[j] * f;
+                a[j] -= m[i] * f;
             }
-            v[i] += dt * a;
         }
+        for (std::size_t i = 0; i < n; ++i) v[i] += dt * a[i];
     } else {
         for (glm::vec2& u : v) u += dt * g;
     }
@@ -256,14 +368,20 @@ void CpuDfsph::substep(float dt) {
 
     // XSPH (Jacobi, from the solved velocities), then Coulomb friction against the boundary.
     scratch_v_ = v;
+    std::vector<glm::vec2>& sum = acc_;
+    sum.assign(n, glm::vec2(0.0f));
+    for (std::size_t i = 0; i < n; ++i) {
+        const float wi = V0[i] / theta[i];
+        for (std::uint32_t q = fp_start_[i]; q < fp_start_[i + 1]; ++q) {
+            const std::uint32_t j = fp_j_[q];
+            const glm::vec2 u = fp_w_[q] * (scratch_v_[j] - scratch_v_[i]);
+            sum[i] += V0[j] / theta[j] * u;
+            sum[j] -= wi * u;
+        }
+    }
     const float c = cfg_.xsph, mu_f = cfg_.friction;
     for (std::size_t i = 0; i < n; ++i) {
-        glm::vec2 sum(0.0f);
-        for (std::uint32_t q = nf_start_[i]; q < nf_start_[i + 1]; ++q) {
-            const std::uint32_t j = nf_j_[q];
-            sum += V0[j] / theta[j] * nf_w_[q] * (scratch_v_[j] - scratch_v_[i]);
-        }
-        glm::vec2 vi = scratch_v_[i] + c * sum;
+        glm::vec2 vi = scratch_v_[i] + c * sum[i];
         const float dn = glm::length(dv_wall_[i]);
         if (mu_f > 0.0f && dn > 0.0f) {
             glm::vec2 vb(0.0f);

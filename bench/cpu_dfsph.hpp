@@ -8,11 +8,15 @@
 // divergence solve, XSPH and Coulomb wall friction against the substep's boundary impulse. The
 // boundary particles are the engine's (sph::boundary_particles), still.
 //
-// Plain and efficient: structure of arrays; fluid and boundary particles binned into one
-// uniform cell list of cell size h by counting sort; each particle's neighbours (index, kernel
-// gradient, kernel value) stored once per list build in flat arrays and reused by every
-// iteration of both solves, as the GPU's neighbour lists are. Particles keep their slots (no
-// reordering: a dam break's lattice order stays local enough over its first second).
+// Plain and efficient, on one core: structure of arrays; at each list build the fluid particles
+// are sorted by cell (a uniform grid of cell size h, counting sort), their data moved with them,
+// so a cell's particles are one contiguous range; the still boundary particles are sorted by
+// cell once. Each fluid pair is found and stored once, as (i, j > i) from a half stencil (i's
+// cell after i, the next cell of its row, the three cells above), with its kernel gradient and
+// value, and every sum over neighbours scatters to both ends (grad W_ji = -grad W_ij); the lists
+// are reused by every iteration of both solves. The GPU's lists hold each pair twice, once in
+// each particle's own list (a GPU thread cannot scatter without atomics): the same sums, in
+// another order.
 #include <cstdint>
 #include <vector>
 
@@ -36,7 +40,9 @@ public:
     // Largest |v| over the particles now (the step rule's speed).
     float max_speed() const;
 
-    // Per particle slot.
+    // Per particle slot. Each list build sorts the particles by cell, so a slot's particle
+    // changes: id[slot] is its index in the order add() took them.
+    std::vector<std::uint32_t> id;
     std::vector<glm::vec2> x, v;
     std::vector<float> m, V0, theta, D, kappa, kappa_v;
     std::vector<std::uint32_t> fluid;
@@ -45,14 +51,16 @@ private:
     void lists();
     void solve(bool divergence, float dt);
     void apply(const std::vector<float>& k, float dt);
-    float divergence(std::size_t i) const;
-    float W(float r) const;
-    float dW(float r) const;   // dW/dr
+    void divergences(std::vector<float>& d) const;
+    void kernel(float r, float& w, float& dw_r) const;   // W(r) and dW/dr / r
+    std::size_t cell_of(glm::vec2 p) const;
+    template <class T>
+    void permute(std::vector<T>& a) const;   // a[i] = a[order_[i]]
     void clamp(glm::vec2& xi, glm::vec2& vi) const;
 
     ParticleConfig cfg_;
     glm::vec2 domain_;
-    float h_, h2_, sigma_, skin_, eta2_, d_floor_;
+    float h_, h2_, inv_h_, sigma_, skin_, eta2_, d_floor_;
     bool wendland_ = false, viscous_ = false;
     // The paper's knobs as the engine sets them (reference::sph::DfsphParams's defaults).
     float omega_ = 0.5f, gamma_ = 1.0f, theta_free_ = 0.95f;
@@ -65,16 +73,21 @@ private:
     // The cell list over the domain and the boundary layers around it.
     glm::vec2 origin_{0.0f};
     glm::ivec2 cells_{1, 1};
-    std::vector<std::uint32_t> cell_start_, cell_fill_, sorted_;   // sorted_: fluid slots, boundary as n + b
+    // Fluid: the cell ranges of the slots (sorted by cell at each list build), each slot's cell
+    // before the sort and the sort's order (new slot -> old); boundary: sorted once, its ranges.
+    std::vector<std::uint32_t> cell_start_, cell_fill_, cell_key_, order_, bcell_start_;
+    std::vector<std::uint32_t> candidates_;
 
-    // Neighbours of particle i: fluid [nf_start_[i], nf_start_[i + 1]), boundary likewise.
-    std::vector<std::uint32_t> nf_start_, nf_j_, nb_start_, nb_b_;
-    std::vector<glm::vec2> nf_g_, nb_g_;
-    std::vector<float> nf_w_, nb_w_;
+    // The fluid pairs (i, j) with j > i: [fp_start_[i], fp_start_[i + 1]), each pair once with
+    // grad W_ij (= -grad W_ji) and W_ij; the boundary neighbours of i: [nb_start_[i], nb_start_[i + 1]).
+    std::vector<std::uint32_t> fp_start_, fp_j_, nb_start_, nb_b_;
+    std::vector<glm::vec2> fp_g_, nb_g_;
+    std::vector<float> fp_w_, nb_w_;
     bool valid_ = false;
 
-    std::vector<glm::vec2> dv_wall_, scratch_v_;
-    std::vector<float> dk_;
+    std::vector<float> inv_rho0_;   // 1 / rest density, per slot
+    std::vector<glm::vec2> dv_wall_, scratch_v_, acc_;
+    std::vector<float> dk_, div_;
 };
 
 }  // namespace slosh::bench

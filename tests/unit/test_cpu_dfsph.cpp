@@ -74,9 +74,10 @@ std::vector<sph::NewParticle> particles(const ParticleConfig& c, std::mt19937& r
 
 // Float against double, as the GPU's test of the same substeps (tests/gpu/test_sph_dfsph.cpp):
 // theta's rounding (a few ulps of ~15 terms near 1) becomes stiffness errors of a few 1e-6 of
-// max kappa, velocities ~1e-5 m/s per substep. Measured (this machine's CPU, 2026-12-16) over
-// the four variants and three substeps: x <= 9.4e-8 m, v <= 1.2e-5 m/s, theta <= 2.6e-6, kappa
-// <= 6.8e-6 of max kappa; the bounds are the GPU test's (5-10x that).
+// max kappa, velocities ~1e-5 m/s per substep. Measured (this machine's CPU, 2026-12-17, the
+// baseline sorted by cell with each pair once) over the four variants and three substeps:
+// x <= 9.5e-8 m, v <= 1.0e-5 m/s, theta <= 2.6e-6, kappa <= 6.2e-6 of max kappa; the bounds are
+// the GPU test's (5-10x that).
 TEST_CASE("the CPU dfsph baseline matches the double reference particle by particle", "[sph][dfsph][cpu]") {
     const float viscosity = GENERATE(0.0f, 2.0f);
     const float mu_f = GENERATE(0.0f, 0.4f);
@@ -109,12 +110,19 @@ TEST_CASE("the CPU dfsph baseline matches the double reference particle by parti
             dv_max = std::max(dv_max, glm::length(P.a[i]) * dt);
             pressed += S.kappa[i] > 0;
         }
-        for (std::size_t i = 0; i < n; ++i) {
-            worst_x = std::max(worst_x, glm::length(glm::dvec2(cpu.x[i]) - P.x[i]));
-            worst_v = std::max(worst_v, glm::length(glm::dvec2(cpu.v[i]) - P.v[i]));
-            worst_theta = std::max(worst_theta, std::abs(double(cpu.theta[i]) - S.theta[i]));
-            worst_k = std::max(worst_k, std::abs(double(cpu.kappa[i]) - S.kappa[i]) / k_max);
+        // The baseline sorts its particles by cell: slot s holds the particle added as id[s].
+        REQUIRE(cpu.size() == n);
+        std::vector<int> seen(n, 0);
+        for (std::size_t s = 0; s < n; ++s) {
+            const std::size_t i = cpu.id[s];
+            REQUIRE(i < n);
+            ++seen[i];
+            worst_x = std::max(worst_x, glm::length(glm::dvec2(cpu.x[s]) - P.x[i]));
+            worst_v = std::max(worst_v, glm::length(glm::dvec2(cpu.v[s]) - P.v[i]));
+            worst_theta = std::max(worst_theta, std::abs(double(cpu.theta[s]) - S.theta[i]));
+            worst_k = std::max(worst_k, std::abs(double(cpu.kappa[s]) - S.kappa[i]) / k_max);
         }
+        CHECK(std::count(seen.begin(), seen.end(), 1) == std::ptrdiff_t(n));   // a permutation
         INFO("substep " << step << ": " << n << " particles, " << B.size() << " boundary particles, viscosity "
                         << viscosity << ", mu_f " << mu_f << ", " << pressed << " with kappa > 0, max kappa " << k_max
                         << ", max |dv| " << dv_max << " m/s");
