@@ -61,19 +61,20 @@ struct Knobs {
     float tolerance = 0.0f;  // grid.pressure_tolerance (0: the fixed count)
     Backtrace backtrace = Backtrace::Euler;
     VelocityStep split = VelocityStep::Stam;   // grid.velocity_step
+    float diffusion_tolerance = 0.0f;          // grid.diffusion_tolerance (0: diffusion_iterations sweeps)
 };
 
 Knobs stam_knobs() {
     GridConfig g;
     apply_grid_preset(g, GridPreset::Stam2003);
     return {g.solver, g.pressure_iterations, g.pressure_warm_start, g.diffusion_iterations, g.advection, g.interpolation, false,
-            g.pressure_tolerance, g.backtrace, g.velocity_step};
+            g.pressure_tolerance, g.backtrace, g.velocity_step, g.diffusion_tolerance};
 }
 
 Knobs default_knobs() {
     const GridConfig g;
     return {g.solver, g.pressure_iterations, g.pressure_warm_start, g.diffusion_iterations, g.advection, g.interpolation, false,
-            g.pressure_tolerance, g.backtrace, g.velocity_step};
+            g.pressure_tolerance, g.backtrace, g.velocity_step, g.diffusion_tolerance};
 }
 
 void apply(const Knobs& k, GridConfig& g) {
@@ -86,6 +87,7 @@ void apply(const Knobs& k, GridConfig& g) {
     g.pressure_tolerance = k.tolerance;
     g.backtrace = k.backtrace;
     g.velocity_step = k.split;
+    g.diffusion_tolerance = k.diffusion_tolerance;
     for (DyeLayer& l : g.layers) l.conserve = k.conserve;
 }
 
@@ -93,7 +95,7 @@ bool same(const Knobs& a, const Knobs& b) {
     return a.solver == b.solver && a.iterations == b.iterations && a.warm == b.warm &&
            a.diffusion_iterations == b.diffusion_iterations && a.advection == b.advection &&
            a.interpolation == b.interpolation && a.conserve == b.conserve && a.tolerance == b.tolerance &&
-           a.backtrace == b.backtrace && a.split == b.split;
+           a.backtrace == b.backtrace && a.split == b.split && a.diffusion_tolerance == b.diffusion_tolerance;
 }
 
 const char* solver_name(Solver s) {
@@ -110,12 +112,14 @@ json knobs_json(const Knobs& k) {
             {"advection", advection_name(k.advection)}, {"interpolation", interpolation_name(k.interpolation)},
             {"conserve", k.conserve},              {"pressure_tolerance", k.tolerance},
             {"backtrace", k.backtrace == Backtrace::Rk2 ? "rk2" : "euler"},
-            {"velocity_step", k.split == VelocityStep::Reflection ? "reflection" : "stam"}};
+            {"velocity_step", k.split == VelocityStep::Reflection ? "reflection" : "stam"},
+            {"diffusion_tolerance", k.diffusion_tolerance}};
 }
 
 std::string label(const Knobs& k) {
     return std::string(solver_name(k.solver)) + " " + std::to_string(k.iterations) + (k.warm ? " warm" : " cold") +
-           " d" + std::to_string(k.diffusion_iterations) + " " + advection_name(k.advection) + " " +
+           " d" + std::to_string(k.diffusion_iterations) + (k.diffusion_tolerance > 0 ? " auto " : " ") +
+           advection_name(k.advection) + " " +
            interpolation_name(k.interpolation) + (k.conserve ? " conserve" : "") +
            (k.tolerance > 0 ? " tol " + std::to_string(k.tolerance).substr(0, 6) : "") +
            (k.backtrace == Backtrace::Rk2 ? " rk2" : "") + (k.split == VelocityStep::Reflection ? " reflection" : "");
@@ -478,7 +482,8 @@ bool is_knobs(const json& r, const Knobs& k) {
            r["advection"] == advection_name(k.advection) && r["interpolation"] == interpolation_name(k.interpolation) &&
            r["conserve"] == k.conserve && r["pressure_tolerance"] == k.tolerance &&
            r["backtrace"] == (k.backtrace == Backtrace::Rk2 ? "rk2" : "euler") &&
-           r["velocity_step"] == (k.split == VelocityStep::Reflection ? "reflection" : "stam");
+           r["velocity_step"] == (k.split == VelocityStep::Reflection ? "reflection" : "stam") &&
+           r["diffusion_tolerance"] == k.diffusion_tolerance;
 }
 
 // Adds to each row its error, GPU ms and dispatches as ratios to the Stam row of the same
@@ -537,7 +542,8 @@ json default_scene_cost(const AccuracyBenchOptions& o) {
             knobs[k] = {{"solver", solver_name(g.solver)},       {"pressure_iterations", g.pressure_iterations},
                         {"pressure_warm_start", g.pressure_warm_start}, {"diffusion_iterations", g.diffusion_iterations},
                         {"advection", advection_name(g.advection)}, {"interpolation", interpolation_name(g.interpolation)},
-                        {"velocity_step", g.velocity_step == VelocityStep::Reflection ? "reflection" : "stam"}};
+                        {"velocity_step", g.velocity_step == VelocityStep::Reflection ? "reflection" : "stam"},
+                        {"diffusion_tolerance", g.diffusion_tolerance}};
             const std::unique_ptr<Simulation> sim = profiled_simulation(scene, o.device);
             for (int f = 0; f < o.frames; ++f) sim->advance(false);
             sim->finish();

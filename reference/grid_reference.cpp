@@ -535,16 +535,18 @@ void GridSolver<T>::step() {
         Plane<T>* warm_second = cfg_.pressure_warm_start ? &pressure[1] : nullptr;
         const AdvectScheme scheme{cfg_.advection_of_velocity(), cfg_.interpolation, cfg_.backtrace};
         if (mac)
-            mac_vel_step<T>(g_, u, v, T(cfg_.viscosity), dt_, cfg_.diffusion_iterations, cfg_.pressure_iterations,
+            mac_vel_step<T>(g_, u, v, T(cfg_.viscosity), dt_, cfg_.diffusion_sweeps(cfg_.viscosity, double(dt_)), cfg_.pressure_iterations,
                             cfg_.solver, warm_first, warm_second, scheme, cfg_.pressure_refinements, cfg_.velocity_step);
         else
-            vel_step<T>(g_, u, v, T(cfg_.viscosity), dt_, cfg_.diffusion_iterations, cfg_.pressure_iterations,
+            vel_step<T>(g_, u, v, T(cfg_.viscosity), dt_, cfg_.diffusion_sweeps(cfg_.viscosity, double(dt_)), cfg_.pressure_iterations,
                         cfg_.solver, warm_first, warm_second, scheme, cfg_.velocity_step);
     }
     // 3. Density step per layer, advected by the new velocity with the layer's own scheme and
-    //    interpolant (grid.layers[i].advection, .interpolation; the grid's when unset).
+    //    interpolant (grid.layers[i].advection, .interpolation; the grid's when unset); every
+    //    layer diffused with the sweeps of the engine's one dye pass.
+    const int dye_sweeps = cfg_.dye_diffusion_sweeps(double(dt_));
     for (std::size_t l = 0; l < dye.size(); ++l)
-        (mac ? mac_dens_step<T> : dens_step<T>)(g_, dye[l], u, v, T(cfg_.layers[l].diffusion), dt_, cfg_.diffusion_iterations,
+        (mac ? mac_dens_step<T> : dens_step<T>)(g_, dye[l], u, v, T(cfg_.layers[l].diffusion), dt_, dye_sweeps,
                   cfg_.solver, moving_, AdvectScheme{cfg_.advection_of_layer(l), cfg_.interpolation_of_layer(l), cfg_.backtrace},
                   cfg_.layers[l].conserve);
     ++steps_;

@@ -197,7 +197,7 @@ TEST_CASE("bad input gives an error naming file, key path, value and allowed ran
         {"a non-integer for an integer", R"({"time": {"steps_per_frame": 2.5}})",
          {"time.steps_per_frame: expected an integer, got number 2.5", "allowed: an integer in [1, 1000]"}},
         {"an unknown grid key", grid_scene(R"("foo": 1)"),
-         {"grid.foo: unknown key; allowed: size, cell_size, viscosity, solver, diffusion_iterations, "
+         {"grid.foo: unknown key; allowed: size, cell_size, viscosity, solver, diffusion_iterations, diffusion_tolerance, "
           "pressure_iterations, pressure_warm_start, pressure_tolerance, pressure_refinements, advection, velocity_advection, interpolation, "
           "backtrace, layout, velocity_step, initial_u, initial_v, layers, obstacles, emitters, splats, preset"}},
         {"an unknown top-level key", R"({"gird": {}})",

@@ -117,7 +117,7 @@ TEST_CASE("hostile: a file past kMaxSceneBytes is refused after reading one byte
 
 TEST_CASE("hostile: control characters in keys, values and file names are escaped", "[scene][hostile]") {
     CHECK(refused("{\"grid\": {\"size\": [8, 8], \"a\\nb\\u001b[31m\": 1}}") ==
-          "h.json: grid.a\\nb\\x1b[31m: unknown key; allowed: size, cell_size, viscosity, solver, diffusion_iterations, "
+          "h.json: grid.a\\nb\\x1b[31m: unknown key; allowed: size, cell_size, viscosity, solver, diffusion_iterations, diffusion_tolerance, "
           "pressure_iterations, pressure_warm_start, pressure_tolerance, pressure_refinements, advection, velocity_advection, interpolation, "
           "backtrace, layout, velocity_step, initial_u, initial_v, layers, obstacles, emitters, splats, preset");
     CHECK_THAT(refused(R"({"grid": {"size": [8, 8], "solver": "\u001b[2J\r"}})"),

@@ -514,7 +514,7 @@ void GridFluid::record_velocity_step(gpu::Recorder& rec, int step) {
     if (cfg_.viscosity > 0) {
         rec.pass("diffuse_velocity", step);
         const float a = cfg_.viscosity * dt_ / (cfg_.h() * cfg_.h());
-        record_diffuse(rec, velocity_, {1.0f / a, 1.0f / a}, cfg_.diffusion_iterations);
+        record_diffuse(rec, velocity_, {1.0f / a, 1.0f / a}, cfg_.diffusion_sweeps(cfg_.viscosity, dt_));
     }
     if (cfg_.velocity_step == VelocityStep::Reflection) {
         record_reflection_step(rec, step);
@@ -550,7 +550,7 @@ void GridFluid::record_reflection_step(gpu::Recorder& rec, int step) {
 void GridFluid::record_density_step(gpu::Recorder& rec, int step) {
     if (any_diffusion(cfg_)) {
         rec.pass("diffuse_dye", step);
-        record_diffuse(rec, dye_, dye_coefficients(), cfg_.diffusion_iterations);
+        record_diffuse(rec, dye_, dye_coefficients(), cfg_.dye_diffusion_sweeps(dt_));
     }
     if (velocity_) {
         rec.pass("advect_dye", step);

@@ -91,7 +91,7 @@ void splat_schema(V& v, S& s, const GridConfig& g) {
 
 template <class V, class G>
 void grid_schema(V& v, G& g) {
-    v.keys({"size", "cell_size", "viscosity", "solver", "diffusion_iterations", "pressure_iterations",
+    v.keys({"size", "cell_size", "viscosity", "solver", "diffusion_iterations", "diffusion_tolerance", "pressure_iterations",
             "pressure_warm_start", "pressure_tolerance", "pressure_refinements", "advection", "velocity_advection", "interpolation", "backtrace",
             "layout", "velocity_step", "initial_u", "initial_v", "layers", "obstacles", "emitters", "splats", "preset"});
     v.size("size", g.width, g.height, {2, kMaxGridSide, {}}, "[W, H] in cells", Need::Required);
@@ -117,6 +117,8 @@ void grid_schema(V& v, G& g) {
     }
     v.choice("solver", g.solver, {{"jacobi", Solver::Jacobi}, {"rbgs", Solver::RedBlackGaussSeidel}, {"multigrid", Solver::Multigrid}}, "solver");
     v.integer("diffusion_iterations", g.diffusion_iterations, {1, 10000, {}});
+    // 0 (the fixed diffusion_iterations) or a bound on a solve's error in (0, 1).
+    v.number("diffusion_tolerance", g.diffusion_tolerance, Bounds{0.0, 1.0, false, true});
     v.integer("pressure_iterations", g.pressure_iterations, {1, 10000, {}});
     v.boolean("pressure_warm_start", g.pressure_warm_start);
     // 0 (off) or a relative residual in (0, 1).

@@ -33,6 +33,28 @@ bool GridConfig::has_velocity() const {
            std::any_of(splats.begin(), splats.end(), [&](const Splat& s) { return non_zero(s.velocity); });
 }
 
+int GridConfig::diffusion_sweeps(double diffusivity, double dt) const {
+    const double a = diffusivity * dt / (double(h()) * double(h()));
+    if (diffusion_tolerance <= 0.0f || !(a > 0.0)) return diffusion_iterations;
+    // ||x_n - x*|| <= ||J||^n ||x0 - x*|| with ||J|| <= 4a / (1 + 4a) (each of the four
+    // neighbour terms, ghost or fluid, weighs a / (1 + 4a)) and ||x0 - x*|| = a ||L x*|| <= 8a ||x0||.
+    const double rho = 4.0 * a / (1.0 + 4.0 * a);
+    double bound = 8.0 * a * rho;
+    int n = 1;
+    while (n < diffusion_iterations && bound > double(diffusion_tolerance)) {
+        bound *= rho;
+        ++n;
+    }
+    return n;
+}
+
+int GridConfig::dye_diffusion_sweeps(double dt) const {
+    int n = 0;
+    for (const DyeLayer& l : layers)
+        if (l.diffusion > 0) n = std::max(n, diffusion_sweeps(double(l.diffusion), dt));
+    return n > 0 ? n : diffusion_iterations;
+}
+
 void apply_grid_preset(GridConfig& g, GridPreset preset) {
     GridConfig knobs;   // GridPreset::Default: the struct's own defaults
     if (preset == GridPreset::Stam2003) {
@@ -40,6 +62,7 @@ void apply_grid_preset(GridConfig& g, GridPreset preset) {
         knobs.pressure_iterations = 40;
         knobs.pressure_warm_start = false;
         knobs.diffusion_iterations = 20;
+        knobs.diffusion_tolerance = 0.0f;   // Stam's fixed 20 sweeps
         knobs.advection = Advection::SemiLagrangian;
         knobs.interpolation = Interpolation::Linear;
         knobs.backtrace = Backtrace::Euler;
@@ -50,6 +73,7 @@ void apply_grid_preset(GridConfig& g, GridPreset preset) {
     g.pressure_iterations = knobs.pressure_iterations;
     g.pressure_warm_start = knobs.pressure_warm_start;
     g.diffusion_iterations = knobs.diffusion_iterations;
+    g.diffusion_tolerance = knobs.diffusion_tolerance;
     g.advection = knobs.advection;
     g.interpolation = knobs.interpolation;
     g.velocity_advection = knobs.velocity_advection;   // unset: the velocity follows `advection`

@@ -90,6 +90,55 @@ TEST_CASE_METHOD(test::GpuFixture, "diffuse matches the reference for scalar and
     CHECK(max_diff(vel, 1, v) < 1e-5);
 }
 
+// docs/kernels.md "Diffusion: the sweeps a solve needs": on the default scene's grid (128 x 64,
+// its obstacles, its air and steam) the rule takes 2 sweeps where Stam's code takes 20, and the
+// two results agree to float rounding.
+TEST_CASE_METHOD(test::GpuFixture, "the diffusion rule's 2 sweeps match 20 to float rounding on the default scene's grid", "[kernels][grid]") {
+    const Solver solver = GENERATE(Solver::Jacobi, Solver::RedBlackGaussSeidel);
+    const SceneConfig scene = default_scene();
+    GridConfig cfg = *scene.grid;
+    cfg.solver = solver;
+    cfg.obstacles.insert(cfg.obstacles.end(), scene.obstacles.begin(), scene.obstacles.end());
+    const float dt = scene.time.dt;
+    REQUIRE(cfg.diffusion_sweeps(cfg.viscosity, dt) == 2);
+    REQUIRE(cfg.dye_diffusion_sweeps(dt) == 2);
+    const reference::Grid<double> g(cfg);
+    std::mt19937 rng(31);
+    const Plane<double> u0 = random_plane(g, rng, -1, 1), v0 = random_plane(g, rng, -1, 1);
+    const Plane<double> d0 = random_plane(g, rng, 0, 1);
+    auto solve = [&](int sweeps) {
+        grid::GridFluid fluid(*ctx, cfg, dt, {});
+        fluid.upload(grid::FieldId::Velocity, to_float({&u0, &v0}));
+        fluid.upload(grid::FieldId::Dye, to_float({&d0}));
+        run([&](gpu::Recorder& rec) {
+            fluid.record_diffuse(rec, grid::FieldId::Velocity, sweeps);
+            fluid.record_diffuse(rec, grid::FieldId::Dye, sweeps);
+        });
+        std::vector<float> out = fluid.download(grid::FieldId::Velocity);
+        const std::vector<float> dye = fluid.download(grid::FieldId::Dye);
+        out.insert(out.end(), dye.begin(), dye.end());
+        return out;
+    };
+    const std::vector<float> two = solve(2), twenty = solve(20);
+    REQUIRE(two.size() == twenty.size());
+    double worst = 0, change = 0;
+    const std::vector<float> start = [&] {
+        std::vector<float> s = to_float({&u0, &v0});
+        const std::vector<float> d = to_float({&d0});
+        s.insert(s.end(), d.begin(), d.end());
+        return s;
+    }();
+    for (std::size_t k = 0; k < two.size(); ++k) {
+        worst = std::max(worst, double(std::abs(two[k] - twenty[k])));
+        change = std::max(change, double(std::abs(two[k] - start[k])));
+    }
+    INFO("max |2 sweeps - 20 sweeps| = " << worst << ", max change by the solve " << change << " (fields of magnitude <= 1)");
+    // The bound: 8a rho^2 <= 2^-24 = 6e-8 of max |x0| = 1, plus float rounding of ~1e-7
+    // (values up to 1). 3e-7 is 5 ulps at 1.
+    CHECK(worst <= 3e-7);
+    CHECK(change > 1e-3);   // and the solve does diffuse
+}
+
 TEST_CASE_METHOD(test::GpuFixture, "advect matches the reference, through walls and obstacles", "[kernels][grid]") {
     Setup s(Solver::Jacobi);
     grid::GridFluid fluid(*ctx, s.cfg, s.dt, {});

@@ -135,6 +135,7 @@ TEST_CASE_METHOD(test::GpuFixture, "grid preset stam2003 reproduces the old defa
     by_hand.pressure_iterations = 40;
     by_hand.pressure_warm_start = false;
     by_hand.diffusion_iterations = 20;
+    by_hand.diffusion_tolerance = 0.0f;   // all 20 sweeps in every solve
     by_hand.advection = Advection::SemiLagrangian;
     by_hand.interpolation = Interpolation::Linear;
     by_hand.velocity_step = VelocityStep::Stam;

@@ -394,3 +394,66 @@ TEST_CASE("GridSolver applies splats once and emitters while start <= t < stop",
     }
     CHECK(sim.time() == 8 * dt);
 }
+
+// docs/kernels.md "Diffusion: the sweeps a solve needs": after n sweeps from x0, Jacobi and
+// red-black alike, ||x_n - x*||_inf <= 8a (4a / (1 + 4a))^n ||x0||_inf, for every plane kind's
+// ghosts (copied scalars, reflected u and v) with walls and obstacles. x* is the solve run to
+// convergence (400 sweeps: rho^400 < 1e-170 at the largest a here).
+TEST_CASE("the diffusion sweeps' a-priori error bound holds for Jacobi and red-black on every plane kind", "[reference]") {
+    const Grid<double> g(obstacle_config());
+    std::mt19937 rng(21);
+    for (const Solver solver : {Solver::Jacobi, Solver::RedBlackGaussSeidel})
+        for (const PlaneKind kind : {PlaneKind::Scalar, PlaneKind::U, PlaneKind::V})
+            for (const double a : {1e-4, 1e-3, 1e-2, 0.068, 0.15}) {
+                const Plane<double> x0 = random_plane(g, rng, -1.0, 1.0);
+                double x0_max = 0;
+                for (double x : x0) x0_max = std::max(x0_max, std::abs(x));
+                Plane<double> converged;
+                diffuse(g, kind, converged, x0, a, 400, solver);
+                const double rho = 4 * a / (1 + 4 * a);
+                double bound = 8 * a * x0_max;
+                for (int n = 1; n <= 20; ++n) {
+                    bound *= rho;
+                    if (bound < 1e-13) break;   // below double's rounding of the sums
+                    Plane<double> x;
+                    diffuse(g, kind, x, x0, a, n, solver);
+                    double err = 0;
+                    for (std::size_t c = 0; c < x.size(); ++c) err = std::max(err, std::abs(x[c] - converged[c]));
+                    INFO((solver == Solver::Jacobi ? "Jacobi" : "red-black") << ", kind " << int(kind) << ", a " << a << ", "
+                                                                             << n << " sweeps: error " << err << ", bound " << bound);
+                    CHECK(err <= bound);
+                    // Not vacuous: the first sweep's error is within 10x of the bound (measured
+                    // 1.4-4.3x on these random planes, 2026-12-17).
+                    if (n == 1) CHECK(err >= bound / 10);
+                }
+            }
+}
+
+TEST_CASE("the diffusion rule takes the sweeps its bound needs, Stam's fixed count at tolerance 0", "[reference]") {
+    GridConfig cfg;   // the default tolerance, 2^-24
+    cfg.width = 128;
+    cfg.height = 64;
+    cfg.cell_size = 0.015625f;   // the default scene's grid
+    const double dt = 1.0 / 60;
+    CHECK(cfg.diffusion_sweeps(1e-5, dt) == 2);   // its air: a = 6.8e-4
+    CHECK(cfg.diffusion_sweeps(4e-6, dt) == 2);   // its steam: a = 2.7e-4
+    // The fewest n with 8a rho^n <= 2^-24, checked against the formula for a spread of a.
+    for (const double a : {1e-6, 1e-4, 1e-3, 1e-2, 0.068, 0.1, 0.15, 0.18, 1.0, 50.0}) {
+        const double k = a * double(cfg.h()) * double(cfg.h()) / dt, rho = 4 * a / (1 + 4 * a);
+        const int n = cfg.diffusion_sweeps(k, dt);
+        INFO("a " << a << ": " << n << " sweeps");
+        CHECK(n >= 1);
+        CHECK(n <= cfg.diffusion_iterations);
+        if (n < cfg.diffusion_iterations) CHECK(8 * a * std::pow(rho, n) <= 0x1p-24 * (1 + 1e-9));
+        if (n > 1) CHECK(8 * a * std::pow(rho, n - 1) > 0x1p-24 * (1 - 1e-9));   // the fewest
+    }
+    CHECK(cfg.diffusion_sweeps(1.0 * double(cfg.h()) * double(cfg.h()) / dt, dt) == 20);   // a = 1: the cap
+    GridConfig stam;
+    apply_grid_preset(stam, GridPreset::Stam2003);
+    CHECK(stam.diffusion_tolerance == 0.0f);
+    CHECK(stam.diffusion_sweeps(1e-5, dt) == 20);
+    // The dye pass: the most any diffusing layer needs; none diffusing: the cap (no pass runs).
+    cfg.layers = {{"slow", {1, 1, 1}, 1e-7f}, {"still", {1, 1, 1}, 0.0f}, {"fast", {1, 1, 1}, 4e-2f}};
+    CHECK(cfg.dye_diffusion_sweeps(dt) == std::max(cfg.diffusion_sweeps(1e-7, dt), cfg.diffusion_sweeps(4e-2, dt)));
+    CHECK(cfg.dye_diffusion_sweeps(dt) > cfg.diffusion_sweeps(1e-7, dt));
+}

@@ -139,12 +139,24 @@ struct GridConfig {
     float cell_size = 0.0f;         // m; 0 means 1/height (domain is 1 m tall)
     float viscosity = 0.0f;         // m^2/s, >= 0
     // The solver knobs' defaults are chosen from `slosh-bench accuracy`'s error-against-cost
-    // front (docs/accuracy.md "Choosing the grid knobs"): at less GPU time per step than Stam's
-    // settings (GridPreset::Stam2003: Jacobi 40 cold, semi-Lagrangian, Stam's split), 27x less
-    // velocity error on a decaying vortex and 4.9x on a steady flow past an obstacle at 64^2
-    // (94x and 14x at 128^2).
+    // front (docs/accuracy.md "Choosing the grid knobs"): at 0.82x the GPU time per step of Stam's
+    // settings on the default scene (GridPreset::Stam2003: Jacobi 40 cold, 20 diffusion sweeps,
+    // semi-Lagrangian, Stam's split; docs/accuracy.md "Diffusion: the sweeps a solve needs"), 78x
+    // less velocity error on a decaying vortex and 72x on a steady flow past an obstacle at 64^2.
     Solver solver = Solver::Jacobi;
+    // The most sweeps of each implicit diffusion solve; with diffusion_tolerance > 0 a solve
+    // takes only those its a-priori error bound needs (diffusion_sweeps below).
     int diffusion_iterations = 20;
+    // The sweeps of an implicit diffusion solve (docs/kernels.md "Diffusion: the sweeps a solve
+    // needs"): the fewest n <= diffusion_iterations with 8a (4a / (1 + 4a))^n <= it, a = k dt / h^2,
+    // a bound on the solve's error as a fraction of the field's largest magnitude that holds for
+    // Jacobi and red-black sweeps, walls and obstacles. The default 2^-24 is float's rounding: a
+    // solve stops where further sweeps change nothing a float holds (2 sweeps for the default
+    // scene's steam and air, where Stam's code takes 20). 0 = always diffusion_iterations (Stam's
+    // fixed count: GridPreset::Stam2003).
+    float diffusion_tolerance = 0x1p-24f;
+    int diffusion_sweeps(double diffusivity, double dt) const;
+    int dye_diffusion_sweeps(double dt) const;   // of the dye pass: the most any layer needs
     int pressure_iterations = 30;
     // Start each pressure solve from the previous step's pressure instead of 0 (Stam's).
     // Free per step; the low modes Jacobi is slow on then converge across steps.
