@@ -1,7 +1,9 @@
 // A probe, not part of the build: one Jacobi pressure sweep (pressure.comp's arithmetic) through
 // seven memory paths, to find what a stencil kernel costs on llvmpipe (docs/architecture.md,
-// "Kernels on llvmpipe: fields a stencil reads are texel buffers"). Build and run from this folder:
-//   for s in bda ssbo texel texel_img simg simg_check eng; do
+// "Kernels on llvmpipe: fields a stencil reads are texel buffers"), and K = 2, 4, 8 sweeps per
+// dispatch in shared memory (tile.comp: a 16 x 16 tile with a halo of K; the same result), to
+// see whether fewer dispatches pay there. Build and run from this folder:
+//   for s in bda ssbo texel texel_img simg simg_check eng tile; do
 //     glslangValidator -V --target-env vulkan1.2 $s.comp -o $s.spv; done
 //   g++ -std=c++20 -O2 main.cpp -o texel_paths -lvulkan && ./texel_paths 512 40 7
 // Arguments: N (interior cells per side), sweeps per timing, rounds. Prints the median ns per
@@ -39,7 +41,7 @@ static Buf make_buf(size_t bytes, VkFormat fmt) {
     return B;
 }
 static std::vector<char> read(const std::string& f) { std::ifstream s(f, std::ios::binary); return {std::istreambuf_iterator<char>(s), {}}; }
-constexpr int NV = 7;
+constexpr int NV = 10;
 int main(int argc, char** argv) {
     int N = argc > 1 ? std::atoi(argv[1]) : 512, iters = argc > 2 ? std::atoi(argv[2]) : 40, rounds = argc > 3 ? std::atoi(argv[3]) : 5;
     VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO}; app.apiVersion = VK_API_VERSION_1_2;
@@ -63,11 +65,12 @@ int main(int argc, char** argv) {
         if (!w) { w |= (solid(i - 1, j) ? 2u : 0u) | (solid(i + 1, j) ? 4u : 0u) | (solid(i, j - 1) ? 8u : 0u) | (solid(i, j + 1) ? 16u : 0u); }
         f[i + S * j] = w; d[i + S * j] = w & 1u ? 0.f : std::sin(3.1f * i / N) * std::cos(2.3f * j / N);
     }
-    const char* names[] = {"bda", "ssbo", "texel", "texel_img", "simg", "simg_check", "eng"};
-    VkDescriptorType out_t[] = {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER};
-    VkDescriptorType in_t[] = {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER};
+    const char* names[] = {"bda", "ssbo", "texel", "texel_img", "simg", "simg_check", "eng", "tile", "tile", "tile"};
+    const int KS[NV] = {1, 1, 1, 1, 1, 1, 1, 2, 4, 8};   // sweeps per dispatch (tile.comp's K)
+    VkDescriptorType out_t[] = {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER};
+    VkDescriptorType in_t[] = {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER};
     VkDescriptorPoolSize ps[] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 64}, {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 64}, {VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, 64}};
-    VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO}; pci.maxSets = 16; pci.poolSizeCount = 3; pci.pPoolSizes = ps;
+    VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO}; pci.maxSets = 32; pci.poolSizeCount = 3; pci.pPoolSizes = ps;
     VkDescriptorPool pool; CK(vkCreateDescriptorPool(dev, &pci, nullptr, &pool));
     VkCommandPoolCreateInfo cpci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO}; cpci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
     VkCommandPool cp; CK(vkCreateCommandPool(dev, &cpci, nullptr, &cp));
@@ -92,6 +95,9 @@ int main(int argc, char** argv) {
         }
         CK(vkCreatePipelineLayout(dev, &lci, nullptr, &v.lay));
         VkComputePipelineCreateInfo cci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO}; cci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_COMPUTE_BIT, mod, "main"}; cci.layout = v.lay;
+        VkSpecializationMapEntry me{0, 0, 4};
+        VkSpecializationInfo spi{1, &me, 4, &KS[k]};
+        cci.stage.pSpecializationInfo = &spi;
         CK(vkCreateComputePipelines(dev, VK_NULL_HANDLE, 1, &cci, nullptr, &v.pipe));
         if (k > 0) for (int s = 0; s < 2; ++s) {
             VkDescriptorSetAllocateInfo dai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO}; dai.descriptorPool = pool; dai.descriptorSetCount = 1; dai.pSetLayouts = &dsl;
@@ -117,7 +123,7 @@ int main(int argc, char** argv) {
         vkCmdResetQueryPool(cb, qp, 0, 2);
         vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_COMPUTE, vs[k].pipe);
         vkCmdWriteTimestamp(cb, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, qp, 0);
-        for (int it = 0; it < iters; ++it) {
+        for (int it = 0; it < iters / KS[k]; ++it) {
             int s = it & 1;
             if (k == 0) {
                 struct { VkDeviceAddress o, i, d, f; int W; float h2; } pcv{P[1 - s].a, P[s].a, D.a, F.a, N, 1.0f / (N * N)};
@@ -139,9 +145,10 @@ int main(int argc, char** argv) {
         double nspc = (ts[1] - ts[0]) * props.limits.timestampPeriod / iters / (double(N) * N);
         ns[k].push_back(nspc);
         vkFreeCommandBuffers(dev, cp, 1, &cb);
-        std::vector<float> out((float*)P[iters & 1].p, (float*)P[iters & 1].p + cells);
+        const int last = (iters / KS[k]) & 1;
+        std::vector<float> out((float*)P[last].p, (float*)P[last].p + cells);
         if (ref.empty()) ref = out;
         else if (std::memcmp(ref.data(), out.data(), cells * 4) != 0) { double m = 0; for (size_t i = 0; i < cells; ++i) m = std::max(m, (double)std::abs(ref[i] - out[i])); std::printf("  %s differs: max %.3g\n", names[k], m); }
     }
-    for (int k = 0; k < NV; ++k) { auto v = ns[k]; std::sort(v.begin(), v.end()); std::printf("%-10s N=%d  median %.2f ns/cell/sweep  (min %.2f max %.2f)\n", names[k], N, v[v.size() / 2], v.front(), v.back()); }
+    for (int k = 0; k < NV; ++k) { auto v = ns[k]; std::sort(v.begin(), v.end()); std::printf("%-10s K=%d N=%d  median %.2f ns/cell/sweep  (min %.2f max %.2f)\n", names[k], KS[k], N, v[v.size() / 2], v.front(), v.back()); }
 }
