@@ -23,6 +23,19 @@ layout(push_constant) uniform Push {
     uint drawn_solids;   // the first solids are drawn; the rest draw themselves (the sponge)
     uint pad0;
 } pc;
+// The neighbour loop's columns as texel buffers (docs/architecture.md "Kernels on llvmpipe"):
+// 0 the cells' first entries, 1 their counts, 2 the particles sorted by cell, 3 the positions
+// (two r32f texels a particle), 4 the masses, 5 the densities, 6 the fluids.
+layout(set = 0, binding = 0, r32ui) uniform readonly uimageBuffer t_cell_start;
+layout(set = 0, binding = 1, r32ui) uniform readonly uimageBuffer t_cell_count;
+layout(set = 0, binding = 2, r32ui) uniform readonly uimageBuffer t_sorted;
+layout(set = 0, binding = 3, r32f) uniform readonly imageBuffer t_pos;
+layout(set = 0, binding = 4, r32f) uniform readonly imageBuffer t_mass;
+layout(set = 0, binding = 5, r32f) uniform readonly imageBuffer t_density;
+layout(set = 0, binding = 6, r32ui) uniform readonly uimageBuffer t_fluid;
+// The solids (geometry.glsl Solid, 8 words each) as texels too: the shape as floats, the kind as a uint.
+layout(set = 0, binding = 7, r32f) uniform readonly imageBuffer t_solid_f;
+layout(set = 0, binding = 8, r32ui) uniform readonly uimageBuffer t_solid_u;
 #include "sph.glsl"
 
 void main() {
@@ -43,21 +56,31 @@ void main() {
     vec2 grad = vec2(0.0);
     vec3 colour = vec3(0.0);
     if (content) {
-        NEIGHBOURS_BEGIN(x, j)
-            float m = pc.sys.mass.v[j];
-            if (m > 0.0) {
-                vec2 d = x - pc.sys.pos.v[j];
-                float r2 = dot(d, d);
-                if (r2 < pc.sys.h2) {
-                    float vol = m / pc.sys.density.v[j];
-                    float q = pc.sys.h2 - r2;
-                    float w = vol * pc.sys.poly6 * q * q * q;
-                    phi += w;
-                    grad += vol * pc.sys.grad_poly6 * q * q * d;
-                    colour += w * pc.sys.fluids.f[pc.sys.fluid.v[j]].color.rgb;
+        // sph.glsl NEIGHBOURS_BEGIN's visit (the same cells, the same order) on the texel buffers.
+        ivec2 c0 = cell_of(x);
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+                ivec2 c = c0 + ivec2(dx, dy);
+                if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, pc.sys.cells))) continue;
+                int ci = int(cell_index(c));
+                uint s = imageLoad(t_cell_start, ci).r, e = s + imageLoad(t_cell_count, ci).r;
+                for (uint k = s; k < e; ++k) {
+                    int j = int(imageLoad(t_sorted, int(k)).r);
+                    float m = imageLoad(t_mass, j).r;
+                    if (m > 0.0) {
+                        vec2 d = x - vec2(imageLoad(t_pos, 2 * j).r, imageLoad(t_pos, 2 * j + 1).r);
+                        float r2 = dot(d, d);
+                        if (r2 < pc.sys.h2) {
+                            float vol = m / imageLoad(t_density, j).r;
+                            float q = pc.sys.h2 - r2;
+                            float w = vol * pc.sys.poly6 * q * q * q;
+                            phi += w;
+                            grad += vol * pc.sys.grad_poly6 * q * q * d;
+                            colour += w * pc.sys.fluids.f[imageLoad(t_fluid, j).r].color.rgb;
+                        }
+                    }
                 }
             }
-        NEIGHBOURS_END
     }
     float coverage = smoothstep(0.3, 0.55, phi);
     if (coverage > 0.0) {
@@ -75,7 +98,12 @@ void main() {
     }
     float pixel = pc.sys.domain.x / float(pc.out_w);
     for (uint k = 0u; obstacles && k < pc.drawn_solids; ++k) {
-        float dist = solid_distance(pc.sys.solids.s[k], x);
+        Solid sk;
+        int w = 8 * int(k);
+        sk.shape = vec4(imageLoad(t_solid_f, w).r, imageLoad(t_solid_f, w + 1).r, imageLoad(t_solid_f, w + 2).r,
+                        imageLoad(t_solid_f, w + 3).r);
+        sk.kind = imageLoad(t_solid_u, w + 4).r;
+        float dist = solid_distance(sk, x);
         float solid = 1.0 - smoothstep(-0.5 * pixel, 0.5 * pixel, dist);
         rgb = mix(rgb, pc.params.obstacle.rgb, solid);
         over(premultiplied, alpha, pc.params.obstacle.rgb, solid);

@@ -110,13 +110,22 @@ vec4 sponge(vec2 x, float pixel) {
     return vec4(base, coverage);
 }
 
+// The HUD's layout: font pixels per glyph pixel, the bar's top-left corner and size.
+int hud_scale() { return max(1, min(pc.out_w, pc.out_h) / 160); }
+ivec2 hud_size(int scale) { return ivec2(min(pc.out_w / 2, 70 * scale), 11 * scale); }
+// Whether pixel px can be drawn by the HUD (its panel and the percentage beside the bar).
+bool in_hud(ivec2 px) {
+    int scale = hud_scale();
+    ivec2 p = px - ivec2(6 * scale), size = hud_size(scale);
+    return !(p.x < -2 * scale || p.y < -2 * scale || p.x > size.x + 30 * scale || p.y > size.y + 2 * scale);
+}
 // The HUD at pixel px (row 0 on top): a panel with the bar and the percentage.
 vec4 hud(ivec2 px) {
-    int scale = max(1, min(pc.out_w, pc.out_h) / 160);   // font pixels per glyph pixel
+    int scale = hud_scale();   // font pixels per glyph pixel
     ivec2 origin = ivec2(6 * scale, 6 * scale);
-    ivec2 size = ivec2(min(pc.out_w / 2, 70 * scale), 11 * scale);
+    ivec2 size = hud_size(scale);
     ivec2 p = px - origin;
-    if (p.x < -2 * scale || p.y < -2 * scale || p.x > size.x + 30 * scale || p.y > size.y + 2 * scale) return vec4(0.0);
+    if (!in_hud(px)) return vec4(0.0);
     vec3 rgb = vec3(0.0);
     float a = 0.0;
     // Panel behind everything.
@@ -170,6 +179,12 @@ vec4 hud(ivec2 px) {
 void main() {
     ivec2 px = ivec2(gl_GlobalInvocationID.xy);
     if (px.x >= pc.out_w || px.y >= pc.out_h) return;
+    vec2 x = vec2((float(px.x) + 0.5) / float(pc.out_w), (float(pc.out_h - px.y) - 0.5) / float(pc.out_h)) * pc.draw.domain;
+    float pixel = pc.draw.domain.x / float(pc.out_w);
+    // Over an image, only the sponge's box (a pixel's margin for its soft edge) and the HUD
+    // change: every other pixel is left as it is, neither read nor taken through the gamma.
+    bool near_sponge = all(greaterThanEqual(x, pc.draw.box.xy - vec2(pixel))) && all(lessThanEqual(x, pc.draw.box.zw + vec2(pixel)));
+    if (pc.clear == 0u && !near_sponge && !(pc.draw.hud != 0u && in_hud(px))) return;
     uint index = uint(px.x + px.y * pc.out_w);
     vec4 under = pc.clear != 0u ? vec4(0.0) : unpackUnorm4x8(pc.image.v[index]);
     vec3 rgb = decode_gamma(under.rgb);
@@ -178,8 +193,6 @@ void main() {
     // (opaque frames keep alpha 1 and the mix below).
     bool transparent = (pc.style & STYLE_TRANSPARENT) != 0u;
     vec3 premultiplied = rgb * under.a;
-    vec2 x = vec2((float(px.x) + 0.5) / float(pc.out_w), (float(pc.out_h - px.y) - 0.5) / float(pc.out_h)) * pc.draw.domain;
-    float pixel = pc.draw.domain.x / float(pc.out_w);
     vec4 s = sponge(x, pixel);
     rgb = mix(rgb, s.rgb, s.a);
     float covered = alpha;

@@ -339,7 +339,11 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
     scan_add_ = std::make_unique<gpu::Kernel>(ctx, "scan_add", sizeof(ScanPush), 256);
     scatter_ = kernel("sph_scatter", sizeof(SphPush));
     sort_cells_ = kernel("sph_sort_cells", sizeof(SphPush));
-    render_ = std::make_unique<gpu::Kernel>(ctx, "render_particles", sizeof(RenderPush), 16, 16);
+    {
+        using T = gpu::Buffer::Texel;
+        render_ = std::make_unique<gpu::Kernel>(ctx, "render_particles", sizeof(RenderPush), 16, 16, std::vector<std::uint32_t>{},
+                                                std::vector<T>{T::Uint, T::Uint, T::Uint, T::Float, T::Float, T::Float, T::Uint, T::Float, T::Uint});
+    }
     edit_ = kernel("sph_edit", sizeof(EditPush), {solver ? 1u : 0u});
     impulse_ = kernel("sph_push", sizeof(ImpulsePush));
     export_ = kernel("sph_export", sizeof(ExportPush));
@@ -880,6 +884,7 @@ void ParticleFluid::record_render(gpu::Recorder& rec, const render::Target& targ
     RenderPush p{push(rec), target.image, render_params_.address(), target.width, target.height,
                  target.clear ? 1u : 0u, target.style,
                  std::uint32_t(std::min(drawn_obstacles_, solids_host_.size())), 0};
+    rec.texels(*render_, {&cell_start_, &cell_count_, &sorted_, &pos_, &mass_, &density_, &fluid_, &solids_, &solids_});
     rec.dispatch(*render_, std::uint32_t(target.width), std::uint32_t(target.height), p);
 }
 
