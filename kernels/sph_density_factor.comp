@@ -15,6 +15,9 @@
 #include "sph_types.glsl"
 layout(local_size_x_id = 0) in;
 layout(constant_id = 2) const bool SURFACE = false;   // some fluid has surface tension
+// Every fluid has the same rest density: rho0_j is rho0_i, with no per-pair load of j's fluid
+// (two loads by address a pair, which llvmpipe runs lane by lane).
+layout(constant_id = 3) const bool ONE_REST_DENSITY = false;
 layout(push_constant) uniform Push { SPH_HEADER } pc;
 // The fluid loop's columns as texel buffers (sph_solver.glsl FLUID_TEXELS_BEGIN): 0 the lists,
 // 1 V0, 2 the positions, 3 kappa_v, 4 the gradients it caches (written).
@@ -31,19 +34,20 @@ void main() {
     if (i >= pc.count || pc.sys.mass.v[i] <= 0.0) return;
     vec2 xi = pc.sys.pos.v[i];
     float rho0_i = rest_density(i), V0_i = pc.sys.volume.v[i];
-    float theta = V0_i * W_k(0.0), sum = 0.0;
+    const SphKernel kc = kernel_constants();
+    float theta = V0_i * W_k(0.0, kc), sum = 0.0;
     vec2 gf = vec2(0.0), gb = vec2(0.0), ap = vec2(0.0);
     float kv = 0.5 * pc.sys.kappa_v.v[i];
     FLUID_TEXELS_BEGIN(i, j, k)
         vec2 d = xi - TEXEL_VEC2(t_pos, j);
         float r = length(d);
-        vec2 g = r > 0.0 ? (dW_k(r) / r) * d : vec2(0.0);
+        vec2 g = r > 0.0 ? (dW_k(r, kc) / r) * d : vec2(0.0);
         imageStore(t_grad, int(2u * k), vec4(g.x));
         imageStore(t_grad, int(2u * k + 1u), vec4(g.y));
         float V0_j = imageLoad(t_volume, int(j)).r;
-        theta += V0_j * W_k(r);
+        theta += V0_j * W_k(r, kc);
         gf += V0_j * g;
-        sum += V0_j * dot(g, g) / rest_density(j);
+        sum += V0_j * dot(g, g) / (ONE_REST_DENSITY ? rho0_i : rest_density(j));
         ap += V0_j * (kv + 0.5 * imageLoad(t_kappa_v, int(j)).r) * g;
     FLUID_END
     vec2 aw = vec2(0.0);
@@ -51,10 +55,10 @@ void main() {
     BOUNDARY_BEGIN(i, b, k)
         vec2 d = xi - pc.sys.bpos.v[b];
         float r = length(d);
-        vec2 g = r > 0.0 ? (dW_k(r) / r) * d : vec2(0.0);
+        vec2 g = r > 0.0 ? (dW_k(r, kc) / r) * d : vec2(0.0);
         pc.sys.nbr_grad.v[k] = g;
         float Vb = pc.sys.bvol.v[b];
-        theta += Vb * W_k(r);
+        theta += Vb * W_k(r, kc);
         gb += Vb * g;
         vec2 ab = -(pc.sys.wall_factor * kv * Vb / rho0_i) * g;
         aw += ab;

@@ -28,8 +28,9 @@ void main() {
     vec2 v = vi;
     if (pc.sys.xsph > 0.0) {
         vec2 sum = vec2(0.0);
+        const SphKernel kc = kernel_constants();
         FLUID_TEXELS_BEGIN(i, j, k)
-            sum += (imageLoad(t_volume, int(j)).r / imageLoad(t_theta, int(j)).r * W_k(length(xi - TEXEL_VEC2(t_pos, j)))) *
+            sum += (imageLoad(t_volume, int(j)).r / imageLoad(t_theta, int(j)).r * W_k(length(xi - TEXEL_VEC2(t_pos, j)), kc)) *
                    (TEXEL_VEC2(t_vel, j) - vi);
         FLUID_END
         v += pc.sys.xsph * sum;

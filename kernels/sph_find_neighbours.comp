@@ -11,12 +11,16 @@ layout(local_size_x_id = 0) in;
 layout(push_constant) uniform Push { SPH_HEADER } pc;
 // The fluid search's columns as texel buffers (docs/architecture.md "Kernels on llvmpipe"):
 // 0 the lists (written), 1 the particles sorted by cell, 2 the cells' first entries, 3 their
-// counts, 4 the positions (two r32f texels a particle).
+// counts, 4 the positions (two r32f texels a particle); 5-8 the same of the boundary particles.
 layout(set = 0, binding = 0, r32ui) uniform writeonly uimageBuffer t_nbr;
 layout(set = 0, binding = 1, r32ui) uniform readonly uimageBuffer t_sorted;
 layout(set = 0, binding = 2, r32ui) uniform readonly uimageBuffer t_cell_start;
 layout(set = 0, binding = 3, r32ui) uniform readonly uimageBuffer t_cell_count;
 layout(set = 0, binding = 4, r32f) uniform readonly imageBuffer t_pos;
+layout(set = 0, binding = 5, r32ui) uniform readonly uimageBuffer t_bcell_start;
+layout(set = 0, binding = 6, r32ui) uniform readonly uimageBuffer t_bcell_count;
+layout(set = 0, binding = 7, r32ui) uniform readonly uimageBuffer t_bsorted;
+layout(set = 0, binding = 8, r32f) uniform readonly imageBuffer t_bpos;
 #include "sph.glsl"
 
 void main() {
@@ -52,11 +56,11 @@ void main() {
         for (int dx = -1; dx <= 1; ++dx) {
             ivec2 c = c0 + ivec2(dx, dy);
             if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, pc.sys.cells))) continue;
-            uint ci = cell_index(c);
-            uint s = pc.sys.bcell_start.v[ci], e = s + pc.sys.bcell_count.v[ci];
+            int ci = int(cell_index(c));
+            uint s = imageLoad(t_bcell_start, ci).r, e = s + imageLoad(t_bcell_count, ci).r;
             for (uint k = s; k < e; ++k) {
-                uint b = pc.sys.bsorted.v[k];
-                vec2 d = xi - pc.sys.bpos.v[b];
+                uint b = imageLoad(t_bsorted, int(k)).r;
+                vec2 d = xi - vec2(imageLoad(t_bpos, int(2u * b)).r, imageLoad(t_bpos, int(2u * b + 1u)).r);
                 if (dot(d, d) < h2) {
                     if (n < cap) imageStore(t_nbr, int(base + n++), uvec4(b));
                     ++wanted;

@@ -27,19 +27,20 @@ void main() {
     vec2 xi = pc.P.v[i];
     float li = pc.sys.factor.v[i], V0_i = pc.sys.volume.v[i];
     vec2 dx = vec2(0.0), dxw = vec2(0.0);
+    const SphKernel kc = kernel_constants();
     FLUID_TEXELS_BEGIN(i, j, k)
         vec2 d = xi - TEXEL_VEC2(t_P, j);
         float V0_j = imageLoad(t_volume, int(j)).r, s = 0.0;
         if (pc.tensile > 0.0) {
-            float q = W_k(length(d)) * pc.inv_wdq, q2 = q * q;
+            float q = W_k(length(d), kc) * pc.inv_wdq, q2 = q * q;
             s = -pc.tensile * 0.5 * (V0_i + V0_j) * (q2 * q2);
         }
-        dx += (li * V0_j + imageLoad(t_lambda, int(j)).r * V0_i + s) * grad_k(d);
+        dx += (li * V0_j + imageLoad(t_lambda, int(j)).r * V0_i + s) * grad_k(d, kc);
     FLUID_END
     float work = 0.0;
     if (li != 0.0) {
         BOUNDARY_BEGIN(i, b, k)
-            vec2 db = (li * pc.sys.bvol.v[b]) * grad_k(xi - pc.sys.bpos.v[b]);
+            vec2 db = (li * pc.sys.bvol.v[b]) * grad_k(xi - pc.sys.bpos.v[b], kc);
             dxw += db;
             work += dot(db, pc.sys.bvel.v[b]);
         BOUNDARY_END

@@ -25,15 +25,16 @@ void main() {
     uint i = gl_GlobalInvocationID.x;
     if (i >= pc.count || pc.sys.mass.v[i] <= 0.0) return;
     vec2 xi = pc.P.v[i];
-    float theta = pc.sys.volume.v[i] * W_k(0.0), sum = 0.0;
+    const SphKernel kc = kernel_constants();
+    float theta = pc.sys.volume.v[i] * W_k(0.0, kc), sum = 0.0;
     vec2 g = vec2(0.0);
     FLUID_TEXELS_BEGIN(i, j, k)
         vec2 d = xi - TEXEL_VEC2(t_P, j);
         float r = length(d);
         float V0_j = imageLoad(t_volume, int(j)).r;
-        theta += V0_j * W_k(r);
+        theta += V0_j * W_k(r, kc);
         if (r > 0.0) {
-            float dw = dW_k(r);
+            float dw = dW_k(r, kc);
             g += (V0_j * dw / r) * d;
             sum += V0_j * V0_j * dw * dw / imageLoad(t_mass, int(j)).r;
         }
@@ -41,8 +42,8 @@ void main() {
     BOUNDARY_BEGIN(i, b, k)
         vec2 d = xi - pc.sys.bpos.v[b];
         float r = length(d);
-        theta += pc.sys.bvol.v[b] * W_k(r);
-        if (r > 0.0) g += (pc.sys.bvol.v[b] * dW_k(r) / r) * d;
+        theta += pc.sys.bvol.v[b] * W_k(r, kc);
+        if (r > 0.0) g += (pc.sys.bvol.v[b] * dW_k(r, kc) / r) * d;
     BOUNDARY_END
     float C = max(theta - 1.0, 0.0);
     float lambda = -C / (dot(g, g) / pc.sys.mass.v[i] + sum + pc.sys.eps_pbf);

@@ -6,36 +6,48 @@
 // --- kernels (2D: the integral of W over the disc of radius h is 1) -------------------------
 // Cubic spline (Monaghan 1992): W = sigma (6 (q^3 - q^2) + 1) for q <= 1/2, sigma 2 (1 - q)^3
 // for q <= 1, sigma = 40 / (7 pi h^2). Wendland C2: W = 7/(pi h^2) (1 - q)^4 (1 + 4q).
-float W_k(float r) {
-    float q = r / pc.sys.h;
+// The constants as one value a pair loop loads once (kernel_constants() before the loop): read
+// from pc.sys inside the loop, each is a load by address per pair, which llvmpipe runs lane by
+// lane (docs/architecture.md "Kernels on llvmpipe"). Same values, same arithmetic.
+struct SphKernel {
+    float h, W_c, G_c;
+    uint type;   // 1: Wendland C2, else the cubic spline
+};
+SphKernel kernel_constants() { return SphKernel(pc.sys.h, pc.sys.W_c, pc.sys.G_c, pc.sys.kernel_type); }
+
+float W_k(float r, SphKernel c) {
+    float q = r / c.h;
     if (q >= 1.0) return 0.0;
-    if (pc.sys.kernel_type == 1u) {
+    if (c.type == 1u) {
         float a = 1.0 - q, a2 = a * a;
-        return pc.sys.W_c * a2 * a2 * (1.0 + 4.0 * q);
+        return c.W_c * a2 * a2 * (1.0 + 4.0 * q);
     }
-    if (q <= 0.5) return pc.sys.W_c * (6.0 * q * q * (q - 1.0) + 1.0);
+    if (q <= 0.5) return c.W_c * (6.0 * q * q * (q - 1.0) + 1.0);
     float a = 1.0 - q;
-    return pc.sys.W_c * 2.0 * a * a * a;
+    return c.W_c * 2.0 * a * a * a;
 }
+float W_k(float r) { return W_k(r, kernel_constants()); }
 
 // dW/dr (<= 0).
-float dW_k(float r) {
-    float q = r / pc.sys.h;
+float dW_k(float r, SphKernel c) {
+    float q = r / c.h;
     if (q >= 1.0) return 0.0;
-    if (pc.sys.kernel_type == 1u) {
+    if (c.type == 1u) {
         float a = 1.0 - q;
-        return -pc.sys.G_c * 20.0 * q * a * a * a;
+        return -c.G_c * 20.0 * q * a * a * a;
     }
-    if (q <= 0.5) return pc.sys.G_c * 6.0 * q * (3.0 * q - 2.0);
+    if (q <= 0.5) return c.G_c * 6.0 * q * (3.0 * q - 2.0);
     float a = 1.0 - q;
-    return -pc.sys.G_c * 6.0 * a * a;
+    return -c.G_c * 6.0 * a * a;
 }
+float dW_k(float r) { return dW_k(r, kernel_constants()); }
 
 // grad_i W(x_i - x_j) for d = x_i - x_j: dW/dr d / r (0 at r = 0).
-vec2 grad_k(vec2 d) {
+vec2 grad_k(vec2 d, SphKernel c) {
     float r = length(d);
-    return r > 0.0 ? (dW_k(r) / r) * d : vec2(0.0);
+    return r > 0.0 ? (dW_k(r, c) / r) * d : vec2(0.0);
 }
+vec2 grad_k(vec2 d) { return grad_k(d, kernel_constants()); }
 
 float rest_density(uint i) { return pc.sys.fluids.f[pc.sys.fluid.v[i]].rest_density; }
 

@@ -30,31 +30,32 @@ void main() {
     if (i >= pc.count || pc.sys.mass.v[i] <= 0.0) return;
     vec2 xi = pc.sys.pos.v[i];
     float theta;
+    const SphKernel kc = kernel_constants();
     if (DENSITY_SUM == 0u) {
-        theta = pc.sys.volume.v[i] * W_k(0.0);
+        theta = pc.sys.volume.v[i] * W_k(0.0, kc);
         FLUID_TEXELS_BEGIN(i, j, k)
-            theta += imageLoad(t_volume, int(j)).r * W_k(length(xi - TEXEL_VEC2(t_pos, j)));
+            theta += imageLoad(t_volume, int(j)).r * W_k(length(xi - TEXEL_VEC2(t_pos, j)), kc);
         FLUID_END
     } else if (DENSITY_SUM == 1u) {
-        float delta = W_k(0.0);
+        float delta = W_k(0.0, kc);
         FLUID_TEXELS_BEGIN(i, j, k)
-            delta += W_k(length(xi - TEXEL_VEC2(t_pos, j)));
+            delta += W_k(length(xi - TEXEL_VEC2(t_pos, j)), kc);
         FLUID_END
         theta = pc.sys.volume.v[i] * delta;
     } else {
-        float rho = pc.sys.mass.v[i] * W_k(0.0);
+        float rho = pc.sys.mass.v[i] * W_k(0.0, kc);
         FLUID_TEXELS_BEGIN(i, j, k)
-            rho += imageLoad(t_mass, int(j)).r * W_k(length(xi - TEXEL_VEC2(t_pos, j)));
+            rho += imageLoad(t_mass, int(j)).r * W_k(length(xi - TEXEL_VEC2(t_pos, j)), kc);
         FLUID_END
         theta = rho / rest_density(i);
     }
     BOUNDARY_BEGIN(i, b, k)
-        theta += pc.sys.bvol.v[b] * W_k(length(xi - pc.sys.bpos.v[b]));
+        theta += pc.sys.bvol.v[b] * W_k(length(xi - pc.sys.bpos.v[b]), kc);
     BOUNDARY_END
     if (SURFACE) {
         vec2 n = vec2(0.0);
         FLUID_TEXELS_BEGIN(i, j, k)
-            n += imageLoad(t_volume, int(j)).r * grad_k(xi - TEXEL_VEC2(t_pos, j));
+            n += imageLoad(t_volume, int(j)).r * grad_k(xi - TEXEL_VEC2(t_pos, j), kc);
         FLUID_END
         pc.sys.pred.v[i] = pc.sys.h * n;
     }

@@ -49,11 +49,12 @@ void main() {
     vec2 ap = vec2(0.0), a = pc.sys.gravity;
     vec2 ni = SURFACE ? pc.sys.pred.v[i] : vec2(0.0);
     float theta_i = pc.sys.theta.v[i];
+    const SphKernel kc = kernel_constants();
     FLUID_TEXELS_BEGIN(i, j, k)
         vec2 d = xi - TEXEL_VEC2(t_pos, j);
         float r = length(d);
         if (r > 0.0) {
-            vec2 g = (dW_k(r) / r) * d;
+            vec2 g = (dW_k(r, kc) / r) * d;
             float kj = imageLoad(t_kappa, int(j)).r, m_j = imageLoad(t_mass, int(j)).r;
             if (DENSITY_SUM == 0u) {
                 ap += imageLoad(t_volume, int(j)).r * (ki + kj) * g;
@@ -84,7 +85,7 @@ void main() {
     float work = 0.0, m_i = pc.sys.mass.v[i];
     if (ki != 0.0) {
         BOUNDARY_BEGIN(i, b, k)
-            vec2 ab = -(pc.sys.wall_factor * ki * pc.sys.bvol.v[b] / rho0_i) * grad_k(xi - pc.sys.bpos.v[b]);
+            vec2 ab = -(pc.sys.wall_factor * ki * pc.sys.bvol.v[b] / rho0_i) * grad_k(xi - pc.sys.bpos.v[b], kc);
             aw += ab;
             work += m_i * pc.dt * dot(ab, pc.sys.bvel.v[b]);
         BOUNDARY_END

@@ -359,7 +359,8 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
             using T = gpu::Buffer::Texel;
             find_neighbours_ = std::make_unique<gpu::Kernel>(ctx, "sph_find_neighbours", sizeof(SphPush), kLocal, 1,
                                                              std::vector<std::uint32_t>{},
-                                                             std::vector<T>{T::Uint, T::Uint, T::Uint, T::Uint, T::Float});
+                                                             std::vector<T>{T::Uint, T::Uint, T::Uint, T::Uint, T::Float, T::Uint,
+                                                                            T::Uint, T::Uint, T::Float});
         }
         if (state.reorders)
             reorder_k_ = kernel("sph_reorder", sizeof(ReorderPush), {state.predicted ? 1u : 0u, state.dfsph ? 1u : 0u});
@@ -369,7 +370,9 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
             dfsph_forces_ = texel_kernel("sph_dfsph_forces", sizeof(SphPush), 3, {viscous ? 1u : 0u, surface ? 1u : 0u});
             dfsph_solve_ = texel_kernel("sph_dfsph_solve", sizeof(FlagsPush), 9);
             apply_pressure_ = texel_kernel("sph_apply_pressure", sizeof(SphPush), 7);
-            density_factor_ = texel_kernel("sph_density_factor", sizeof(SphPush), 4, {surface ? 1u : 0u});
+            const bool one_rest = std::all_of(cfg.fluids.begin(), cfg.fluids.end(),
+                                              [&](const FluidType& f) { return f.rest_density == cfg.fluids[0].rest_density; });
+            density_factor_ = texel_kernel("sph_density_factor", sizeof(SphPush), 4, {surface ? 1u : 0u, one_rest ? 1u : 0u});
         } else if (cfg.solver == ParticleSolver::Pbf) {
             pbf_predict_ = kernel("sph_pbf_predict", sizeof(SphPush), {viscous ? 1u : 0u});
             pbf_solve_ = texel_kernel("sph_pbf_solve", sizeof(PositionsPush), 3);

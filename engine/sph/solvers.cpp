@@ -40,7 +40,7 @@ void ParticleFluid::record_bin_boundary(gpu::Recorder& rec) {
 }
 
 void ParticleFluid::record_find_neighbours(gpu::Recorder& rec) {
-    rec.texels(*find_neighbours_, {&nbr_, &sorted_, &cell_start_, &cell_count_, &pos_});
+    rec.texels(*find_neighbours_, {&nbr_, &sorted_, &cell_start_, &cell_count_, &pos_, &bcell_start_, &bcell_count_, &bsorted_, &bpos_});
     rec.dispatch(*find_neighbours_, threads(), 1, push(rec));
 }
 
