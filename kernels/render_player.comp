@@ -36,6 +36,10 @@ layout(push_constant) uniform Push {
     int out_h;
     uint clear;
     uint style;   // STYLE_* (render.glsl): transparent frames composite with straight alpha
+    int origin_x;   // the dispatch covers pixels from (origin_x, origin_y) on
+    int origin_y;
+    uint parts;     // 1: the sponge, 2: the HUD (3: both)
+    uint pad1;
 } pc;
 
 // --- a tiny 5x7 font: digits, '%' -------------------------------------------------------
@@ -177,14 +181,16 @@ vec4 hud(ivec2 px) {
 }
 
 void main() {
-    ivec2 px = ivec2(gl_GlobalInvocationID.xy);
+    ivec2 px = ivec2(gl_GlobalInvocationID.xy) + ivec2(pc.origin_x, pc.origin_y);
     if (px.x >= pc.out_w || px.y >= pc.out_h) return;
     vec2 x = vec2((float(px.x) + 0.5) / float(pc.out_w), (float(pc.out_h - px.y) - 0.5) / float(pc.out_h)) * pc.draw.domain;
     float pixel = pc.draw.domain.x / float(pc.out_w);
     // Over an image, only the sponge's box (a pixel's margin for its soft edge) and the HUD
     // change: every other pixel is left as it is, neither read nor taken through the gamma.
-    bool near_sponge = all(greaterThanEqual(x, pc.draw.box.xy - vec2(pixel))) && all(lessThanEqual(x, pc.draw.box.zw + vec2(pixel)));
-    if (pc.clear == 0u && !near_sponge && !(pc.draw.hud != 0u && in_hud(px))) return;
+    bool draw_sponge = (pc.parts & 1u) != 0u, draw_hud = (pc.parts & 2u) != 0u && pc.draw.hud != 0u;
+    bool near_sponge = draw_sponge && all(greaterThanEqual(x, pc.draw.box.xy - vec2(pixel))) &&
+                       all(lessThanEqual(x, pc.draw.box.zw + vec2(pixel)));
+    if (pc.clear == 0u && !near_sponge && !(draw_hud && in_hud(px))) return;
     uint index = uint(px.x + px.y * pc.out_w);
     vec4 under = pc.clear != 0u ? vec4(0.0) : unpackUnorm4x8(pc.image.v[index]);
     vec3 rgb = decode_gamma(under.rgb);
@@ -193,12 +199,12 @@ void main() {
     // (opaque frames keep alpha 1 and the mix below).
     bool transparent = (pc.style & STYLE_TRANSPARENT) != 0u;
     vec3 premultiplied = rgb * under.a;
-    vec4 s = sponge(x, pixel);
+    vec4 s = draw_sponge ? sponge(x, pixel) : vec4(0.0);
     rgb = mix(rgb, s.rgb, s.a);
     float covered = alpha;
     over(premultiplied, covered, s.rgb, s.a);
     alpha = max(alpha, s.a);
-    if (pc.draw.hud != 0u) {
+    if (draw_hud) {
         vec4 h = hud(px);
         rgb = mix(rgb, h.rgb, h.a);
         over(premultiplied, covered, h.rgb, h.a);

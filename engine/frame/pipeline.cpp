@@ -189,13 +189,14 @@ bool Pipeline::advance(bool render) {
     }
     s.rendered = render;
     if (render) {
-        rec.pass("render", steps - 1);
         if (!s.image) {
             const std::size_t bytes = std::size_t(options_.width) * std::size_t(options_.height) * 4;
             s.image = gpu::Buffer(ctx_, bytes);
             s.image_readback = gpu::Buffer(ctx_, bytes, gpu::Memory::Readback);
         }
-        render::composite(rec, systems_, s.image, options_.width, options_.height, options_.background, options_.style);
+        render::composite(rec, systems_, s.image, options_.width, options_.height, options_.background, options_.style,
+                          steps - 1);
+        rec.pass("readback", steps - 1);
         rec.copy(s.image, s.image_readback, s.image.size());
         if (options_.obstacle_layer) {
             if (!s.layer) {
@@ -203,7 +204,8 @@ bool Pipeline::advance(bool render) {
                 s.layer_readback = gpu::Buffer(ctx_, s.image.size(), gpu::Memory::Readback);
             }
             render::composite(rec, systems_, s.layer, options_.width, options_.height, 0,
-                              render::kTransparent | render::kObstaclesOnly);
+                              render::kTransparent | render::kObstaclesOnly, steps - 1);
+            rec.pass("readback", steps - 1);
             rec.copy(s.layer, s.layer_readback, s.layer.size());
         }
     }

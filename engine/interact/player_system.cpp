@@ -30,8 +30,10 @@ struct PlayerPush {
     VkDeviceAddress image, draw;
     std::int32_t out_w, out_h;
     std::uint32_t clear, style;   // render::Style
+    std::int32_t origin_x, origin_y;   // the dispatch's first pixel
+    std::uint32_t parts, pad;          // 1 the sponge, 2 the HUD
 };
-static_assert(sizeof(PlayerPush) == 32);
+static_assert(sizeof(PlayerPush) == 48);
 
 // The dry sponge: a warm yellow (sRGB).
 constexpr glm::vec3 kDry{0.98f, 0.80f, 0.26f};
@@ -83,7 +85,7 @@ PlayerSystem::PlayerSystem(gpu::Context& ctx, const SceneConfig& scene, const Pl
         for (const DyeLayer& l : scene.grid->layers) fluid_colors_.push_back(l.color);
     }
     draw_ = gpu::Buffer(ctx, sizeof(PlayerDraw));
-    render_ = std::make_unique<gpu::Kernel>(ctx, "render_player", sizeof(PlayerPush), 16, 16);
+    render_ = std::make_unique<gpu::Kernel>(ctx, "render_player", sizeof(PlayerPush), 32, 32);
     if (particles_)
         particles_->set_export({{Attribute::Position, Attribute::Velocity, Attribute::Mass, Attribute::Fluid},
                                 to_box(player_.box()), 0},
@@ -242,9 +244,33 @@ void PlayerSystem::record_frame_end(frame::FrameContext& frame) {
     frame.rec.update(draw_, &d, sizeof(d));
 }
 
+// Over an image, the sponge and the HUD are drawn by two dispatches over their own pixel
+// rectangles: llvmpipe runs a whole shader under a mask even where every lane has returned, so
+// a full-frame dispatch cost ~28 ms a frame at 768 x 384 for the few pixels that change (the
+// HUD after the sponge, as in one pass; where the two meet, through one more 8-bit rounding).
+// Over a clear background every pixel is written: one full dispatch.
 void PlayerSystem::record_render(gpu::Recorder& rec, const render::Target& target) const {
-    const PlayerPush p{target.image, draw_.address(), target.width, target.height, target.clear ? 1u : 0u, target.style};
-    rec.dispatch(*render_, std::uint32_t(target.width), std::uint32_t(target.height), p);
+    const int W = target.width, H = target.height;
+    auto draw = [&](int x0, int y0, int x1, int y1, std::uint32_t parts) {
+        x0 = std::clamp(x0, 0, W), x1 = std::clamp(x1, 0, W), y0 = std::clamp(y0, 0, H), y1 = std::clamp(y1, 0, H);
+        if (x1 <= x0 || y1 <= y0) return;
+        const PlayerPush p{target.image, draw_.address(), W, H, target.clear ? 1u : 0u, target.style, x0, y0, parts, 0};
+        rec.dispatch(*render_, std::uint32_t(x1 - x0), std::uint32_t(y1 - y0), p);
+    };
+    if (target.clear) {
+        draw(0, 0, W, H, 3u);
+        return;
+    }
+    // The sponge's box in pixels (rows from the top), with two pixels' margin for its soft edge
+    // and the rounding.
+    const Rect b = player_.box();
+    const double sx = double(W) / level_domain_.x, sy = double(H) / level_domain_.y;
+    draw(int(std::floor(b.min.x * sx)) - 2, int(std::floor(double(H) - b.max.y * sy)) - 2, int(std::ceil(b.max.x * sx)) + 2,
+         int(std::ceil(double(H) - b.min.y * sy)) + 2, 1u);
+    // The HUD: render_player.comp's in_hud() panel lies within the top-left W/2 + 40 s by 20 s
+    // pixels, s = max(1, min(W, H) / 160) its font scale.
+    const int s = std::max(1, std::min(W, H) / 160);
+    draw(0, 0, W / 2 + 40 * s, 20 * s, 2u);
 }
 
 }  // namespace slosh::interact

@@ -47,7 +47,7 @@ TEST_CASE("a scene records only the passes it needs", "[passes][grid]") {
     SECTION("dye only, no force: no velocity step, no advection") {
         auto [step, recorded] = passes(cfg);
         CHECK(step == V{"sources", "diffuse_dye"});
-        CHECK(recorded == V{"sources", "diffuse_dye", "render"});
+        CHECK(recorded == V{"sources", "diffuse_dye", "render_dye", "readback"});
     }
     SECTION("no diffusion anywhere: no diffusion pass") {
         GridConfig g = cfg;
@@ -66,7 +66,7 @@ TEST_CASE("a scene records only the passes it needs", "[passes][grid]") {
         // Passes repeat within a step (two projections); the profile lists each name once, in
         // the order first recorded.
         CHECK(recorded == V{"sources", "diffuse_velocity", "divergence", "pressure", "subtract_gradient",
-                            "advect_velocity", "diffuse_dye", "advect_dye", "render"});
+                            "advect_velocity", "diffuse_dye", "advect_dye", "render_dye", "readback"});
     }
     SECTION("force and viscosity with the defaults' advection-reflection split") {
         GridConfig g = cfg;
@@ -77,7 +77,7 @@ TEST_CASE("a scene records only the passes it needs", "[passes][grid]") {
                         "reflect_velocity", "advect_velocity", "divergence", "pressure", "subtract_gradient", "diffuse_dye",
                         "advect_dye"});
         CHECK(recorded == V{"sources", "diffuse_velocity", "advect_velocity", "divergence", "pressure", "subtract_gradient",
-                            "reflect_velocity", "diffuse_dye", "advect_dye", "render"});
+                            "reflect_velocity", "diffuse_dye", "advect_dye", "render_dye", "readback"});
     }
     SECTION("zero viscosity: no velocity diffusion") {
         GridConfig g = cfg;

@@ -102,7 +102,9 @@ TEST_CASE("a particle scene lists its step passes and records import only when e
         CHECK(has(names, "density"));
         CHECK(has(names, "forces"));
         CHECK(has(names, "integrate"));
-        CHECK(names.back() == "render");
+        REQUIRE(names.size() >= 2);
+        CHECK(names[names.size() - 2] == "render_liquid");   // the drawing, then its read-back
+        CHECK(names.back() == "readback");
     }
     SECTION("a hose: every frame imports (the check above can fail)") {
         ParticleConfig pc = small_tank();
@@ -136,7 +138,8 @@ TEST_CASE("every pass step_passes() names is recorded under that name", "[sph][p
     const std::vector<std::string> names = profiled_passes(pc, 3);
     auto sim = start(scene_of(pc));
     std::vector<std::string> expected = sim->step_passes();
-    expected.push_back("render");
+    expected.push_back("render_liquid");
+    expected.push_back("readback");
     INFO("recorded:" << [&] { std::string s; for (auto& n : names) s += " " + n; return s; }());
     CHECK(names == expected);
     check_validation(*sim);
