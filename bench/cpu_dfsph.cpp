@@ -169,28 +169,32 @@ void CpuDfsph::lists() {
         const std::size_t key = cell_key_[order_[i]];
         const int cx = int(key % std::size_t(cells_.x)), cy = int(key / std::size_t(cells_.x));
         const std::size_t row = std::size_t(cy) * std::size_t(cells_.x);
-        // The candidates within h, gathered without a branch per candidate.
+        // The candidates within h among positions p[begin, end), gathered without a branch per
+        // candidate; a pair's kernel value w and gradient.
         std::uint32_t count = 0;
-        auto gather = [&](std::uint32_t begin, std::uint32_t end) {
+        auto gather = [&](const std::vector<glm::vec2>& p, std::uint32_t begin, std::uint32_t end) {
             for (std::uint32_t k = begin; k < end; ++k) {
-                const glm::vec2 d = xi - x[k];
+                const glm::vec2 d = xi - p[k];
                 candidates_[count] = k;
                 count += glm::dot(d, d) < h2_ ? 1u : 0u;
             }
         };
-        gather(std::uint32_t(i + 1), cell_start_[row + std::size_t(std::min(cells_.x - 1, cx + 1)) + 1]);
+        auto pair = [&](glm::vec2 d, float& w) {
+            float dw_r;
+            kernel(std::sqrt(glm::dot(d, d)), w, dw_r);
+            return dw_r * d;
+        };
+        gather(x, std::uint32_t(i + 1), cell_start_[row + std::size_t(std::min(cells_.x - 1, cx + 1)) + 1]);
         if (cy + 1 < cells_.y) {
             const std::size_t up = row + std::size_t(cells_.x);
-            gather(cell_start_[up + std::size_t(std::max(0, cx - 1))], cell_start_[up + std::size_t(std::min(cells_.x - 1, cx + 1)) + 1]);
+            gather(x, cell_start_[up + std::size_t(std::max(0, cx - 1))], cell_start_[up + std::size_t(std::min(cells_.x - 1, cx + 1)) + 1]);
         }
         float th = 0.0f, sum = 0.0f;
         glm::vec2 gfi(0.0f), gb(0.0f);
         for (std::uint32_t q = 0; q < count; ++q) {
             const std::uint32_t s = candidates_[q];
-            const glm::vec2 d = xi - x[s];
-            float w, dw_r;
-            kernel(std::sqrt(glm::dot(d, d)), w, dw_r);
-            const glm::vec2 g = dw_r * d;
+            float w;
+            const glm::vec2 g = pair(xi - x[s], w);
             fp_j_.push_back(s);
             fp_g_.push_back(g);
             fp_w_.push_back(w);
@@ -206,20 +210,12 @@ void CpuDfsph::lists() {
         count = 0;
         for (int y = std::max(0, cy - 1); y <= std::min(cells_.y - 1, cy + 1); ++y) {
             const std::size_t r0 = std::size_t(y) * std::size_t(cells_.x);
-            const std::uint32_t begin = bcell_start_[r0 + std::size_t(std::max(0, cx - 1))];
-            const std::uint32_t end = bcell_start_[r0 + std::size_t(std::min(cells_.x - 1, cx + 1)) + 1];
-            for (std::uint32_t k = begin; k < end; ++k) {
-                const glm::vec2 d = xi - bx_[k];
-                candidates_[count] = k;
-                count += glm::dot(d, d) < h2_ ? 1u : 0u;
-            }
+            gather(bx_, bcell_start_[r0 + std::size_t(std::max(0, cx - 1))], bcell_start_[r0 + std::size_t(std::min(cells_.x - 1, cx + 1)) + 1]);
         }
         for (std::uint32_t q = 0; q < count; ++q) {
             const std::uint32_t b = candidates_[q];
-            const glm::vec2 d = xi - bx_[b];
-            float w, dw_r;
-            kernel(std::sqrt(glm::dot(d, d)), w, dw_r);
-            const glm::vec2 g = dw_r * d;
+            float w;
+            const glm::vec2 g = pair(xi - bx_[b], w);
             nb_b_.push_back(b);
             nb_g_.push_back(g);
             nb_w_.push_back(w);
