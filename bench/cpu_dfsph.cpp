@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <type_traits>
 
 #include <glm/geometric.hpp>
 
@@ -111,11 +113,13 @@ inline void CpuDfsph::kernel(float r, float& w, float& dw_r) const {
     dw_r = inner ? d_in : d_out;
 }
 
+// Through one scratch buffer kept across list builds: no allocation per substep.
 template <class T>
-void CpuDfsph::permute(std::vector<T>& a) const {
-    std::vector<T> sorted(a.size());
-    for (std::size_t i = 0; i < a.size(); ++i) sorted[i] = a[order_[i]];
-    a.swap(sorted);
+void CpuDfsph::permute(std::vector<T>& a) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    permuted_.resize(a.size() * sizeof(T));
+    for (std::size_t i = 0; i < a.size(); ++i) std::memcpy(permuted_.data() + i * sizeof(T), &a[order_[i]], sizeof(T));
+    if (!a.empty()) std::memcpy(a.data(), permuted_.data(), permuted_.size());
 }
 
 void CpuDfsph::lists() {

@@ -17,6 +17,7 @@
 // are reused by every iteration of both solves. The GPU's lists hold each pair twice, once in
 // each particle's own list (a GPU thread cannot scatter without atomics): the same sums, in
 // another order.
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -55,7 +56,7 @@ private:
     void kernel(float r, float& w, float& dw_r) const;   // W(r) and dW/dr / r
     std::size_t cell_of(glm::vec2 p) const;
     template <class T>
-    void permute(std::vector<T>& a) const;   // a[i] = a[order_[i]]
+    void permute(std::vector<T>& a);   // a[i] = a[order_[i]]
     void clamp(glm::vec2& xi, glm::vec2& vi) const;
 
     ParticleConfig cfg_;
@@ -77,6 +78,7 @@ private:
     // before the sort and the sort's order (new slot -> old); boundary: sorted once, its ranges.
     std::vector<std::uint32_t> cell_start_, cell_fill_, cell_key_, order_, bcell_start_;
     std::vector<std::uint32_t> candidates_;
+    std::vector<std::byte> permuted_;   // permute()'s scratch
 
     // The fluid pairs (i, j) with j > i: [fp_start_[i], fp_start_[i + 1]), each pair once with
     // grad W_ij (= -grad W_ji) and W_ij; the boundary neighbours of i: [nb_start_[i], nb_start_[i + 1]).
