@@ -8,19 +8,28 @@ file(MAKE_DIRECTORY ${GEN_DIR}/slosh_kernels)
 set(KERNEL_HEADERS "")
 set(REGISTRY_INCLUDES "")
 set(REGISTRY_ENTRIES "")
-foreach(src ${KERNEL_SOURCES})
-  get_filename_component(name ${src} NAME_WE)
+# One kernel: `name` compiled from `src` with the extra glslangValidator arguments after them.
+function(slosh_kernel name src)
   set(out ${GEN_DIR}/slosh_kernels/${name}.h)
   add_custom_command(
     OUTPUT ${out}
-    COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.2 -I${CMAKE_CURRENT_SOURCE_DIR}
+    COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.2 -I${CMAKE_CURRENT_SOURCE_DIR} ${ARGN}
             --vn spv_${name} -o ${out} ${src}
     DEPENDS ${src} ${KERNEL_INCLUDES}
     COMMENT "GLSL -> SPIR-V: ${name}"
     VERBATIM)
-  list(APPEND KERNEL_HEADERS ${out})
-  string(APPEND REGISTRY_INCLUDES "#include \"slosh_kernels/${name}.h\"\n")
-  string(APPEND REGISTRY_ENTRIES "    {\"${name}\", spv_${name}, sizeof(spv_${name}) / sizeof(uint32_t)},\n")
+  set(KERNEL_HEADERS ${KERNEL_HEADERS} ${out} PARENT_SCOPE)
+  set(REGISTRY_INCLUDES "${REGISTRY_INCLUDES}#include \"slosh_kernels/${name}.h\"\n" PARENT_SCOPE)
+  set(REGISTRY_ENTRIES "${REGISTRY_ENTRIES}    {\"${name}\", spv_${name}, sizeof(spv_${name}) / sizeof(uint32_t)},\n" PARENT_SCOPE)
+endfunction()
+foreach(src ${KERNEL_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  slosh_kernel(${name} ${src})
+endforeach()
+# Variants: the same source with a define. The Jacobi sweeps two cells a texel (grid.glsl
+# GRID_PAIRS; GridFluid picks them when the grid's width is even).
+foreach(name diffuse pressure)
+  slosh_kernel(${name}_pairs ${CMAKE_CURRENT_SOURCE_DIR}/${name}.comp -DGRID_PAIRS)
 endforeach()
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/registry.hpp.in ${GEN_DIR}/slosh_kernels/registry.hpp @ONLY)
 

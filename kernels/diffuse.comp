@@ -15,20 +15,59 @@ layout(constant_id = 3) const uint KINDS = 0u;   // 2 bits per plane: KIND_SCALA
 // docs/kernels.md "MAC layout"), 0: one plane for the field (the cells').
 layout(constant_id = 4) const uint FACE_FLAGS = 0u;
 layout(constant_id = 5) const uint RED_BLACK = 0u;   // 1: a red-black half-sweep of colour pc.parity
+// 1: test for non-finite values (the solve's last sweep only; pressure.comp says why)
+layout(constant_id = 6) const uint CHECK = 0u;
+// GRID_PAIRS (diffuse_pairs): Jacobi two cells a texel (grid.glsl sweep_pair); x_out is read
+// too, for the pair's cells that keep their value.
+#ifdef GRID_PAIRS
+layout(set = 0, binding = 0, rg32f) uniform imageBuffer x_out;
+#define FIELD_TEXEL rg32f
+#define FLAGS_TEXEL rg32ui
+#else
 layout(set = 0, binding = 0, r32f) uniform writeonly imageBuffer x_out;
-layout(set = 0, binding = 1, r32f) uniform readonly imageBuffer t_in;   // x_in (== x_out in red-black)
-layout(set = 0, binding = 2, r32f) uniform readonly imageBuffer x0;
+#define FIELD_TEXEL r32f
+#define FLAGS_TEXEL r32ui
+#endif
+layout(set = 0, binding = 1, FIELD_TEXEL) uniform readonly imageBuffer t_in;   // x_in (== x_out in red-black)
+layout(set = 0, binding = 2, FIELD_TEXEL) uniform readonly imageBuffer x0;
 // per cell: bit 0 solid, bits 1-4 W, E, S, N neighbour solid (grid.glsl)
-layout(set = 0, binding = 3, r32ui) uniform readonly uimageBuffer flags;
+layout(set = 0, binding = 3, FLAGS_TEXEL) uniform readonly uimageBuffer flags;
 layout(push_constant) uniform Push {
     GRID_HEADER
     uint parity;    // red-black: the colour, the cells with (i+j)%2 == parity
-    uint check;     // 1: test for non-finite values (the solve's last sweep only; pressure.comp says why)
+    uint unused;
     float c[8];
 } pc;
 #define GRID_TEXELS
 #include "grid.glsl"
 
+#ifdef GRID_PAIRS
+void main() {
+    int k;
+    bvec2 interior;
+    if (!sweep_pair(k, interior)) return;
+    uvec2 f = FACE_FLAGS != 0u ? uvec2(0u) : imageLoad(flags, k).rg;
+    if (FACE_FLAGS == 0u && !any(pair_updates(interior, f))) return;
+    [[unroll]] for (uint p = 0u; p < PLANES; ++p) {
+        int base = int(p) * (cells() / 2);
+        if (FACE_FLAGS != 0u) f = imageLoad(flags, base + k).rg;
+        bvec2 write = pair_updates(interior, f);
+        if (FACE_FLAGS != 0u && !any(write)) continue;   // solid faces keep their 0
+        float cp = pc.c[p];
+        vec2 x0v = imageLoad(x0, base + k).rg;
+        vec2 xc = imageLoad(t_in, base + k).rg;
+        vec2 old = imageLoad(x_out, base + k).rg;
+        vec2 value = cp < 0.0 ? x0v
+                              : (cp * x0v + pair_neighbour_sum(base, k, (KINDS >> (2u * p)) & 3u, f, xc)) / (cp + 4.0);
+        value = vec2(write.x ? value.x : old.x, write.y ? value.y : old.y);
+        imageStore(x_out, base + k, vec4(value, 0.0, 0.0));
+        if (CHECK != 0u) {
+            if (write.x) check_finite(value.x);
+            if (write.y) check_finite(value.y);
+        }
+    }
+}
+#else
 void main() {
     ivec2 ij;
     if (!sweep_cell(RED_BLACK != 0u ? pc.parity : 2u, ij)) return;
@@ -46,6 +85,7 @@ void main() {
         float value = cp < 0.0 ? x0v
                                : (cp * x0v + texel_neighbour_sum(base, cell, (KINDS >> (2u * p)) & 3u, f)) / (cp + 4.0);
         imageStore(x_out, base + cell, vec4(value));
-        if (pc.check != 0u) check_finite(value);
+        if (CHECK != 0u) check_finite(value);
     }
 }
+#endif

@@ -58,6 +58,40 @@ float texel_neighbour_sum(int base, int c, uint kind, uint f) {
 }
 #endif
 
+#ifdef GRID_PAIRS
+// The Jacobi sweeps two cells at a time (diffuse_pairs, pressure_pairs: the kernels compiled with
+// GRID_PAIRS, kernels/CMakeLists.txt): a texel of the rg32 views is the cell pair (2g, 2g + 1) of
+// a row, so W must be even (the stride W + 2 even); one load fetches both cells and a row's
+// neighbours share their loads: 8 texel loads a pair against 7 a cell (docs/architecture.md
+// "Kernels on llvmpipe"). Invocation (g, y) owns pair texel k = g + (W + 2)/2 (y + 1), g in
+// [0, (W + 2)/2): its cells 2g and 2g + 1 are interior unless 2g = 0 or 2g + 1 = W + 1.
+int pair_stride() { return stride() / 2; }
+bool sweep_pair(out int k, out bvec2 interior) {
+    const int g = int(gl_GlobalInvocationID.x), j = int(gl_GlobalInvocationID.y) + 1;
+    k = g + pair_stride() * j;
+    interior = bvec2(g >= 1, g <= pair_stride() - 2);
+    return g < pair_stride() && j <= pc.H;
+}
+
+// texel_neighbour_sum for both cells of pair k (base in pair texels; xc the pair's values, f its
+// flags words): the same taps in the same order, so the same float sums.
+vec2 pair_neighbour_sum(int base, int k, uint kind, uvec2 f, vec2 xc) {
+    const float w = imageLoad(t_in, base + k - 1).g, e = imageLoad(t_in, base + k + 1).r;
+    const vec2 s = imageLoad(t_in, base + k - pair_stride()).rg, n = imageLoad(t_in, base + k + pair_stride()).rg;
+    const vec2 gx = kind == KIND_U ? -xc : xc, gy = kind == KIND_V ? -xc : xc;
+    const float a = ((f.x & 2u) != 0u ? gx.x : w) + ((f.x & 4u) != 0u ? gx.x : xc.y) +
+                    ((f.x & 8u) != 0u ? gy.x : s.x) + ((f.x & 16u) != 0u ? gy.x : n.x);
+    const float b = ((f.y & 2u) != 0u ? gx.y : xc.x) + ((f.y & 4u) != 0u ? gx.y : e) +
+                    ((f.y & 8u) != 0u ? gy.y : s.y) + ((f.y & 16u) != 0u ? gy.y : n.y);
+    return vec2(a, b);
+}
+
+// The cells of the pair a sweep writes: interior and not solid (the others keep their value).
+bvec2 pair_updates(bvec2 interior, uvec2 f) {
+    return bvec2(interior.x && (f.x & 1u) == 0u, interior.y && (f.y & 1u) == 0u);
+}
+#endif
+
 void check_finite(float value) {
     if (isnan(value) || isinf(value)) {
         atomicMin(pc.status.first_tag, pc.tag);

@@ -15,23 +15,60 @@ layout(constant_id = 2) const uint RED_BLACK = 0u;   // 1: a red-black half-swee
 // same but copy p_in to p_out (the last Jacobi sweep of an odd cap: checks fall after an
 // even count, so the converged iterate must reach the buffer the cap's count ends in)
 layout(constant_id = 3) const uint STOP = 0u;
+// 1: test the result for non-finite values: a solve's last sweep only (a non-finite value never
+// turns finite again in later sweeps), and a pipeline of its own: as a push-constant branch the
+// test's code ran masked in every sweep and cost as much as the sweep itself on llvmpipe
+// (docs/architecture.md "Kernels on llvmpipe").
+layout(constant_id = 4) const uint CHECK = 0u;
+// GRID_PAIRS (pressure_pairs): Jacobi two cells a texel (grid.glsl sweep_pair); p_out is read
+// too, for the pair's cells that keep their value.
+#ifdef GRID_PAIRS
+layout(set = 0, binding = 0, rg32f) uniform imageBuffer p_out;
+#define FIELD_TEXEL rg32f
+#define FLAGS_TEXEL rg32ui
+#else
 layout(set = 0, binding = 0, r32f) uniform writeonly imageBuffer p_out;
-layout(set = 0, binding = 1, r32f) uniform readonly imageBuffer t_in;    // p_in (== p_out in red-black)
-layout(set = 0, binding = 2, r32f) uniform readonly imageBuffer div;
+#define FIELD_TEXEL r32f
+#define FLAGS_TEXEL r32ui
+#endif
+layout(set = 0, binding = 1, FIELD_TEXEL) uniform readonly imageBuffer t_in;    // p_in (== p_out in red-black)
+layout(set = 0, binding = 2, FIELD_TEXEL) uniform readonly imageBuffer div;
 // per cell: bit 0 solid, bits 1-4 W, E, S, N neighbour solid (grid.glsl)
-layout(set = 0, binding = 3, r32ui) uniform readonly uimageBuffer flags;
+layout(set = 0, binding = 3, FLAGS_TEXEL) uniform readonly uimageBuffer flags;
 layout(push_constant) uniform Push {
     GRID_HEADER
     uint parity;     // red-black: the colour
     uint unused;
     Uints control;   // pressure_residual.comp's
-    // 1: test the result for non-finite values (only the solve's last sweep: a non-finite value
-    // never turns finite again in later sweeps, and the test costs ~25 % of a sweep on llvmpipe)
-    uint check;
 } pc;
 #define GRID_TEXELS
 #include "grid.glsl"
 
+#ifdef GRID_PAIRS
+void main() {
+    bool skip = STOP != 0u && pc.control.v[0] != 0u;
+    if (STOP == 1u && skip) return;
+    int k;
+    bvec2 interior;
+    if (!sweep_pair(k, interior)) return;
+    vec2 xc = imageLoad(t_in, k).rg;
+    vec2 old = imageLoad(p_out, k).rg;
+    if (STOP == 2u && skip) {
+        imageStore(p_out, k, vec4(interior.x ? xc.x : old.x, interior.y ? xc.y : old.y, 0.0, 0.0));
+        return;
+    }
+    uvec2 f = imageLoad(flags, k).rg;
+    bvec2 write = pair_updates(interior, f);
+    if (!any(write)) return;
+    vec2 value = (pair_neighbour_sum(0, k, KIND_SCALAR, f, xc) - pc.h * pc.h * imageLoad(div, k).rg) * 0.25;
+    value = vec2(write.x ? value.x : old.x, write.y ? value.y : old.y);
+    imageStore(p_out, k, vec4(value, 0.0, 0.0));
+    if (CHECK != 0u) {
+        if (write.x) check_finite(value.x);
+        if (write.y) check_finite(value.y);
+    }
+}
+#else
 void main() {
     bool skip = STOP != 0u && pc.control.v[0] != 0u;
     if (STOP == 1u && skip) return;
@@ -46,5 +83,6 @@ void main() {
     if ((f & 1u) != 0u) return;
     float value = (texel_neighbour_sum(0, c, KIND_SCALAR, f) - pc.h * pc.h * imageLoad(div, c).r) * 0.25;
     imageStore(p_out, c, vec4(value));
-    if (pc.check != 0u) check_finite(value);
+    if (CHECK != 0u) check_finite(value);
 }
+#endif

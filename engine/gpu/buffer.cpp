@@ -77,22 +77,25 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
         bytes_ = std::exchange(o.bytes_, 0);
         mapped_ = std::exchange(o.mapped_, nullptr);
         coherent_ = o.coherent_;
-        for (int k = 0; k < 2; ++k) views_[k] = std::exchange(o.views_[k], VK_NULL_HANDLE);
+        for (int k = 0; k < 4; ++k) views_[k] = std::exchange(o.views_[k], VK_NULL_HANDLE);
     }
     return *this;
 }
 
 VkBufferView Buffer::texel_view(Texel format) const {
-    VkBufferView& view = views_[format == Texel::Float ? 0 : 1];
+    VkBufferView& view = views_[static_cast<int>(format)];
     if (view) return view;
-    const std::size_t texels = bytes_ / 4;
-    if (bytes_ % 4 != 0 || texels > ctx_->limits().maxTexelBufferElements)
+    const std::size_t word_bytes = (format == Texel::Float2 || format == Texel::Uint2) ? 8 : 4;
+    const std::size_t texels = bytes_ / word_bytes;
+    if (bytes_ % word_bytes != 0 || texels > ctx_->limits().maxTexelBufferElements)
         throw std::length_error("slosh: a " + std::to_string(bytes_) + "-byte buffer cannot be a texel buffer (" +
-                                std::to_string(ctx_->limits().maxTexelBufferElements) +
-                                " texels of 4 bytes at most on this device)");
+                                std::to_string(ctx_->limits().maxTexelBufferElements) + " texels of " +
+                                std::to_string(word_bytes) + " bytes at most on this device)");
+    static constexpr VkFormat kFormats[] = {VK_FORMAT_R32_SFLOAT, VK_FORMAT_R32_UINT, VK_FORMAT_R32G32_SFLOAT,
+                                            VK_FORMAT_R32G32_UINT};
     VkBufferViewCreateInfo vi{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
     vi.buffer = buffer_;
-    vi.format = format == Texel::Float ? VK_FORMAT_R32_SFLOAT : VK_FORMAT_R32_UINT;
+    vi.format = kFormats[static_cast<int>(format)];
     vi.offset = 0;
     vi.range = VK_WHOLE_SIZE;
     SLOSH_VK(vkCreateBufferView(ctx_->device(), &vi, nullptr, &view));

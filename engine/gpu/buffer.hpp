@@ -36,7 +36,9 @@ public:
     void* mapped() const { return mapped_; }   // Readback and Upload only
     explicit operator bool() const { return buffer_ != VK_NULL_HANDLE; }
 
-    enum class Texel { Float, Uint };   // VK_FORMAT_R32_SFLOAT, VK_FORMAT_R32_UINT
+    // VK_FORMAT_R32_SFLOAT, VK_FORMAT_R32_UINT, and their two-channel R32G32 twins (a texel is
+    // two words: the grid's pair sweeps, only where Context::pair_texels()).
+    enum class Texel { Float, Uint, Float2, Uint2 };
     // The whole buffer as a storage texel buffer of that format, made on first use and kept.
     // The buffer's size must be a whole number of texels within maxTexelBufferElements
     // (Simulation::create checks the grid's fields and the particles' lists against it).
@@ -65,7 +67,7 @@ private:
     std::size_t bytes_ = 0;
     void* mapped_ = nullptr;
     bool coherent_ = true;
-    mutable VkBufferView views_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
+    mutable VkBufferView views_[4] = {VK_NULL_HANDLE, VK_NULL_HANDLE, VK_NULL_HANDLE, VK_NULL_HANDLE};
 };
 
 }  // namespace slosh::gpu

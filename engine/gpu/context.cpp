@@ -269,11 +269,23 @@ Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) 
     qi.queueFamilyIndex = ctx->family_;
     qi.queueCount = 1;
     qi.pQueuePriorities = &priority;
+    VkPhysicalDeviceFeatures present;
+    vkGetPhysicalDeviceFeatures(ctx->physical_, &present);
+    auto storage_texels = [&](VkFormat format) {
+        VkFormatProperties fp;
+        vkGetPhysicalDeviceFormatProperties(ctx->physical_, format, &fp);
+        return (fp.bufferFeatures & VK_FORMAT_FEATURE_STORAGE_TEXEL_BUFFER_BIT) != 0;
+    };
+    ctx->pair_texels_ = present.shaderStorageImageExtendedFormats && storage_texels(VK_FORMAT_R32G32_SFLOAT) &&
+                        storage_texels(VK_FORMAT_R32G32_UINT);
     VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
     f12.bufferDeviceAddress = VK_TRUE;
     f12.hostQueryReset = VK_TRUE;
+    VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+    features.pNext = &f12;
+    features.features.shaderStorageImageExtendedFormats = ctx->pair_texels_ ? VK_TRUE : VK_FALSE;
     VkDeviceCreateInfo di{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
-    di.pNext = &f12;
+    di.pNext = &features;
     di.queueCreateInfoCount = 1;
     di.pQueueCreateInfos = &qi;
     const char* extensions[] = {VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME};

@@ -45,6 +45,10 @@ public:
     // VK_KHR_push_descriptor's vkCmdPushDescriptorSetKHR (required: the solver sweeps read their
     // fields through storage texel buffers, gpu/kernel.hpp).
     PFN_vkCmdPushDescriptorSetKHR push_descriptor_set() const { return push_descriptor_set_; }
+    // Storage texel buffers of two 32-bit channels (R32G32_SFLOAT and R32G32_UINT, with the
+    // shaderStorageImageExtendedFormats feature, enabled when present): the grid's Jacobi sweeps
+    // then take two cells a texel (grid.glsl GRID_PAIRS); without them, one.
+    bool pair_texels() const { return pair_texels_; }
 
     // Validation messages (warnings and errors) seen since creation.
     std::size_t validation_message_count() const;
@@ -76,6 +80,7 @@ private:
     VkPhysicalDeviceLimits limits_{};
     VkPhysicalDeviceMemoryProperties memory_{};
     PFN_vkCmdPushDescriptorSetKHR push_descriptor_set_ = nullptr;
+    bool pair_texels_ = false;
     mutable std::mutex messages_mutex_;
     std::vector<std::string> messages_;
     std::uint64_t blocking_submits_ = 0;

@@ -19,6 +19,8 @@ constexpr std::uint32_t kLocal = 16;   // 16x16 workgroups for every grid kernel
 // diffuse.comp and pressure.comp: out, in, right-hand side (x0 or div), flags.
 const std::vector<gpu::Buffer::Texel> kSweepTexels{gpu::Buffer::Texel::Float, gpu::Buffer::Texel::Float,
                                                    gpu::Buffer::Texel::Float, gpu::Buffer::Texel::Uint};
+const std::vector<gpu::Buffer::Texel> kPairTexels{gpu::Buffer::Texel::Float2, gpu::Buffer::Texel::Float2,
+                                                  gpu::Buffer::Texel::Float2, gpu::Buffer::Texel::Uint2};
 static_assert(kMaxDyeLayers <= 8, "the advection kernels' plane maps hold 8 planes of 4 bits (push.hpp kIdentityPlanes)");
 constexpr std::size_t kControlBytes = 2 * 4 * sizeof(std::uint32_t);   // the stop's words, per projection 4
 
@@ -150,7 +152,11 @@ frame::MemoryNeed GridFluid::memory_need(const GridConfig& g) {
 }
 
 GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const RenderConfig& render)
-    : ctx_(ctx), cfg_(cfg), dt_(dt), splat_done_(cfg.splats.size(), false) {
+    : ctx_(ctx),
+      cfg_(cfg),
+      dt_(dt),
+      pairs_(ctx.pair_texels() && cfg.solver == Solver::Jacobi && cfg.width % 2 == 0),
+      splat_done_(cfg.splats.size(), false) {
     mask_ = geometry::solid_mask(cfg);
     std::vector<std::uint32_t> mask32(mask_.begin(), mask_.end());
     solid_ = gpu::Buffer(ctx, mask32.size() * 4);
@@ -250,15 +256,19 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
         if (cfg.solver == Solver::Multigrid)
             multigrid_ = std::make_unique<Multigrid>(ctx, mask_, cfg.width, cfg.height, cfg.h(), solid_, solver_flags_);
         else {
-            // pressure.comp's RED_BLACK and STOP constants; the carrying sweep (STOP 2) is the
-            // last Jacobi sweep of an odd cap under a tolerance.
+            // pressure.comp's RED_BLACK, STOP and CHECK constants; the carrying sweep (STOP 2)
+            // is the last Jacobi sweep of an odd cap under a tolerance.
             const std::uint32_t red_black = cfg.solver == Solver::RedBlackGaussSeidel ? 1u : 0u;
             const std::uint32_t stops = cfg.pressure_tolerance > 0 ? 1u : 0u;
-            pressure_ = std::make_unique<gpu::Kernel>(ctx, "pressure", sizeof(PressurePush), kLocal, kLocal,
-                                                      std::vector<std::uint32_t>{red_black, stops}, kSweepTexels);
-            if (stops && !red_black)
-                pressure_carry_ = std::make_unique<gpu::Kernel>(ctx, "pressure", sizeof(PressurePush), kLocal, kLocal,
-                                                                std::vector<std::uint32_t>{0u, 2u}, kSweepTexels);
+            const char* name = pairs_ ? "pressure_pairs" : "pressure";
+            const std::vector<gpu::Buffer::Texel>& texels = pairs_ ? kPairTexels : kSweepTexels;
+            auto sweep = [&](std::uint32_t stop, std::uint32_t check) {
+                return std::make_unique<gpu::Kernel>(ctx, name, sizeof(PressurePush), kLocal, kLocal,
+                                                     std::vector<std::uint32_t>{red_black, stop, check}, texels);
+            };
+            pressure_ = sweep(stops, 0u);
+            pressure_last_ = sweep(stops, 1u);
+            if (stops && !red_black) pressure_carry_ = sweep(2u, 1u);
         }
         subtract_gradient_ = std::make_unique<gpu::Kernel>(ctx, mac() ? "mac_subtract_gradient" : "subtract_gradient",
                                                            sizeof(SubtractGradientPush), kLocal, kLocal);
@@ -274,16 +284,28 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
 
 GridFluid::~GridFluid() = default;
 
+std::array<std::uint32_t, 2> GridFluid::jacobi_size() const {
+    const auto W = std::uint32_t(cfg_.width), H = std::uint32_t(cfg_.height);
+    return {pairs_ ? (W + 2) / 2 : W, H};
+}
+
 GridFluid::Field GridFluid::make_field(int planes, bool diffuses, const std::vector<Scheme>& schemes,
                                        std::uint32_t kinds, std::uint32_t conserve, bool faces, int extra_buffers) {
     Field f;
     f.planes = planes;
     const bool advects = !schemes.empty();
-    // diffuse.comp PLANES, KINDS, FACE_FLAGS, RED_BLACK (diffusion is red-black under multigrid too)
-    const std::vector<std::uint32_t> constants{std::uint32_t(planes), kinds, faces ? 1u : 0u,
-                                               cfg_.solver != Solver::Jacobi ? 1u : 0u};
-    if (diffuses)
-        f.diffuse = std::make_unique<gpu::Kernel>(ctx_, "diffuse", sizeof(DiffusePush), kLocal, kLocal, constants, kSweepTexels);
+    // diffuse.comp PLANES, KINDS, FACE_FLAGS, RED_BLACK (diffusion is red-black under multigrid
+    // too), CHECK
+    if (diffuses) {
+        auto sweep = [&](std::uint32_t check) {
+            const std::vector<std::uint32_t> constants{std::uint32_t(planes), kinds, faces ? 1u : 0u,
+                                                       cfg_.solver != Solver::Jacobi ? 1u : 0u, check};
+            return std::make_unique<gpu::Kernel>(ctx_, pairs_ ? "diffuse_pairs" : "diffuse", sizeof(DiffusePush),
+                                                 kLocal, kLocal, constants, pairs_ ? kPairTexels : kSweepTexels);
+        };
+        f.diffuse = sweep(0u);
+        f.diffuse_last = sweep(1u);
+    }
     // The planes that share a scheme and interpolant, in order of their first plane; the
     // sharp groups' planes follow each other in the scratch buffer.
     int scratch = 0;
@@ -649,10 +671,10 @@ void GridFluid::record_diffuse(gpu::Recorder& rec, Field& f, const std::array<fl
         const int n = int(f.buffers.size()), s1 = (x0 + 1) % n, s2 = (x0 + 2) % n;
         int in = x0, out = s1;
         for (int k = 0; k < iterations; ++k) {
-            rec.texels(*f.diffuse, {&f.buffers[std::size_t(out)], &f.buffers[std::size_t(in)], &x0_buffer, &flags});
+            const gpu::Kernel& kernel = k == iterations - 1 ? *f.diffuse_last : *f.diffuse;
+            rec.texels(kernel, {&f.buffers[std::size_t(out)], &f.buffers[std::size_t(in)], &x0_buffer, &flags});
             p.parity = kJacobi;
-            p.check = k == iterations - 1 ? 1u : 0u;
-            rec.dispatch(*f.diffuse, W, H, p);
+            rec.dispatch(kernel, jacobi_size()[0], jacobi_size()[1], p);
             in = out;
             out = out == s1 ? s2 : s1;   // the buffer that is neither x0 nor the one just written
         }
@@ -663,10 +685,10 @@ void GridFluid::record_diffuse(gpu::Recorder& rec, Field& f, const std::array<fl
         rec.copy(f.buffers[std::size_t(x0)], f.buffers[std::size_t(x)], f.buffers[std::size_t(x0)].size());
         for (int k = 0; k < iterations; ++k)
             for (std::uint32_t parity : {0u, 1u}) {
-                rec.texels(*f.diffuse, {&f.buffers[std::size_t(x)], &f.buffers[std::size_t(x)], &x0_buffer, &flags});
-                p.check = k == iterations - 1 ? 1u : 0u;
+                const gpu::Kernel& kernel = k == iterations - 1 ? *f.diffuse_last : *f.diffuse;
+                rec.texels(kernel, {&f.buffers[std::size_t(x)], &f.buffers[std::size_t(x)], &x0_buffer, &flags});
                 p.parity = parity;
-                rec.dispatch(*f.diffuse, (W + 1) / 2, H, p);   // that colour only (grid.glsl sweep_cell)
+                rec.dispatch(kernel, (W + 1) / 2, H, p);   // that colour only (grid.glsl sweep_cell)
             }
         f.cur = x;
     }
@@ -746,19 +768,19 @@ const gpu::Buffer& GridFluid::record_solve(gpu::Recorder& rec, Field& pressure, 
         } else if (cfg_.solver == Solver::Jacobi) {
             // Checks fall after an even count: with an odd cap the last sweep carries a
             // converged iterate over (pressure.comp STOP 2); it must run after a stop: direct.
-            const bool carry = stop && k == iterations - 1 && iterations % 2 == 1;
-            const gpu::Kernel& kernel = carry ? *pressure_carry_ : *pressure_;
+            const bool last = k == iterations - 1, carry = stop && last && iterations % 2 == 1;
+            const gpu::Kernel& kernel = carry ? *pressure_carry_ : last ? *pressure_last_ : *pressure_;
             rec.texels(kernel, {out, in, &divergence_field_.current(), &solver_flags_});
-            p.check = k == iterations - 1 ? 1u : 0u;
-            if (carry) rec.dispatch(kernel, std::uint32_t(cfg_.width), std::uint32_t(cfg_.height), p);
-            else table.dispatch(rec, kernel, std::uint32_t(cfg_.width), std::uint32_t(cfg_.height), p);
+            const auto [tx, ty] = jacobi_size();
+            if (carry) rec.dispatch(kernel, tx, ty, p);
+            else table.dispatch(rec, kernel, tx, ty, p);
             std::swap(in, out);
         } else {
             for (std::uint32_t parity : {0u, 1u}) {
-                rec.texels(*pressure_, {in, in, &divergence_field_.current(), &solver_flags_});
-                p.check = k == iterations - 1 ? 1u : 0u;
+                const gpu::Kernel& kernel = k == iterations - 1 ? *pressure_last_ : *pressure_;
+                rec.texels(kernel, {in, in, &divergence_field_.current(), &solver_flags_});
                 p.parity = parity;
-                table.dispatch(rec, *pressure_, std::uint32_t(cfg_.width + 1) / 2, std::uint32_t(cfg_.height), p);
+                table.dispatch(rec, kernel, std::uint32_t(cfg_.width + 1) / 2, std::uint32_t(cfg_.height), p);
             }
         }
         if ((k + 1) % every == 0) check(k + 1);

@@ -160,7 +160,9 @@ private:
         std::vector<gpu::Buffer> buffers;
         bool compact_scratch = false;
         int cur = 0;
-        std::unique_ptr<gpu::Kernel> diffuse;   // null when the field never diffuses
+        // null when the field never diffuses; diffuse_last: the same with the non-finite test
+        // (diffuse.comp CHECK), for a solve's last sweep
+        std::unique_ptr<gpu::Kernel> diffuse, diffuse_last;
         std::vector<AdvectGroup> groups;        // empty when the field never advects
         // The conservative correction: planes in `conserve` (bit per plane) keep their total.
         std::uint32_t conserve = 0;
@@ -228,6 +230,11 @@ private:
     gpu::Context& ctx_;
     GridConfig cfg_;
     float dt_;
+    // The Jacobi sweeps take two cells a texel (diffuse_pairs, pressure_pairs: grid.glsl
+    // GRID_PAIRS) where the device has the two-channel texel formats and the width is even.
+    bool pairs_;
+    // A Jacobi sweep's dispatch: one invocation a cell pair (W + 2)/2 x H, or a cell W x H.
+    std::array<std::uint32_t, 2> jacobi_size() const;
     gpu::Buffer solid_;
     // Per cell: bit 0 the cell is solid, bits 1-4 its W, E, S, N neighbour is (the ring and
     // beyond-the-grid count as solid); read by diffuse.comp and pressure.comp.
@@ -252,7 +259,9 @@ private:
     std::unique_ptr<Multigrid> multigrid_;   // solver "multigrid" only
     std::unique_ptr<gpu::Kernel> mac_add_source_;   // MAC: the velocity half of the sources
     std::unique_ptr<gpu::Kernel> add_source_, divergence_, pressure_, subtract_gradient_, render_;
-    std::unique_ptr<gpu::Kernel> pressure_carry_;   // Jacobi under a pressure_tolerance: pressure.comp STOP 2
+    // pressure_ with the non-finite test (pressure.comp CHECK), for a solve's last sweep; the
+    // carrying sweep (Jacobi under a pressure_tolerance: STOP 2) is always a last sweep, and tests.
+    std::unique_ptr<gpu::Kernel> pressure_last_, pressure_carry_;
     // The schemes' stages read their dropped taps as ghosts (docs/kernels.md "Advection near
     // solids"): ghost_fill.comp's lists of the solid cells beside fluid (cell fields) and of the
     // MAC velocity's faces inside the solids, and the kernel that fills and clears them.

@@ -36,7 +36,7 @@ inline constexpr std::uint32_t kJacobi = 2;   // parity value for a Jacobi sweep
 struct DiffusePush {
     GridHeader g;
     std::uint32_t parity;
-    std::uint32_t check;   // 1: the sweep tests for non-finite values (the solve's last)
+    std::uint32_t unused = 0;   // (the non-finite test is the kernel's CHECK constant)
     float c[8];   // per plane 1/a, or -1: the plane does not diffuse
 };
 static_assert(offsetof(DiffusePush, c) == 40 && sizeof(DiffusePush) == 72);
@@ -53,11 +53,9 @@ struct PressurePush {
     std::uint32_t parity;      // red-black: the colour (the kernel's RED_BLACK constant)
     std::uint32_t unused = 0;
     VkDeviceAddress control;   // pressure_residual.comp's control words (the kernel's STOP constant)
-    std::uint32_t check = 0;   // 1: the sweep tests for non-finite values (the solve's last)
-    std::uint32_t pad = 0;
 };
 static_assert(offsetof(PressurePush, parity) == 32 && offsetof(PressurePush, control) == 40 &&
-              offsetof(PressurePush, check) == 48 && sizeof(PressurePush) == 56);
+              sizeof(PressurePush) == 48);
 
 // pressure_residual.comp: the residual check of grid.pressure_tolerance.
 struct PressureResidualPush {

@@ -17,6 +17,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "frame/arena.hpp"
@@ -277,7 +278,6 @@ TEST_CASE_METHOD(GpuFixture, "Kernel: specialization constants set the workgroup
             grid::DiffusePush p{};
             p.g = {solid_b.address(), rec.status(), W, H, 1.0f / 13.0f, rec.tag()};
             p.parity = grid::kJacobi;
-            p.check = 1;
             p.c[0] = c0;
             p.c[1] = -1.0f;
             rec.texels(k, {&out_b, &in_b, &x0_b, &flags_b});
@@ -326,6 +326,102 @@ TEST_CASE_METHOD(GpuFixture, "Kernel: specialization constants set the workgroup
     INFO("worst |gpu - cpu| " << worst);
     CHECK(wrong2 == 0);
     CHECK(wrong1 == 0);
+    CHECK(first_bad_tag() == gpu::kNoTag);
+}
+
+// The Jacobi sweeps two cells a texel (diffuse_pairs, pressure_pairs: kernels/grid.glsl
+// GRID_PAIRS; GridFluid takes them on an even width) against the one-cell sweeps they stand in
+// for: every word of the output bit for bit, so the cells a sweep does not write (solid, the
+// ring) keep what the output held. A 14 x 7 grid with a solid pair, a solid left cell and a
+// solid right cell of a pair; the u and v planes (their reflected ghosts), a plane that does not
+// diffuse, the MAC faces' per-plane flags; the pressure sweep, and its carrying sweep (STOP 2)
+// with the solve converged and not.
+TEST_CASE_METHOD(GpuFixture, "the pair sweeps write what the one-cell sweeps write to the bit", "[gpu][kernel][grid]") {
+    // lavapipe and the desktop drivers have R32G32 storage texel buffers; GridFluid falls back
+    // to the one-cell sweeps where a device has not.
+    REQUIRE(ctx->pair_texels());
+    const int W = 14, H = 7, S = W + 2, cells = S * (H + 2);
+    const auto idx = [&](int i, int j) { return i + S * j; };
+    std::vector<std::uint32_t> solid(std::size_t(cells), 0);
+    for (int j = 0; j <= H + 1; ++j)
+        for (int i = 0; i <= W + 1; ++i)
+            if (i == 0 || j == 0 || i == W + 1 || j == H + 1) solid[std::size_t(idx(i, j))] = 1;
+    for (auto [i, j] : {std::pair{4, 3}, {5, 3}, {7, 5}, {10, 2}}) solid[std::size_t(idx(i, j))] = 1;
+    auto flags_of = [&](const std::vector<std::uint32_t>& m) {
+        std::vector<std::uint32_t> f(std::size_t(cells), 1u);
+        for (int j = 1; j <= H; ++j)
+            for (int i = 1; i <= W; ++i) {
+                const auto s = [&](int a, int b) { return m[std::size_t(idx(a, b))] != 0; };
+                f[std::size_t(idx(i, j))] = (s(i, j) ? 1u : 0u) | (s(i - 1, j) ? 2u : 0u) | (s(i + 1, j) ? 4u : 0u) |
+                                            (s(i, j - 1) ? 8u : 0u) | (s(i, j + 1) ? 16u : 0u);
+            }
+        return f;
+    };
+    const std::vector<std::uint32_t> flags = flags_of(solid);
+    std::vector<std::uint32_t> faces = flags, more = solid;   // MAC: plane 1 has one more solid face
+    more[std::size_t(idx(8, 4))] = 1;
+    const std::vector<std::uint32_t> flags1 = flags_of(more);
+    faces.insert(faces.end(), flags1.begin(), flags1.end());
+    std::mt19937 rng(14);
+    std::uniform_real_distribution<float> d(-1.0f, 1.0f);
+    std::vector<float> x_in(2 * std::size_t(cells)), x0(x_in.size()), before(x_in.size());
+    for (auto* v : {&x_in, &x0, &before})
+        for (float& x : *v) x = d(rng);
+    gpu::Buffer solid_b(*ctx, solid.size() * 4), flags_b(*ctx, flags.size() * 4), faces_b(*ctx, faces.size() * 4),
+        in_b(*ctx, x_in.size() * 4), x0_b(*ctx, x0.size() * 4), out_b(*ctx, x_in.size() * 4), control(*ctx, 16);
+    solid_b.upload(solid);
+    flags_b.upload(flags);
+    faces_b.upload(faces);
+    in_b.upload(x_in);
+    x0_b.upload(x0);
+    using T = gpu::Buffer::Texel;
+    const std::vector<T> one_texels{T::Float, T::Float, T::Float, T::Uint}, pair_texels{T::Float2, T::Float2, T::Float2, T::Uint2};
+    const grid::GridHeader header{solid_b.address(), status.address(), W, H, 1.0f / 14.0f, 0};
+    // One sweep of kernel `k` over `tx` x H from the same output contents.
+    auto sweep = [&](const gpu::Kernel& k, const gpu::Buffer& f, std::uint32_t tx, const auto& push) {
+        out_b.upload(before);
+        run([&](gpu::Recorder& rec) {
+            rec.texels(k, {&out_b, &in_b, &x0_b, &f});
+            rec.dispatch(k, tx, std::uint32_t(H), push);
+        });
+        return out_b.download_as<float>();
+    };
+    const std::uint32_t pairs = std::uint32_t(S / 2);
+    struct Diffusion {
+        const char* what;
+        std::uint32_t kinds, face_flags;
+        float c1;
+    };
+    for (const Diffusion& c : {Diffusion{"u and v", grid::kU | (grid::kV << 2), 0u, 0.7f},
+                               Diffusion{"a plane that does not diffuse", grid::kScalar, 0u, -1.0f},
+                               Diffusion{"MAC faces", grid::kScalar, 1u, 0.3f}}) {
+        INFO("diffuse: " << c.what);
+        const std::vector<std::uint32_t> constants{2u, c.kinds, c.face_flags, 0u, 1u};   // checking
+        const gpu::Kernel one(*ctx, "diffuse", sizeof(grid::DiffusePush), 16, 16, constants, one_texels);
+        const gpu::Kernel two(*ctx, "diffuse_pairs", sizeof(grid::DiffusePush), 16, 16, constants, pair_texels);
+        grid::DiffusePush p{};
+        p.g = header;
+        p.parity = grid::kJacobi;
+        p.c[0] = 0.7f;
+        p.c[1] = c.c1;
+        const gpu::Buffer& f = c.face_flags ? faces_b : flags_b;
+        const std::vector<float> a = sweep(one, f, std::uint32_t(W), p), b = sweep(two, f, pairs, p);
+        CHECK(std::memcmp(a.data(), b.data(), a.size() * 4) == 0);
+        CHECK(a != before);   // the sweep wrote
+    }
+    for (std::uint32_t converged : {0u, 1u})
+        for (std::uint32_t stop : {0u, 2u}) {
+            if (stop == 0 && converged) continue;
+            INFO("pressure: STOP " << stop << ", converged " << converged);
+            control.upload(std::vector<std::uint32_t>{converged, 0u, 0u, 0u});
+            const std::vector<std::uint32_t> constants{0u, stop, 1u};   // checking
+            const gpu::Kernel one(*ctx, "pressure", sizeof(grid::PressurePush), 16, 16, constants, one_texels);
+            const gpu::Kernel two(*ctx, "pressure_pairs", sizeof(grid::PressurePush), 16, 16, constants, pair_texels);
+            const grid::PressurePush p{header, grid::kJacobi, 0, control.address()};
+            const std::vector<float> a = sweep(one, flags_b, std::uint32_t(W), p), b = sweep(two, flags_b, pairs, p);
+            CHECK(std::memcmp(a.data(), b.data(), a.size() * 4) == 0);
+            CHECK(a != before);
+        }
     CHECK(first_bad_tag() == gpu::kNoTag);
 }
 

@@ -2,8 +2,9 @@
 // seven memory paths, to find what a stencil kernel costs on llvmpipe (docs/architecture.md,
 // "Kernels on llvmpipe: fields a stencil reads are texel buffers"), and K = 2, 4, 8 sweeps per
 // dispatch in shared memory (tile.comp: a 16 x 16 tile with a halo of K; the same result), to
-// see whether fewer dispatches pay there. Build and run from this folder:
-//   for s in bda ssbo texel texel_img simg simg_check eng tile; do
+// see whether fewer dispatches pay there, and two cells a texel (pair.comp: R32G32 views, the
+// engine's pressure_pairs). Build and run from this folder:
+//   for s in bda ssbo texel texel_img simg simg_check eng tile pair; do
 //     glslangValidator -V --target-env vulkan1.2 $s.comp -o $s.spv; done
 //   g++ -std=c++20 -O2 main.cpp -o texel_paths -lvulkan && ./texel_paths 512 40 7
 // Arguments: N (interior cells per side), sweeps per timing, rounds. Prints the median ns per
@@ -19,7 +20,7 @@
 #include <vector>
 #define CK(x) do { VkResult r_ = (x); if (r_ != VK_SUCCESS) { std::fprintf(stderr, "%s -> %d\n", #x, r_); std::exit(1); } } while (0)
 static VkDevice dev; static VkPhysicalDevice phys; static VkPhysicalDeviceMemoryProperties memp;
-struct Buf { VkBuffer b; VkDeviceMemory m; void* p; VkDeviceAddress a; VkBufferView view; };
+struct Buf { VkBuffer b; VkDeviceMemory m; void* p; VkDeviceAddress a; VkBufferView view, view2; };   // view2: R32G32 (pair.comp)
 static Buf make_buf(size_t bytes, VkFormat fmt) {
     Buf B{};
     VkBufferCreateInfo ci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
@@ -38,10 +39,12 @@ static Buf make_buf(size_t bytes, VkFormat fmt) {
     VkBufferDeviceAddressInfo bi{VK_STRUCTURE_TYPE_BUFFER_DEVICE_ADDRESS_INFO}; bi.buffer = B.b; B.a = vkGetBufferDeviceAddress(dev, &bi);
     VkBufferViewCreateInfo vi{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO}; vi.buffer = B.b; vi.format = fmt; vi.range = VK_WHOLE_SIZE;
     CK(vkCreateBufferView(dev, &vi, nullptr, &B.view));
+    vi.format = fmt == VK_FORMAT_R32_UINT ? VK_FORMAT_R32G32_UINT : VK_FORMAT_R32G32_SFLOAT;
+    CK(vkCreateBufferView(dev, &vi, nullptr, &B.view2));
     return B;
 }
 static std::vector<char> read(const std::string& f) { std::ifstream s(f, std::ios::binary); return {std::istreambuf_iterator<char>(s), {}}; }
-constexpr int NV = 10;
+constexpr int NV = 11;
 int main(int argc, char** argv) {
     int N = argc > 1 ? std::atoi(argv[1]) : 512, iters = argc > 2 ? std::atoi(argv[2]) : 40, rounds = argc > 3 ? std::atoi(argv[3]) : 5;
     VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO}; app.apiVersion = VK_API_VERSION_1_2;
@@ -51,6 +54,7 @@ int main(int argc, char** argv) {
     float prio = 1; VkDeviceQueueCreateInfo qci{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO}; qci.queueCount = 1; qci.pQueuePriorities = &prio;
     VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES}; f12.bufferDeviceAddress = VK_TRUE; f12.scalarBlockLayout = VK_TRUE;
     VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12};
+    f2.features.shaderStorageImageExtendedFormats = VK_TRUE;   // rg32f, rg32ui (pair.comp)
     f2.features.shaderStorageImageReadWithoutFormat = VK_FALSE;
     VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &f2}; dci.queueCreateInfoCount = 1; dci.pQueueCreateInfos = &qci;
     CK(vkCreateDevice(phys, &dci, nullptr, &dev)); VkQueue q; vkGetDeviceQueue(dev, 0, 0, &q);
@@ -65,10 +69,10 @@ int main(int argc, char** argv) {
         if (!w) { w |= (solid(i - 1, j) ? 2u : 0u) | (solid(i + 1, j) ? 4u : 0u) | (solid(i, j - 1) ? 8u : 0u) | (solid(i, j + 1) ? 16u : 0u); }
         f[i + S * j] = w; d[i + S * j] = w & 1u ? 0.f : std::sin(3.1f * i / N) * std::cos(2.3f * j / N);
     }
-    const char* names[] = {"bda", "ssbo", "texel", "texel_img", "simg", "simg_check", "eng", "tile", "tile", "tile"};
-    const int KS[NV] = {1, 1, 1, 1, 1, 1, 1, 2, 4, 8};   // sweeps per dispatch (tile.comp's K)
-    VkDescriptorType out_t[] = {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER};
-    VkDescriptorType in_t[] = {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER};
+    const char* names[] = {"bda", "ssbo", "texel", "texel_img", "simg", "simg_check", "eng", "tile", "tile", "tile", "pair"};
+    const int KS[NV] = {1, 1, 1, 1, 1, 1, 1, 2, 4, 8, 1};   // sweeps per dispatch (tile.comp's K)
+    VkDescriptorType out_t[] = {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER};
+    VkDescriptorType in_t[] = {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER};
     VkDescriptorPoolSize ps[] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 64}, {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 64}, {VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, 64}};
     VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO}; pci.maxSets = 32; pci.poolSizeCount = 3; pci.pPoolSizes = ps;
     VkDescriptorPool pool; CK(vkCreateDescriptorPool(dev, &pci, nullptr, &pool));
@@ -107,7 +111,7 @@ int main(int argc, char** argv) {
             for (int i = 0; i < 4; ++i) {
                 bi[i] = {bs[i]->b, 0, VK_WHOLE_SIZE};
                 w[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET}; w[i].dstSet = v.set[s]; w[i].dstBinding = i; w[i].descriptorCount = 1; w[i].descriptorType = i == 0 ? out_t[k] : in_t[k];
-                if (w[i].descriptorType == VK_DESCRIPTOR_TYPE_STORAGE_BUFFER) w[i].pBufferInfo = &bi[i]; else w[i].pTexelBufferView = &bs[i]->view;
+                if (w[i].descriptorType == VK_DESCRIPTOR_TYPE_STORAGE_BUFFER) w[i].pBufferInfo = &bi[i]; else w[i].pTexelBufferView = k == NV - 1 ? &bs[i]->view2 : &bs[i]->view;
             }
             vkUpdateDescriptorSets(dev, 4, w, 0, nullptr);
         }
@@ -133,7 +137,7 @@ int main(int argc, char** argv) {
                 vkCmdPushConstants(cb, vs[k].lay, VK_SHADER_STAGE_COMPUTE_BIT, 0, 20, &pcv);
                 vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_COMPUTE, vs[k].lay, 0, 1, &vs[k].set[s], 0, nullptr);
             }
-            vkCmdDispatch(cb, (N + 15) / 16, (N + 15) / 16, 1);
+            vkCmdDispatch(cb, k == NV - 1 ? (S / 2 + 15) / 16 : (N + 15) / 16, (N + 15) / 16, 1);   // pair: a texel a pair
             VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER}; mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT; mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
             vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
         }
