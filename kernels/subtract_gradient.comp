@@ -1,12 +1,16 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// Stam's project, part 3: (u, v) -= grad p, central differences, Neumann ghosts for p.
+// Stam's project, part 3: (u, v) -= grad p, central differences, Neumann ghosts for p (a solid
+// neighbour stands in with the cell's own pressure). The fields are storage texel buffers
+// (pushed descriptors; pressure.comp says why), the solid tests the cell's flags word.
 #include "common.glsl"
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
+layout(set = 0, binding = 0, r32f) uniform imageBuffer velocity;   // (u, v) planes, updated in place
+layout(set = 0, binding = 1, r32f) uniform readonly imageBuffer p;
+// per cell: bit 0 solid, bits 1-4 W, E, S, N neighbour solid (grid.glsl)
+layout(set = 0, binding = 2, r32ui) uniform readonly uimageBuffer flags;
 layout(push_constant) uniform Push {
     GRID_HEADER
-    Floats velocity;   // (u, v) planes, updated in place
-    Floats p;
 } pc;
 #include "grid.glsl"
 
@@ -14,14 +18,16 @@ void main() {
     ivec2 ij;
     if (!interior_cell(ij)) return;
     int c = idx(ij);
-    if (is_solid(c)) return;
-    float pc_ = pc.p.v[c];
-    float gx = tap(pc.p, 0, c + 1, pc_, KIND_SCALAR, true) - tap(pc.p, 0, c - 1, pc_, KIND_SCALAR, true);
-    float gy = tap(pc.p, 0, c + stride(), pc_, KIND_SCALAR, false) -
-               tap(pc.p, 0, c - stride(), pc_, KIND_SCALAR, false);
-    float u = pc.velocity.v[c] - gx / (2.0 * pc.h);
-    float v = pc.velocity.v[cells() + c] - gy / (2.0 * pc.h);
-    pc.velocity.v[c] = u;
-    pc.velocity.v[cells() + c] = v;
+    uint f = imageLoad(flags, c).r;
+    if ((f & 1u) != 0u) return;
+    float pc_ = imageLoad(p, c).r;
+    float pe = (f & 4u) != 0u ? pc_ : imageLoad(p, c + 1).r, pw = (f & 2u) != 0u ? pc_ : imageLoad(p, c - 1).r;
+    float pn = (f & 16u) != 0u ? pc_ : imageLoad(p, c + stride()).r;
+    float ps = (f & 8u) != 0u ? pc_ : imageLoad(p, c - stride()).r;
+    float gx = pe - pw, gy = pn - ps;
+    float u = imageLoad(velocity, c).r - gx / (2.0 * pc.h);
+    float v = imageLoad(velocity, cells() + c).r - gy / (2.0 * pc.h);
+    imageStore(velocity, c, vec4(u));
+    imageStore(velocity, cells() + c, vec4(v));
     check_finite(u + v);
 }

@@ -251,8 +251,13 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
     if (velocity_) {
         // The MAC layout's divergence and gradient are the compact face differences; the
         // pressure solve between them is the same (docs/kernels.md "MAC layout").
-        divergence_ = std::make_unique<gpu::Kernel>(ctx, mac() ? "mac_divergence" : "divergence", sizeof(DivergencePush),
-                                                    kLocal, kLocal);
+        using T = gpu::Buffer::Texel;
+        if (mac())
+            divergence_ = std::make_unique<gpu::Kernel>(ctx, "mac_divergence", sizeof(DivergencePush), kLocal, kLocal);
+        else
+            divergence_ = std::make_unique<gpu::Kernel>(ctx, "divergence", sizeof(GridHeader), kLocal, kLocal,
+                                                        std::vector<std::uint32_t>{},
+                                                        std::vector<T>{T::Float, T::Float, T::Uint});
         if (cfg.solver == Solver::Multigrid)
             multigrid_ = std::make_unique<Multigrid>(ctx, mask_, cfg.width, cfg.height, cfg.h(), solid_, solver_flags_);
         else {
@@ -270,8 +275,13 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
             pressure_last_ = sweep(stops, 1u);
             if (stops && !red_black) pressure_carry_ = sweep(2u, 1u);
         }
-        subtract_gradient_ = std::make_unique<gpu::Kernel>(ctx, mac() ? "mac_subtract_gradient" : "subtract_gradient",
-                                                           sizeof(SubtractGradientPush), kLocal, kLocal);
+        if (mac())
+            subtract_gradient_ = std::make_unique<gpu::Kernel>(ctx, "mac_subtract_gradient", sizeof(SubtractGradientPush),
+                                                               kLocal, kLocal);
+        else
+            subtract_gradient_ = std::make_unique<gpu::Kernel>(ctx, "subtract_gradient", sizeof(GridHeader), kLocal, kLocal,
+                                                               std::vector<std::uint32_t>{},
+                                                               std::vector<T>{T::Float, T::Float, T::Uint});
         if (cfg.pressure_tolerance > 0) {
             residual_partials_ = std::make_unique<gpu::Kernel>(ctx, "pressure_residual", sizeof(PressureResidualPush), kLocal, kLocal);
             residual_final_ = std::make_unique<gpu::Kernel>(ctx, "pressure_residual", sizeof(PressureResidualPush), 256, 1);
@@ -552,7 +562,6 @@ void GridFluid::record_velocity_step(gpu::Recorder& rec, int step) {
 // u^{1/2} = A(u^n; u^n, dt/2), u^ = P u^{1/2}, u^r = 2 u^ - u^{1/2} = u^ - G p (the same
 // pressure's gradient subtracted once more), u^{n+1} = P A(u^r; u^, dt/2).
 void GridFluid::record_reflection_step(gpu::Recorder& rec, int step) {
-    const auto W = std::uint32_t(cfg_.width), H = std::uint32_t(cfg_.height);
     const int n = int(velocity_.buffers.size());   // 3, or 4 with a sharp scheme's intermediate
     rec.pass("advect_velocity", step);
     record_advect(rec, velocity_, velocity_, 0.5f * dt_);
@@ -562,7 +571,7 @@ void GridFluid::record_reflection_step(gpu::Recorder& rec, int step) {
     const gpu::Buffer& from = velocity_.buffers[std::size_t(hat)];
     const gpu::Buffer& to = velocity_.buffers[std::size_t(reflected)];
     rec.copy(from, to, from.size());
-    rec.dispatch(*subtract_gradient_, W, H, SubtractGradientPush{header(rec), to.address(), p.address()});
+    record_subtract_gradient(rec, to, p);
     rec.pass("advect_velocity", step);
     record_advect_buffers(rec, velocity_, reflected, result, scratch, from.address(), 0.5f * dt_);
     velocity_.cur = result;
@@ -694,27 +703,47 @@ void GridFluid::record_diffuse(gpu::Recorder& rec, Field& f, const std::array<fl
     }
 }
 
+// The collocated kernels read their fields as texel buffers and the solids from the flags words
+// (divergence.comp, subtract_gradient.comp); the MAC ones by address.
+void GridFluid::record_divergence(gpu::Recorder& rec) {
+    const auto W = std::uint32_t(cfg_.width), H = std::uint32_t(cfg_.height);
+    if (mac()) {
+        rec.dispatch(*divergence_, W, H,
+                     DivergencePush{header(rec), velocity_.current().address(), divergence_field_.current().address()});
+        return;
+    }
+    rec.texels(*divergence_, {&divergence_field_.current(), &velocity_.current(), &solver_flags_});
+    rec.dispatch(*divergence_, W, H, header(rec));
+}
+
+void GridFluid::record_subtract_gradient(gpu::Recorder& rec, const gpu::Buffer& velocity, const gpu::Buffer& p) {
+    const auto W = std::uint32_t(cfg_.width), H = std::uint32_t(cfg_.height);
+    if (mac()) {
+        rec.dispatch(*subtract_gradient_, W, H, SubtractGradientPush{header(rec), velocity.address(), p.address()});
+        return;
+    }
+    rec.texels(*subtract_gradient_, {&velocity, &p, &solver_flags_});
+    rec.dispatch(*subtract_gradient_, W, H, header(rec));
+}
+
 const gpu::Buffer& GridFluid::record_project(gpu::Recorder& rec, int step, int which) {
     const auto W = std::uint32_t(cfg_.width), H = std::uint32_t(cfg_.height);
     rec.pass("divergence", step);
-    rec.dispatch(*divergence_, W, H,
-                 DivergencePush{header(rec), velocity_.current().address(), divergence_field_.current().address()});
+    record_divergence(rec);
 
     rec.pass("pressure", step);
     const bool warm = cfg_.pressure_warm_start;
     const gpu::Buffer& pressure = record_pressure_solve(rec, cfg_.pressure_iterations, !warm, warm ? which : 0, which);
 
     rec.pass("subtract_gradient", step);
-    rec.dispatch(*subtract_gradient_, W, H,
-                 SubtractGradientPush{header(rec), velocity_.current().address(), pressure.address()});
+    record_subtract_gradient(rec, velocity_.current(), pressure);
 
     // Projection by increments (MAC only: D G = L there, docs/kernels.md "Projection by
     // increments"): the divergence the float rounding of the last solve left, solved for from
     // e = 0, its gradient subtracted, and e added to the pressure (the warm start's guess).
     for (int round = 1; round < cfg_.pressure_refinements; ++round) {
         rec.pass("divergence", step);
-        rec.dispatch(*divergence_, W, H,
-                     DivergencePush{header(rec), velocity_.current().address(), divergence_field_.current().address()});
+        record_divergence(rec);
         rec.pass("pressure", step);
         const gpu::Buffer& e = record_solve(rec, correction_, cfg_.pressure_iterations, true, which);
         rec.pass("subtract_gradient", step);

@@ -211,6 +211,8 @@ private:
                                float dt);
     static VkDeviceAddress address_of(const Field& f, int k);
     void record_reflection_step(gpu::Recorder& rec, int step);
+    void record_divergence(gpu::Recorder& rec);   // of the current velocity, into divergence_field_
+    void record_subtract_gradient(gpu::Recorder& rec, const gpu::Buffer& velocity, const gpu::Buffer& p);
     GridHeader header(const gpu::Recorder& rec) const;
     // record_pressure_solve on field `f` (a pressure field or the increments' correction).
     const gpu::Buffer& record_solve(gpu::Recorder& rec, Field& f, int iterations, bool from_zero, int projection);

@@ -41,6 +41,8 @@ struct DiffusePush {
 };
 static_assert(offsetof(DiffusePush, c) == 40 && sizeof(DiffusePush) == 72);
 
+// mac_divergence.comp (divergence.comp takes the GridHeader alone: its fields are texel
+// buffers, div, velocity, flags).
 struct DivergencePush {
     GridHeader g;
     VkDeviceAddress velocity, div;
@@ -70,6 +72,8 @@ struct PressureResidualPush {
 static_assert(offsetof(PressureResidualPush, mode) == 64 && offsetof(PressureResidualPush, table) == 80 &&
               sizeof(PressureResidualPush) == 96);
 
+// mac_subtract_gradient.comp (subtract_gradient.comp takes the GridHeader alone: its fields are
+// texel buffers, velocity, p, flags).
 struct SubtractGradientPush {
     GridHeader g;
     VkDeviceAddress velocity, p;
