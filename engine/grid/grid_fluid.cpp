@@ -342,8 +342,10 @@ GridFluid::Field GridFluid::make_field(int planes, bool diffuses, const std::vec
         // Stam's semi-Lagrangian bilinear Euler advect (advect.comp): the default and the reference mode.
         const bool stam = !mac() && g.scheme == Scheme{} && cfg_.backtrace == Backtrace::Euler;
         if (stam) {
+            using T = gpu::Buffer::Texel;
             g.advect = std::make_unique<gpu::Kernel>(ctx_, "advect", sizeof(AdvectPush), kLocal, kLocal,
-                                                     std::vector<std::uint32_t>{n});
+                                                     std::vector<std::uint32_t>{n},
+                                                     std::vector<T>{T::Float, T::Float, T::Float, T::Uint});
             continue;
         }
         std::vector<AdvectStage> used{kForward};
@@ -573,7 +575,7 @@ void GridFluid::record_reflection_step(gpu::Recorder& rec, int step) {
     rec.copy(from, to, from.size());
     record_subtract_gradient(rec, to, p);
     rec.pass("advect_velocity", step);
-    record_advect_buffers(rec, velocity_, reflected, result, scratch, from.address(), 0.5f * dt_);
+    record_advect_buffers(rec, velocity_, reflected, result, scratch, from, 0.5f * dt_);
     velocity_.cur = result;
     record_project(rec, step, 1);
 }
@@ -839,7 +841,7 @@ void GridFluid::record_advect(gpu::Recorder& rec, Field& f, const Field& by, flo
     if (!f.compact_scratch && n >= 3) a = (src + 1) % n, scratch = (src + 2) % n;
     // Self-advection traces with the field itself (its current buffer, phi^n in every stage),
     // as Stam's advect(u, u0, u0, v0).
-    record_advect_buffers(rec, f, src, a, scratch, by.current().address(), dt > 0 ? dt : dt_);
+    record_advect_buffers(rec, f, src, a, scratch, by.current(), dt > 0 ? dt : dt_);
     if (!f.groups.empty()) f.cur = a;
     if (f.conserve != 0) {
         const auto threads = std::uint32_t(conserve_threads(cfg_));
@@ -854,12 +856,14 @@ void GridFluid::record_advect(gpu::Recorder& rec, Field& f, const Field& by, flo
 VkDeviceAddress GridFluid::address_of(const Field& f, int k) { return f.buffers[std::size_t(k)].address(); }
 
 void GridFluid::record_advect_buffers(gpu::Recorder& rec, const Field& f, int src, int a, int scratch,
-                                      VkDeviceAddress velocity, float dt) {
+                                      const gpu::Buffer& velocity_buffer, float dt) {
+    const VkDeviceAddress velocity = velocity_buffer.address();
     const auto W = std::uint32_t(cfg_.width), H = std::uint32_t(cfg_.height);
     auto address = [&](int k) { return address_of(f, k); };
     for (const AdvectGroup& g : f.groups) {
         if (g.advect) {
-            rec.dispatch(*g.advect, W, H, AdvectPush{header(rec), address(a), address(src), velocity, dt, g.map});
+            rec.texels(*g.advect, {&f.buffers[std::size_t(a)], &f.buffers[std::size_t(src)], &velocity_buffer, &solid_});
+            rec.dispatch(*g.advect, W, H, AdvectPush{header(rec), dt, g.map});
             continue;
         }
         // The group's planes in the scratch buffer: its own compact run, or where they lie.

@@ -207,8 +207,8 @@ private:
     void record_advect(gpu::Recorder& rec, Field& f, const Field& by, float dt = 0);
     // The stages alone: f's buffer src advected by `velocity` into buffer a (scratch: the
     // sharp schemes' intermediate); the cursor is the caller's.
-    void record_advect_buffers(gpu::Recorder& rec, const Field& f, int src, int a, int scratch, VkDeviceAddress velocity,
-                               float dt);
+    void record_advect_buffers(gpu::Recorder& rec, const Field& f, int src, int a, int scratch,
+                               const gpu::Buffer& velocity, float dt);
     static VkDeviceAddress address_of(const Field& f, int k);
     void record_reflection_step(gpu::Recorder& rec, int step);
     void record_divergence(gpu::Recorder& rec);   // of the current velocity, into divergence_field_

@@ -88,13 +88,13 @@ static_assert(sizeof(SubtractGradientPush) == 64);
 // buffer (kernels/common.glsl group_plane); kIdentityPlanes: plane p.
 inline constexpr std::uint32_t kIdentityPlanes = 0x76543210u;
 
+// advect.comp; its fields are texel buffers (dst, src, velocity, solid: Recorder::texels).
 struct AdvectPush {
     GridHeader g;
-    VkDeviceAddress dst, src, velocity;
     float dt;
     std::uint32_t map;   // of dst and src
 };
-static_assert(offsetof(AdvectPush, dt) == 56 && offsetof(AdvectPush, map) == 60 && sizeof(AdvectPush) == 64);
+static_assert(offsetof(AdvectPush, dt) == 32 && offsetof(AdvectPush, map) == 36 && sizeof(AdvectPush) == 40);
 
 // advect_hq.comp: one stage of the sharper schemes.
 enum AdvectStage : std::uint32_t { kForward = 0, kMacCormack = 1, kBfeccMid = 2, kBfeccFinal = 3 };
