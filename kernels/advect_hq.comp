@@ -25,16 +25,27 @@ layout(constant_id = 3) const uint CUBIC = 0u;   // 1: monotone cubic, 0: biline
 layout(constant_id = 4) const uint STAGE = 0u;
 layout(constant_id = 5) const uint RK2 = 0u;     // 1: midpoint back-trace, 0: Euler (Stam)
 layout(constant_id = 6) const uint KINDS = 0u;   // 2 bits per plane of the field: KIND_SCALAR, KIND_U, KIND_V
+// The fields and the solid mask are storage texel buffers (pushed descriptors; pressure.comp
+// says why).
+layout(set = 0, binding = 0, r32f) uniform writeonly imageBuffer dst;
+layout(set = 0, binding = 1, r32f) uniform readonly imageBuffer src;        // phi^n
+layout(set = 0, binding = 2, r32f) uniform readonly imageBuffer aux;        // A(phi^n), or the BFECC_MID field (unused by FORWARD)
+layout(set = 0, binding = 3, r32f) uniform readonly imageBuffer velocity;   // (u, v) planes that trace the cells
+layout(set = 0, binding = 4, r32ui) uniform readonly uimageBuffer solid;    // per cell: 1 solid (GridFluid::solid_)
 layout(push_constant) uniform Push {
     GRID_HEADER
-    Floats dst;
-    Floats src;        // phi^n
-    Floats aux;        // A(phi^n), or the BFECC_MID field (unused by FORWARD)
-    Floats velocity;   // (u, v) planes that trace the cells
     float dt;
     uint src_map, dst_map, aux_map;   // plane p of the group in each buffer (common.glsl group_plane)
+    uint dst_first, aux_first;        // the buffer's plane that its map's plane 0 is (a compact scratch run)
 } pc;
 #include "grid.glsl"
+
+bool solid_at(int c) { return imageLoad(solid, c).r != 0u; }
+float velocity_word(int c) { return imageLoad(velocity, c).r; }
+// The interpolated fields: SRC or AUX (a constant at every call, so the other load folds away).
+const uint SRC = 0u;
+const uint AUX = 1u;
+float field(uint x, int k) { return x == SRC ? imageLoad(src, k).r : imageLoad(aux, k).r; }
 
 const uint STAGE_FORWARD = 0u;
 const uint STAGE_MACCORMACK = 1u;
@@ -44,7 +55,7 @@ const uint STAGE_BFECC_FINAL = 3u;
 vec2 velocity_at(vec2 p, vec2 fallback);
 
 vec2 trace(ivec2 ij, int c, float dir) {
-    vec2 vel = vec2(pc.velocity.v[c], pc.velocity.v[cells() + c]);
+    vec2 vel = vec2(velocity_word(c), velocity_word(cells() + c));
     if (RK2 != 0u) vel = velocity_at(clamp(vec2(ij) + dir * (0.5 * pc.dt * vel / pc.h), vec2(0.5), vec2(pc.W, pc.H) + 0.5), vel);
     vec2 p = vec2(ij) + dir * (pc.dt * vel / pc.h);
     return clamp(p, vec2(0.5), vec2(pc.W, pc.H) + 0.5);
@@ -66,14 +77,14 @@ Taps taps_at(vec2 p) {
     t.i0 = ivec2(floor(p));
     t.f = p - vec2(t.i0);
     int c00 = idx(t.i0), c10 = c00 + 1, c01 = c00 + stride(), c11 = c01 + 1;
-    t.solid = bvec4(is_solid(c00), is_solid(c10), is_solid(c01), is_solid(c11));
+    t.solid = bvec4(solid_at(c00), solid_at(c10), solid_at(c01), solid_at(c11));
     t.w = vec4((1.0 - t.f.x) * (1.0 - t.f.y), t.f.x * (1.0 - t.f.y), (1.0 - t.f.x) * t.f.y, t.f.x * t.f.y);
     t.any = !all(t.solid);
     t.cubic = false;
     if (CUBIC != 0u && t.i0.x >= 1 && t.i0.y >= 1 && t.i0.x + 2 <= pc.W + 1 && t.i0.y + 2 <= pc.H + 1) {
         bool fluid = true;
         [[unroll]] for (int dj = -1; dj <= 2; ++dj)
-            [[unroll]] for (int di = -1; di <= 2; ++di) fluid = fluid && !is_solid(idx(t.i0 + ivec2(di, dj)));
+            [[unroll]] for (int di = -1; di <= 2; ++di) fluid = fluid && !solid_at(idx(t.i0 + ivec2(di, dj)));
         t.cubic = fluid;
     }
     return t;
@@ -94,17 +105,17 @@ float hermite(float f0, float f1, float f2, float f3, float t) {
 
 // The four taps' values (00, 10, 01, 11). A solid tap holds its ghost: ghost_fill.comp writes
 // them into the solid cells of src and aux before a stage reads them and clears them after.
-vec4 tap_values(Floats x, int base, Taps t) {
+vec4 tap_values(uint x, int base, Taps t) {
     int c00 = base + idx(t.i0), c01 = c00 + stride();
-    return vec4(x.v[c00], x.v[c00 + 1], x.v[c01], x.v[c01 + 1]);
+    return vec4(field(x, c00), field(x, c00 + 1), field(x, c01), field(x, c01 + 1));
 }
 
-float interpolate(Floats x, int base, Taps t, float fallback) {
+float interpolate(uint x, int base, Taps t, float fallback) {
     if (t.cubic) {
         float row[4];
         [[unroll]] for (int k = 0; k < 4; ++k) {
             int r = base + idx(t.i0 + ivec2(-1, k - 1));
-            row[k] = hermite(x.v[r], x.v[r + 1], x.v[r + 2], x.v[r + 3], t.f.x);
+            row[k] = hermite(field(x, r), field(x, r + 1), field(x, r + 2), field(x, r + 3), t.f.x);
         }
         return hermite(row[0], row[1], row[2], row[3], t.f.y);
     }
@@ -118,21 +129,22 @@ vec2 velocity_at(vec2 p, vec2 fallback) {
     ivec2 i0 = ivec2(floor(p));
     vec2 f = p - vec2(i0);
     int c00 = idx(i0), c10 = c00 + 1, c01 = c00 + stride(), c11 = c01 + 1;
-    vec4 w = vec4(is_solid(c00) ? 0.0 : (1.0 - f.x) * (1.0 - f.y), is_solid(c10) ? 0.0 : f.x * (1.0 - f.y),
-                  is_solid(c01) ? 0.0 : (1.0 - f.x) * f.y, is_solid(c11) ? 0.0 : f.x * f.y);
+    vec4 w = vec4(solid_at(c00) ? 0.0 : (1.0 - f.x) * (1.0 - f.y), solid_at(c10) ? 0.0 : f.x * (1.0 - f.y),
+                  solid_at(c01) ? 0.0 : (1.0 - f.x) * f.y, solid_at(c11) ? 0.0 : f.x * f.y);
     float wsum = w.x + w.y + w.z + w.w;
     if (wsum < 1e-6) return fallback;
     int n = cells();
-    float u = w.x * pc.velocity.v[c00] + w.y * pc.velocity.v[c10] + w.z * pc.velocity.v[c01] + w.w * pc.velocity.v[c11];
-    float v = w.x * pc.velocity.v[n + c00] + w.y * pc.velocity.v[n + c10] + w.z * pc.velocity.v[n + c01] +
-              w.w * pc.velocity.v[n + c11];
+    float u = w.x * velocity_word(c00) + w.y * velocity_word(c10) + w.z * velocity_word(c01) +
+              w.w * velocity_word(c11);
+    float v = w.x * velocity_word(n + c00) + w.y * velocity_word(n + c10) + w.z * velocity_word(n + c01) +
+              w.w * velocity_word(n + c11);
     return vec2(u, v) / wsum;
 }
 
 // The limiter's range: the extrema of the fluid taps for a scalar (a dye gets no value its
 // neighbourhood does not hold), of the ghost-filled taps for a velocity component (the
 // reflected normal component bounds the flow towards a wall).
-vec2 tap_range(Floats x, int base, Taps t, uint kind) {
+vec2 tap_range(uint x, int base, Taps t, uint kind) {
     vec4 q = tap_values(x, base, t);
     vec4 lo = q, hi = q;
     if (kind == KIND_SCALAR) {
@@ -146,37 +158,37 @@ void main() {
     ivec2 ij;
     if (!interior_cell(ij)) return;
     int c = idx(ij);
-    if (is_solid(c)) return;
+    if (solid_at(c)) return;
     Taps back = taps_at(trace(ij, c, -1.0));
     Taps ahead = back;
     if (STAGE == STAGE_MACCORMACK || STAGE == STAGE_BFECC_MID) ahead = taps_at(trace(ij, c, 1.0));
     [[unroll]] for (uint p = 0u; p < PLANES; ++p) {
         int q = group_plane(pc.src_map, p);   // the plane of the field, whose kind it has
         uint kind = (KINDS >> (2u * uint(q))) & 3u;
-        int b = q * cells(), ba = group_plane(pc.aux_map, p) * cells();
-        float phi = pc.src.v[b + c];
+        int b = q * cells(), ba = (group_plane(pc.aux_map, p) + int(pc.aux_first)) * cells();
+        float phi = field(SRC, b + c);
         float value;
         if (STAGE == STAGE_FORWARD) {
-            value = interpolate(pc.src, b, back, phi);
+            value = interpolate(SRC, b, back, phi);
         } else if (STAGE == STAGE_MACCORMACK) {
-            float forward = pc.aux.v[ba + c];
+            float forward = field(AUX, ba + c);
             value = forward;
             if (back.any && ahead.any) {
-                vec2 range = tap_range(pc.src, b, back, kind);
-                value = clamp(forward + 0.5 * (phi - interpolate(pc.aux, ba, ahead, forward)), range.x, range.y);
+                vec2 range = tap_range(SRC, b, back, kind);
+                value = clamp(forward + 0.5 * (phi - interpolate(AUX, ba, ahead, forward)), range.x, range.y);
             }
         } else if (STAGE == STAGE_BFECC_MID) {
             value = phi;
-            if (ahead.any) value = phi + 0.5 * (phi - interpolate(pc.aux, ba, ahead, pc.aux.v[ba + c]));
+            if (ahead.any) value = phi + 0.5 * (phi - interpolate(AUX, ba, ahead, field(AUX, ba + c)));
         } else {
             if (back.any) {
-                vec2 range = tap_range(pc.src, b, back, kind);
-                value = clamp(interpolate(pc.aux, ba, back, pc.aux.v[ba + c]), range.x, range.y);
+                vec2 range = tap_range(SRC, b, back, kind);
+                value = clamp(interpolate(AUX, ba, back, field(AUX, ba + c)), range.x, range.y);
             } else {
                 value = phi;
             }
         }
-        pc.dst.v[group_plane(pc.dst_map, p) * cells() + c] = value;
+        imageStore(dst, (group_plane(pc.dst_map, p) + int(pc.dst_first)) * cells() + c, vec4(value));
         check_finite(value);
     }
 }

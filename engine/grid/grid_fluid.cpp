@@ -19,6 +19,10 @@ constexpr std::uint32_t kLocal = 16;   // 16x16 workgroups for every grid kernel
 // diffuse.comp and pressure.comp: out, in, right-hand side (x0 or div), flags.
 const std::vector<gpu::Buffer::Texel> kSweepTexels{gpu::Buffer::Texel::Float, gpu::Buffer::Texel::Float,
                                                    gpu::Buffer::Texel::Float, gpu::Buffer::Texel::Uint};
+// advect_hq.comp: dst, src, aux, velocity, the solid mask.
+const std::vector<gpu::Buffer::Texel> kAdvectTexels{gpu::Buffer::Texel::Float, gpu::Buffer::Texel::Float,
+                                                    gpu::Buffer::Texel::Float, gpu::Buffer::Texel::Float,
+                                                    gpu::Buffer::Texel::Uint};
 const std::vector<gpu::Buffer::Texel> kPairTexels{gpu::Buffer::Texel::Float2, gpu::Buffer::Texel::Float2,
                                                   gpu::Buffer::Texel::Float2, gpu::Buffer::Texel::Uint2};
 static_assert(kMaxDyeLayers <= 8, "the advection kernels' plane maps hold 8 planes of 4 bits (push.hpp kIdentityPlanes)");
@@ -144,9 +148,11 @@ frame::MemoryNeed GridFluid::memory_need(const GridConfig& g) {
     }
     // The largest buffer: the dye field holds every layer in one plane stack.
     const std::size_t largest = cells * sizeof(float) * std::max<std::size_t>(2, g.layers.size());
-    // The sweeps (diffuse.comp, pressure.comp) read the fields as texel buffers: the dye's
-    // stack when it diffuses, the velocity's two planes, a pressure plane.
-    const std::size_t texel_bytes = cells * sizeof(float) * std::max<std::size_t>(2, any_diffusion(g) ? g.layers.size() : 0);
+    // The sweeps (diffuse.comp, pressure.comp) and the collocated advection (advect.comp,
+    // advect_hq.comp) read the fields as texel buffers: the dye's stack when it diffuses or is
+    // advected, the velocity's two planes, a pressure plane.
+    const bool dye_texels = any_diffusion(g) || (g.has_velocity() && g.layout != GridLayout::Mac);
+    const std::size_t texel_bytes = cells * sizeof(float) * std::max<std::size_t>(2, dye_texels ? g.layers.size() : 0);
     return {"grid.size", std::to_string(g.width) + "x" + std::to_string(g.height), bytes, largest, texel_bytes, 0.8,
             "at most 80%"};
 }
@@ -354,10 +360,11 @@ GridFluid::Field GridFluid::make_field(int planes, bool diffuses, const std::vec
         // Bilinear or monotone cubic on either layout.
         const std::uint32_t cubic = g.scheme.interpolation == Interpolation::MonotoneCubic ? 1u : 0u;
         for (AdvectStage st : used)
-            g.stages[st] = mac() ? std::make_unique<gpu::Kernel>(ctx_, "mac_advect", sizeof(AdvectHqPush), kLocal, kLocal,
+            g.stages[st] = mac() ? std::make_unique<gpu::Kernel>(ctx_, "mac_advect", sizeof(MacAdvectPush), kLocal, kLocal,
                                                                  std::vector<std::uint32_t>{n, faces ? 1u : 0u, st, rk2, cubic})
                                  : std::make_unique<gpu::Kernel>(ctx_, "advect_hq", sizeof(AdvectHqPush), kLocal, kLocal,
-                                                                 std::vector<std::uint32_t>{n, cubic, st, rk2, kinds});
+                                                                 std::vector<std::uint32_t>{n, cubic, st, rk2, kinds},
+                                                                 kAdvectTexels);
     }
     if (advects && conserve != 0) {
         f.conserve = conserve;
@@ -874,9 +881,22 @@ void GridFluid::record_advect_buffers(gpu::Recorder& rec, const Field& f, int sr
         enum Where { Source, Result, Scratch };
         auto at = [&](Where w) { return w == Source ? address(src) : w == Result ? address(a) : scratch_at; };
         auto map_of = [&](Where w) { return w == Scratch ? scratch_map : g.map; };
+        // advect_hq.comp's texel buffers: the whole buffer, the compact run from its first plane.
+        auto buffer = [&](Where w) -> const gpu::Buffer* {
+            const int k = w == Source ? src : w == Result ? a : f.buffers.size() >= 3 ? scratch : a;
+            return &f.buffers[std::size_t(k)];
+        };
+        auto first = [&](Where w) { return w == Scratch && f.compact_scratch ? std::uint32_t(g.scratch_first) : 0u; };
         auto stage = [&](AdvectStage st, Where dst, Where aux) {
-            AdvectHqPush p{header(rec), at(dst), address(src), at(aux), velocity, dt, g.map, map_of(dst), map_of(aux)};
-            rec.dispatch(*g.stages[st], W, H, p);
+            const gpu::Kernel& k = *g.stages[st];
+            if (mac()) {
+                rec.dispatch(k, W, H,
+                             MacAdvectPush{header(rec), at(dst), address(src), at(aux), velocity, dt, g.map, map_of(dst),
+                                           map_of(aux)});
+                return;
+            }
+            rec.texels(k, {buffer(dst), buffer(Source), buffer(aux), &velocity_buffer, &solid_});
+            rec.dispatch(k, W, H, AdvectHqPush{header(rec), dt, g.map, map_of(dst), map_of(aux), first(dst), first(aux)});
         };
         // The dropped taps (solid cells, MAC faces inside the solids) of each buffer a stage
         // interpolates hold their ghosts while it does (ghost_fill.comp), and 0 again after the

@@ -96,15 +96,25 @@ struct AdvectPush {
 };
 static_assert(offsetof(AdvectPush, dt) == 32 && offsetof(AdvectPush, map) == 36 && sizeof(AdvectPush) == 40);
 
-// advect_hq.comp: one stage of the sharper schemes.
+// advect_hq.comp and mac_advect.comp: one stage of the sharper schemes.
 enum AdvectStage : std::uint32_t { kForward = 0, kMacCormack = 1, kBfeccMid = 2, kBfeccFinal = 3 };
+// advect_hq.comp; its fields are texel buffers (dst, src, aux, velocity, solid: Recorder::texels).
 struct AdvectHqPush {
+    GridHeader g;
+    float dt;
+    std::uint32_t src_map, dst_map, aux_map;   // each buffer's plane map (kIdentityPlanes: plane p)
+    // The plane of dst and aux the map's plane 0 is (a group's compact run in the scratch buffer).
+    std::uint32_t dst_first, aux_first;
+};
+static_assert(offsetof(AdvectHqPush, dt) == 32 && offsetof(AdvectHqPush, aux_first) == 52 && sizeof(AdvectHqPush) == 56);
+// mac_advect.comp (by address).
+struct MacAdvectPush {
     GridHeader g;
     VkDeviceAddress dst, src, aux, velocity;
     float dt;
     std::uint32_t src_map, dst_map, aux_map;   // each buffer's plane map (kIdentityPlanes: plane p)
 };
-static_assert(offsetof(AdvectHqPush, dt) == 64 && offsetof(AdvectHqPush, aux_map) == 76 && sizeof(AdvectHqPush) == 80);
+static_assert(offsetof(MacAdvectPush, dt) == 64 && offsetof(MacAdvectPush, aux_map) == 76 && sizeof(MacAdvectPush) == 80);
 
 // ghost_fill.comp: the solid cells beside fluid of up to three buffers, filled with the
 // boundary rule's ghosts (mode 0, buffer a) or cleared to 0 (mode 1, the buffers named).
