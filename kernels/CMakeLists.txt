@@ -31,6 +31,12 @@ endforeach()
 foreach(name diffuse pressure)
   slosh_kernel(${name}_pairs ${CMAKE_CURRENT_SOURCE_DIR}/${name}.comp -DGRID_PAIRS)
 endforeach()
+# The particle passes with their vec2 columns as R32G32 texel buffers, one load an element
+# (sph_types.glsl SPH_RG; ParticleFluid picks them on the same condition).
+foreach(name sph_find_neighbours sph_density_factor sph_dfsph_forces sph_dfsph_solve sph_apply_pressure
+             sph_filter_velocity sph_pbf_solve sph_pbf_correct sph_wcsph_density sph_wcsph_forces)
+  slosh_kernel(${name}_rg ${CMAKE_CURRENT_SOURCE_DIR}/${name}.comp -DSPH_RG)
+endforeach()
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/registry.hpp.in ${GEN_DIR}/slosh_kernels/registry.hpp @ONLY)
 
 add_custom_target(slosh_kernels_spirv DEPENDS ${KERNEL_HEADERS})

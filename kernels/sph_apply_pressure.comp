@@ -17,10 +17,10 @@ layout(push_constant) uniform Push { SPH_HEADER } pc;
 #define SPH_TEXELS
 layout(set = 0, binding = 1, r32f) uniform readonly imageBuffer t_volume;
 layout(set = 0, binding = 2, r32f) uniform readonly imageBuffer t_dkappa;
-layout(set = 0, binding = 3, r32f) uniform readonly imageBuffer t_grad;
+layout(set = 0, binding = 3, VEC2_TEXELS) uniform readonly imageBuffer t_grad;
 layout(set = 0, binding = 4, r32f) uniform readonly imageBuffer t_mass;
-layout(set = 0, binding = 5, r32f) uniform imageBuffer t_vel;
-layout(set = 0, binding = 6, r32f) uniform imageBuffer t_dv_wall;
+layout(set = 0, binding = 5, VEC2_TEXELS) uniform imageBuffer t_vel;
+layout(set = 0, binding = 6, VEC2_TEXELS) uniform imageBuffer t_dv_wall;
 layout(set = 0, binding = 7, r32f) uniform imageBuffer t_work;
 #include "sph.glsl"
 #include "sph_solver.glsl"
@@ -44,12 +44,10 @@ void main() {
             work += m_i * pc.dt * dot(ab, pc.sys.bvel.v[b]);
         BOUNDARY_END
         vec2 dvw = TEXEL_VEC2(t_dv_wall, i) + pc.dt * aw;
-        imageStore(t_dv_wall, int(2u * i), vec4(dvw.x));
-        imageStore(t_dv_wall, int(2u * i + 1u), vec4(dvw.y));
+        STORE_VEC2(t_dv_wall, i, dvw);
         imageStore(t_work, int(i), vec4(imageLoad(t_work, int(i)).r + work));
     }
     vec2 v = TEXEL_VEC2(t_vel, i) + pc.dt * (aw - ap / rho0_i);
-    imageStore(t_vel, int(2u * i), vec4(v.x));
-    imageStore(t_vel, int(2u * i + 1u), vec4(v.y));
+    STORE_VEC2(t_vel, i, v);
     check_finite(v.x + v.y);
 }

@@ -23,9 +23,9 @@ layout(push_constant) uniform Push { SPH_HEADER } pc;
 // 1 V0, 2 the positions, 3 kappa_v, 4 the gradients it caches (written).
 #define SPH_TEXELS
 layout(set = 0, binding = 1, r32f) uniform readonly imageBuffer t_volume;
-layout(set = 0, binding = 2, r32f) uniform readonly imageBuffer t_pos;
+layout(set = 0, binding = 2, VEC2_TEXELS) uniform readonly imageBuffer t_pos;
 layout(set = 0, binding = 3, r32f) uniform readonly imageBuffer t_kappa_v;
-layout(set = 0, binding = 4, r32f) uniform writeonly imageBuffer t_grad;
+layout(set = 0, binding = 4, VEC2_TEXELS) uniform writeonly imageBuffer t_grad;
 #include "sph.glsl"
 #include "sph_solver.glsl"
 
@@ -42,8 +42,7 @@ void main() {
         vec2 d = xi - TEXEL_VEC2(t_pos, j);
         float r = length(d);
         vec2 g = r > 0.0 ? (dW_k(r, kc) / r) * d : vec2(0.0);
-        imageStore(t_grad, int(2u * k), vec4(g.x));
-        imageStore(t_grad, int(2u * k + 1u), vec4(g.y));
+        STORE_VEC2(t_grad, k, g);
         float V0_j = imageLoad(t_volume, int(j)).r;
         theta += V0_j * W_k(r, kc);
         gf += V0_j * g;

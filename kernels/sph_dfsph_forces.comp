@@ -23,7 +23,7 @@ layout(push_constant) uniform Push { SPH_HEADER } pc;
 #define SPH_TEXELS
 layout(set = 0, binding = 1, r32f) uniform readonly imageBuffer t_volume;
 layout(set = 0, binding = 2, r32f) uniform readonly imageBuffer t_kappa;
-layout(set = 0, binding = 3, r32f) uniform readonly imageBuffer t_grad;
+layout(set = 0, binding = 3, VEC2_TEXELS) uniform readonly imageBuffer t_grad;
 #include "sph.glsl"
 #include "sph_solver.glsl"
 

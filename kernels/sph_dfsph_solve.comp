@@ -20,8 +20,8 @@ layout(push_constant) uniform Push { SPH_HEADER uint flags; } pc;
 // 8 kappa_v, 9 dkappa.
 #define SPH_TEXELS
 layout(set = 0, binding = 1, r32f) uniform readonly imageBuffer t_volume;
-layout(set = 0, binding = 2, r32f) uniform readonly imageBuffer t_vel;
-layout(set = 0, binding = 3, r32f) uniform readonly imageBuffer t_grad;
+layout(set = 0, binding = 2, VEC2_TEXELS) uniform readonly imageBuffer t_vel;
+layout(set = 0, binding = 3, VEC2_TEXELS) uniform readonly imageBuffer t_grad;
 layout(set = 0, binding = 4, r32f) uniform readonly imageBuffer t_mass;
 layout(set = 0, binding = 5, r32f) uniform readonly imageBuffer t_factor;
 layout(set = 0, binding = 6, r32f) uniform readonly imageBuffer t_theta;

@@ -16,8 +16,8 @@ layout(push_constant) uniform Push { SPH_HEADER } pc;
 #define SPH_TEXELS
 layout(set = 0, binding = 1, r32f) uniform readonly imageBuffer t_volume;
 layout(set = 0, binding = 2, r32f) uniform readonly imageBuffer t_theta;
-layout(set = 0, binding = 3, r32f) uniform readonly imageBuffer t_pos;
-layout(set = 0, binding = 4, r32f) uniform readonly imageBuffer t_vel;
+layout(set = 0, binding = 3, VEC2_TEXELS) uniform readonly imageBuffer t_pos;
+layout(set = 0, binding = 4, VEC2_TEXELS) uniform readonly imageBuffer t_vel;
 #include "sph.glsl"
 #include "sph_solver.glsl"
 

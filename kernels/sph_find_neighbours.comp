@@ -16,11 +16,11 @@ layout(set = 0, binding = 0, r32ui) uniform writeonly uimageBuffer t_nbr;
 layout(set = 0, binding = 1, r32ui) uniform readonly uimageBuffer t_sorted;
 layout(set = 0, binding = 2, r32ui) uniform readonly uimageBuffer t_cell_start;
 layout(set = 0, binding = 3, r32ui) uniform readonly uimageBuffer t_cell_count;
-layout(set = 0, binding = 4, r32f) uniform readonly imageBuffer t_pos;
+layout(set = 0, binding = 4, VEC2_TEXELS) uniform readonly imageBuffer t_pos;
 layout(set = 0, binding = 5, r32ui) uniform readonly uimageBuffer t_bcell_start;
 layout(set = 0, binding = 6, r32ui) uniform readonly uimageBuffer t_bcell_count;
 layout(set = 0, binding = 7, r32ui) uniform readonly uimageBuffer t_bsorted;
-layout(set = 0, binding = 8, r32f) uniform readonly imageBuffer t_bpos;
+layout(set = 0, binding = 8, VEC2_TEXELS) uniform readonly imageBuffer t_bpos;
 #include "sph.glsl"
 
 void main() {
@@ -44,7 +44,7 @@ void main() {
             uint s = imageLoad(t_cell_start, ci).r, e = s + imageLoad(t_cell_count, ci).r;
             for (uint k = s; k < e; ++k) {
                 uint j = imageLoad(t_sorted, int(k)).r;
-                vec2 d = xi - vec2(imageLoad(t_pos, int(2u * j)).r, imageLoad(t_pos, int(2u * j + 1u)).r);
+                vec2 d = xi - TEXEL_VEC2(t_pos, j);
                 if (j != i && dot(d, d) < h2) {
                     if (n < cap) imageStore(t_nbr, int(base + n++), uvec4(j));
                     ++wanted;
@@ -60,7 +60,7 @@ void main() {
             uint s = imageLoad(t_bcell_start, ci).r, e = s + imageLoad(t_bcell_count, ci).r;
             for (uint k = s; k < e; ++k) {
                 uint b = imageLoad(t_bsorted, int(k)).r;
-                vec2 d = xi - vec2(imageLoad(t_bpos, int(2u * b)).r, imageLoad(t_bpos, int(2u * b + 1u)).r);
+                vec2 d = xi - TEXEL_VEC2(t_bpos, b);
                 if (dot(d, d) < h2) {
                     if (n < cap) imageStore(t_nbr, int(base + n++), uvec4(b));
                     ++wanted;

@@ -15,7 +15,7 @@ layout(push_constant) uniform Push { SPH_HEADER Vec2s P; } pc;
 // The fluid loop's columns as texel buffers (sph_solver.glsl FLUID_TEXELS_BEGIN): 0 the lists,
 // 1 the positions P, 2 V0, 3 the masses.
 #define SPH_TEXELS
-layout(set = 0, binding = 1, r32f) uniform readonly imageBuffer t_P;
+layout(set = 0, binding = 1, VEC2_TEXELS) uniform readonly imageBuffer t_P;
 layout(set = 0, binding = 2, r32f) uniform readonly imageBuffer t_volume;
 layout(set = 0, binding = 3, r32f) uniform readonly imageBuffer t_mass;
 #include "sph.glsl"

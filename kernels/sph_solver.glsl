@@ -85,10 +85,9 @@ vec2 surface_pair(uint i, uint j, vec2 d, float r, vec2 ni, float theta_i) {
 // descriptors; docs/architecture.md "Kernels on llvmpipe": llvmpipe loads a texel without the
 // per-lane loop of a load through an address). Define SPH_TEXELS before including this file;
 // binding 0 is then the neighbour lists, the kernel declares the rest from binding 1 on. A vec2
-// column is read through its r32f view, two texels an element (TEXEL_VEC2).
+// column is read through its VEC2_TEXELS view (sph_types.glsl): TEXEL_VEC2, STORE_VEC2.
 #ifdef SPH_TEXELS
 layout(set = 0, binding = 0, r32ui) uniform readonly uimageBuffer t_nbr;
-#define TEXEL_VEC2(image, e) vec2(imageLoad(image, int(2u * (e))).r, imageLoad(image, int(2u * (e) + 1u)).r)
 #define FLUID_TEXELS_BEGIN(i, j, k)                                                    \
     {                                                                                  \
         uint nf_ = pc.sys.nbr_count.v[i] & 0xffffu;                                    \

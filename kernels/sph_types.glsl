@@ -4,6 +4,24 @@
 
 layout(buffer_reference, std430, buffer_reference_align = 8) buffer Vec2s { vec2 v[]; };
 
+// The format of a vec2 column read as a texel buffer, and its load and store: with SPH_RG
+// (the kernels' `_rg` variants, kernels/CMakeLists.txt) one rg32f texel an element, one load;
+// else two r32f texels an element.
+#ifdef SPH_RG
+#define VEC2_TEXELS rg32f
+#define TEXEL_VEC2(image, e) imageLoad(image, int(e)).rg
+#define STORE_VEC2(image, e, value) imageStore(image, int(e), vec4((value), 0.0, 0.0))
+#else
+#define VEC2_TEXELS r32f
+#define TEXEL_VEC2(image, e) vec2(imageLoad(image, int(2u * (e))).r, imageLoad(image, int(2u * (e) + 1u)).r)
+#define STORE_VEC2(image, e, value)                              \
+    {                                                            \
+        vec2 v_ = (value);                                       \
+        imageStore(image, int(2u * (e)), vec4(v_.x));            \
+        imageStore(image, int(2u * (e) + 1u), vec4(v_.y));       \
+    }
+#endif
+
 struct Fluid {
     float rest_density, stiffness, viscosity, surface_tension;
     float interface_color;

@@ -27,10 +27,10 @@ layout(push_constant) uniform Push { SPH_HEADER } pc;
 // 1 the positions, 2 V0, 3 kappa (p/theta^2), 4 the velocities, 5 theta, 6 the masses
 // (viscosity and surface tension, when on, still read theirs by address).
 #define SPH_TEXELS
-layout(set = 0, binding = 1, r32f) uniform readonly imageBuffer t_pos;
+layout(set = 0, binding = 1, VEC2_TEXELS) uniform readonly imageBuffer t_pos;
 layout(set = 0, binding = 2, r32f) uniform readonly imageBuffer t_volume;
 layout(set = 0, binding = 3, r32f) uniform readonly imageBuffer t_kappa;
-layout(set = 0, binding = 4, r32f) uniform readonly imageBuffer t_vel;
+layout(set = 0, binding = 4, VEC2_TEXELS) uniform readonly imageBuffer t_vel;
 layout(set = 0, binding = 5, r32f) uniform readonly imageBuffer t_theta;
 layout(set = 0, binding = 6, r32f) uniform readonly imageBuffer t_mass;
 #include "sph.glsl"

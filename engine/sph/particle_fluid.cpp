@@ -321,12 +321,22 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
         return std::make_unique<gpu::Kernel>(ctx, name, bytes, kLocal, 1, std::move(constants));
     };
     // A kernel whose fluid loop reads `texels` columns as texel buffers after the neighbour
-    // lists (sph_solver.glsl FLUID_TEXELS_BEGIN; Recorder::texels before each dispatch).
+    // lists (sph_solver.glsl FLUID_TEXELS_BEGIN; Recorder::texels before each dispatch), its vec2
+    // columns at the bindings `vec2`. Where the device has two-channel storage texel buffers its
+    // `_rg` variant reads those one R32G32 texel an element (sph_types.glsl SPH_RG): a texel
+    // load costs llvmpipe the same whatever its width (docs/architecture.md "Kernels on llvmpipe").
+    const bool rg = ctx.pair_texels();
+    auto texel_formats = [&](std::vector<gpu::Buffer::Texel> formats, std::initializer_list<std::size_t> vec2) {
+        if (rg)
+            for (std::size_t b : vec2) formats[b] = gpu::Buffer::Texel::Float2;
+        return formats;
+    };
     auto texel_kernel = [&](const char* name, std::uint32_t bytes, std::size_t texels,
-                            std::vector<std::uint32_t> constants = {}) {
+                            std::initializer_list<std::size_t> vec2, std::vector<std::uint32_t> constants = {}) {
         std::vector<gpu::Buffer::Texel> formats(texels + 1, gpu::Buffer::Texel::Float);
         formats[0] = gpu::Buffer::Texel::Uint;
-        return std::make_unique<gpu::Kernel>(ctx, name, bytes, kLocal, 1, std::move(constants), std::move(formats));
+        return std::make_unique<gpu::Kernel>(ctx, rg ? std::string(name) + "_rg" : std::string(name), bytes, kLocal, 1,
+                                             std::move(constants), texel_formats(std::move(formats), vec2));
     };
     const bool surface = std::any_of(cfg.fluids.begin(), cfg.fluids.end(), [](const FluidType& f) { return f.surface_tension > 0; });
     const bool viscous = std::any_of(cfg.fluids.begin(), cfg.fluids.end(), [](const FluidType& f) { return f.viscosity > 0; });
@@ -357,31 +367,31 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
     } else {
         {
             using T = gpu::Buffer::Texel;
-            find_neighbours_ = std::make_unique<gpu::Kernel>(ctx, "sph_find_neighbours", sizeof(SphPush), kLocal, 1,
-                                                             std::vector<std::uint32_t>{},
-                                                             std::vector<T>{T::Uint, T::Uint, T::Uint, T::Uint, T::Float, T::Uint,
-                                                                            T::Uint, T::Uint, T::Float});
+            find_neighbours_ = std::make_unique<gpu::Kernel>(
+                ctx, rg ? "sph_find_neighbours_rg" : "sph_find_neighbours", sizeof(SphPush), kLocal, 1,
+                std::vector<std::uint32_t>{},
+                texel_formats({T::Uint, T::Uint, T::Uint, T::Uint, T::Float, T::Uint, T::Uint, T::Uint, T::Float}, {4, 8}));
         }
         if (state.reorders)
             reorder_k_ = kernel("sph_reorder", sizeof(ReorderPush), {state.predicted ? 1u : 0u, state.dfsph ? 1u : 0u});
         advect_ = kernel("sph_advect", sizeof(SphPush));
-        filter_ = texel_kernel("sph_filter_velocity", sizeof(SphPush), 4);
+        filter_ = texel_kernel("sph_filter_velocity", sizeof(SphPush), 4, {3, 4});
         if (cfg.solver == ParticleSolver::Dfsph) {
-            dfsph_forces_ = texel_kernel("sph_dfsph_forces", sizeof(SphPush), 3, {viscous ? 1u : 0u, surface ? 1u : 0u});
-            dfsph_solve_ = texel_kernel("sph_dfsph_solve", sizeof(FlagsPush), 9);
-            apply_pressure_ = texel_kernel("sph_apply_pressure", sizeof(SphPush), 7);
+            dfsph_forces_ = texel_kernel("sph_dfsph_forces", sizeof(SphPush), 3, {3}, {viscous ? 1u : 0u, surface ? 1u : 0u});
+            dfsph_solve_ = texel_kernel("sph_dfsph_solve", sizeof(FlagsPush), 9, {2, 3});
+            apply_pressure_ = texel_kernel("sph_apply_pressure", sizeof(SphPush), 7, {3, 5, 6});
             const bool one_rest = std::all_of(cfg.fluids.begin(), cfg.fluids.end(),
                                               [&](const FluidType& f) { return f.rest_density == cfg.fluids[0].rest_density; });
-            density_factor_ = texel_kernel("sph_density_factor", sizeof(SphPush), 4, {surface ? 1u : 0u, one_rest ? 1u : 0u});
+            density_factor_ = texel_kernel("sph_density_factor", sizeof(SphPush), 4, {2, 4}, {surface ? 1u : 0u, one_rest ? 1u : 0u});
         } else if (cfg.solver == ParticleSolver::Pbf) {
             pbf_predict_ = kernel("sph_pbf_predict", sizeof(SphPush), {viscous ? 1u : 0u});
-            pbf_solve_ = texel_kernel("sph_pbf_solve", sizeof(PositionsPush), 3);
-            pbf_correct_ = texel_kernel("sph_pbf_correct", sizeof(PositionsPush), 3);
+            pbf_solve_ = texel_kernel("sph_pbf_solve", sizeof(PositionsPush), 3, {1});
+            pbf_correct_ = texel_kernel("sph_pbf_correct", sizeof(PositionsPush), 3, {1});
             pbf_update_ = kernel("sph_pbf_update", sizeof(PositionsPush));
         } else {
             const auto sum = std::uint32_t(cfg.density_sum);   // 0 rest volume, 1 number, 2 mass density
-            wcsph_density_ = texel_kernel("sph_wcsph_density", sizeof(SphPush), 3, {sum, surface ? 1u : 0u});
-            wcsph_forces_ = texel_kernel("sph_wcsph_forces", sizeof(SphPush), 6, {viscous ? 1u : 0u, sum, surface ? 1u : 0u});
+            wcsph_density_ = texel_kernel("sph_wcsph_density", sizeof(SphPush), 3, {1}, {sum, surface ? 1u : 0u});
+            wcsph_forces_ = texel_kernel("sph_wcsph_forces", sizeof(SphPush), 6, {1, 4}, {viscous ? 1u : 0u, sum, surface ? 1u : 0u});
         }
     }
     scratch_stats_ = device(status_bytes());
