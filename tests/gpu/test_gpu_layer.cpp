@@ -37,6 +37,21 @@ using test::GpuFixture;
 
 namespace {
 
+// The solver sweeps' flags words of a W x H grid with its ring (kernels/grid.glsl
+// texel_neighbour_sum): bit 0 solid, bits 1-4 the W, E, S, N neighbour solid; the ring and the
+// cells beyond it 1 (only interior cells are read).
+std::vector<std::uint32_t> sweep_flags(const std::vector<std::uint32_t>& solid, int W, int H) {
+    const auto idx = [&](int i, int j) { return std::size_t(i + (W + 2) * j); };
+    std::vector<std::uint32_t> f(std::size_t((W + 2) * (H + 2)), 1u);
+    for (int j = 1; j <= H; ++j)
+        for (int i = 1; i <= W; ++i) {
+            const auto s = [&](int a, int b) { return solid[idx(a, b)] != 0; };
+            f[idx(i, j)] = (s(i, j) ? 1u : 0u) | (s(i - 1, j) ? 2u : 0u) | (s(i + 1, j) ? 4u : 0u) |
+                           (s(i, j - 1) ? 8u : 0u) | (s(i, j + 1) ? 16u : 0u);
+        }
+    return f;
+}
+
 std::vector<std::uint32_t> random_words(std::size_t n, std::uint32_t seed, std::uint32_t below = 0xffffffffu) {
     std::mt19937 rng(seed);
     std::uniform_int_distribution<std::uint32_t> d(0, below - 1);
@@ -257,15 +272,7 @@ TEST_CASE_METHOD(GpuFixture, "Kernel: specialization constants set the workgroup
     for (auto& v : x0) v = d(rng);
     const float sentinel = -7.0f, c0 = 0.7f;
 
-    // The sweeps' flags word (kernels/grid.glsl texel_neighbour_sum): bit 0 solid, bits 1-4 the
-    // W, E, S, N neighbour solid; only interior cells are read.
-    std::vector<std::uint32_t> flags(std::size_t(cells), 1u);
-    for (int j = 1; j <= H; ++j)
-        for (int i = 1; i <= W; ++i) {
-            const auto s = [&](int a, int b) { return solid[std::size_t(idx(a, b))] != 0; };
-            flags[std::size_t(idx(i, j))] = (s(i, j) ? 1u : 0u) | (s(i - 1, j) ? 2u : 0u) | (s(i + 1, j) ? 4u : 0u) |
-                                            (s(i, j - 1) ? 8u : 0u) | (s(i, j + 1) ? 16u : 0u);
-        }
+    const std::vector<std::uint32_t> flags = sweep_flags(solid, W, H);
     gpu::Buffer solid_b(*ctx, solid.size() * 4), in_b(*ctx, x_in.size() * 4), x0_b(*ctx, x0.size() * 4),
         out_b(*ctx, x_in.size() * 4), flags_b(*ctx, flags.size() * 4);
     solid_b.upload(solid);
@@ -347,20 +354,10 @@ TEST_CASE_METHOD(GpuFixture, "the pair sweeps write what the one-cell sweeps wri
         for (int i = 0; i <= W + 1; ++i)
             if (i == 0 || j == 0 || i == W + 1 || j == H + 1) solid[std::size_t(idx(i, j))] = 1;
     for (auto [i, j] : {std::pair{4, 3}, {5, 3}, {7, 5}, {10, 2}}) solid[std::size_t(idx(i, j))] = 1;
-    auto flags_of = [&](const std::vector<std::uint32_t>& m) {
-        std::vector<std::uint32_t> f(std::size_t(cells), 1u);
-        for (int j = 1; j <= H; ++j)
-            for (int i = 1; i <= W; ++i) {
-                const auto s = [&](int a, int b) { return m[std::size_t(idx(a, b))] != 0; };
-                f[std::size_t(idx(i, j))] = (s(i, j) ? 1u : 0u) | (s(i - 1, j) ? 2u : 0u) | (s(i + 1, j) ? 4u : 0u) |
-                                            (s(i, j - 1) ? 8u : 0u) | (s(i, j + 1) ? 16u : 0u);
-            }
-        return f;
-    };
-    const std::vector<std::uint32_t> flags = flags_of(solid);
+    const std::vector<std::uint32_t> flags = sweep_flags(solid, W, H);
     std::vector<std::uint32_t> faces = flags, more = solid;   // MAC: plane 1 has one more solid face
     more[std::size_t(idx(8, 4))] = 1;
-    const std::vector<std::uint32_t> flags1 = flags_of(more);
+    const std::vector<std::uint32_t> flags1 = sweep_flags(more, W, H);
     faces.insert(faces.end(), flags1.begin(), flags1.end());
     std::mt19937 rng(14);
     std::uniform_real_distribution<float> d(-1.0f, 1.0f);
