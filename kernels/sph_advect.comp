@@ -2,14 +2,17 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
 // The move of the incompressible solvers:
-//   extra = 0 ("advect", dfsph): x += dt v, with the velocity the density solve left;
-//   extra = 1 ("integrate", wcsph): symplectic Euler v += dt a, Coulomb friction against the
-//        boundary's pressure impulse dv_wall, x += dt v.
+//   INTEGRATE false ("advect", dfsph): x += dt v, with the velocity the density solve left;
+//   INTEGRATE true ("integrate", wcsph): symplectic Euler v += dt a, Coulomb friction against
+//        the boundary's pressure impulse dv_wall, x += dt v.
 // Then the solid clamp (the last resort behind the boundary particles), kill zones, the
 // statistics and the CFL flag (sph_solver.glsl finish_particle).
 #include "common.glsl"
 #include "sph_types.glsl"
 layout(local_size_x_id = 0) in;
+// A specialization constant, not the push's `extra`: llvmpipe runs both sides of a push-constant
+// branch, and wcsph's side walks the boundary neighbours (docs/architecture.md "Kernels on llvmpipe").
+layout(constant_id = 2) const bool INTEGRATE = false;
 layout(push_constant) uniform Push { SPH_HEADER } pc;
 #include "sph.glsl"
 #include "sph_solver.glsl"
@@ -19,7 +22,7 @@ void main() {
     if (i >= pc.count || pc.sys.mass.v[i] <= 0.0) return;
     vec2 x = pc.sys.pos.v[i], v = pc.sys.vel.v[i];
     vec2 a;
-    if (pc.extra == 1u) {
+    if (INTEGRATE) {
         a = pc.sys.acc.v[i];
         v += pc.dt * a;
         vec2 vb = boundary_velocity(i, x);

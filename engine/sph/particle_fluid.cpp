@@ -374,7 +374,7 @@ ParticleFluid::ParticleFluid(gpu::Context& ctx, const ParticleConfig& cfg, glm::
         }
         if (state.reorders)
             reorder_k_ = kernel("sph_reorder", sizeof(ReorderPush), {state.predicted ? 1u : 0u, state.dfsph ? 1u : 0u});
-        advect_ = kernel("sph_advect", sizeof(SphPush));
+        advect_ = kernel("sph_advect", sizeof(SphPush), {cfg.solver == ParticleSolver::Wcsph ? 1u : 0u});   // INTEGRATE
         filter_ = texel_kernel("sph_filter_velocity", sizeof(SphPush), 4, {3, 4});
         if (cfg.solver == ParticleSolver::Dfsph) {
             dfsph_forces_ = texel_kernel("sph_dfsph_forces", sizeof(SphPush), 3, {3}, {viscous ? 1u : 0u, surface ? 1u : 0u});

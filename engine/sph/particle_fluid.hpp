@@ -127,7 +127,7 @@ public:
     void record_dfsph_forces(gpu::Recorder& rec, float dt);
     void record_dfsph_solve(gpu::Recorder& rec, float dt, bool divergence, bool first);
     void record_apply_pressure(gpu::Recorder& rec, float dt);
-    void record_advect(gpu::Recorder& rec, float dt, bool wcsph);
+    void record_advect(gpu::Recorder& rec, float dt);
     void record_density_factor(gpu::Recorder& rec, float dt, bool prep);
     void record_filter_velocity(gpu::Recorder& rec, float dt, bool friction);
     // pbf: predict (+ the copy of x* to pos), one iteration's solve and correction (positions
@@ -136,7 +136,7 @@ public:
     void record_pbf_solve(gpu::Recorder& rec, int from);
     void record_pbf_correct(gpu::Recorder& rec, float dt, int from);
     void record_pbf_update(gpu::Recorder& rec, float dt, int from);
-    // wcsph: density and Tait pressure, forces (then record_advect(.., true)).
+    // wcsph: density and Tait pressure, forces (then record_advect, integrating).
     void record_wcsph_density(gpu::Recorder& rec);
     void record_wcsph_forces(gpu::Recorder& rec, float dt);
     // Clears the per-step monitor sums (sink, work), as at the start of every step.

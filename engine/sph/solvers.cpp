@@ -139,8 +139,8 @@ void ParticleFluid::record_apply_pressure(gpu::Recorder& rec, float dt) {
     rec.dispatch(*apply_pressure_, threads(), 1, push(rec, dt));
 }
 
-void ParticleFluid::record_advect(gpu::Recorder& rec, float dt, bool wcsph) {
-    rec.dispatch(*advect_, threads(), 1, push(rec, dt, wcsph ? 1u : 0u));
+void ParticleFluid::record_advect(gpu::Recorder& rec, float dt) {
+    rec.dispatch(*advect_, threads(), 1, push(rec, dt));   // dfsph's move or wcsph's integration: the kernel's INTEGRATE
 }
 
 void ParticleFluid::record_density_factor(gpu::Recorder& rec, float dt, bool prep) {
@@ -227,7 +227,7 @@ void ParticleFluid::record_solver_substep(gpu::Recorder& rec, float dt, int step
                 record_apply_pressure(rec, dt);
             }
             rec.pass("advect", step);
-            record_advect(rec, dt, false);
+            record_advect(rec, dt);
             neighbours();
             rec.pass("compute_density_factor", step);
             record_density_factor(rec, dt, false);
@@ -269,7 +269,7 @@ void ParticleFluid::record_solver_substep(gpu::Recorder& rec, float dt, int step
             rec.pass("compute_forces", step);
             record_wcsph_forces(rec, dt);
             rec.pass("integrate", step);
-            record_advect(rec, dt, true);
+            record_advect(rec, dt);
             break;
         }
         case ParticleSolver::Muller: break;

@@ -117,7 +117,7 @@ TEST_CASE_METHOD(test::GpuFixture, "wcsph density, pressure, forces and step mat
         fluid.record_wcsph_forces(rec, dt);
     });
     const sph::ParticleData d = fluid.download_solver();
-    run([&](gpu::Recorder& rec) { fluid.record_advect(rec, dt, true); });
+    run([&](gpu::Recorder& rec) { fluid.record_advect(rec, dt); });   // wcsph: the integration
     const sph::ParticleData after = fluid.download();
     CHECK(first_bad_tag() == gpu::kNoTag);
 
