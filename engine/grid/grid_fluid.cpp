@@ -16,15 +16,17 @@ namespace slosh::grid {
 
 namespace {
 constexpr std::uint32_t kLocal = 16;   // 16x16 workgroups for every grid kernel
-// diffuse.comp and pressure.comp: out, in, right-hand side (x0 or div), flags.
-const std::vector<gpu::Buffer::Texel> kSweepTexels{gpu::Buffer::Texel::Float, gpu::Buffer::Texel::Float,
-                                                   gpu::Buffer::Texel::Float, gpu::Buffer::Texel::Uint};
+// The grid kernels' storage texel buffers, binding by binding (Recorder::texels).
+using Texel = gpu::Buffer::Texel;
+// diffuse.comp and pressure.comp: out, in, right-hand side (x0 or div), flags; advect.comp: dst,
+// src, velocity, the solid mask.
+const std::vector<Texel> kSweepTexels{Texel::Float, Texel::Float, Texel::Float, Texel::Uint};
+// The Jacobi sweeps two cells a texel (diffuse_pairs, pressure_pairs): the same, as R32G32.
+const std::vector<Texel> kPairTexels{Texel::Float2, Texel::Float2, Texel::Float2, Texel::Uint2};
+// divergence.comp: div, velocity, flags; subtract_gradient.comp: velocity, p, flags.
+const std::vector<Texel> kStencilTexels{Texel::Float, Texel::Float, Texel::Uint};
 // advect_hq.comp: dst, src, aux, velocity, the solid mask.
-const std::vector<gpu::Buffer::Texel> kAdvectTexels{gpu::Buffer::Texel::Float, gpu::Buffer::Texel::Float,
-                                                    gpu::Buffer::Texel::Float, gpu::Buffer::Texel::Float,
-                                                    gpu::Buffer::Texel::Uint};
-const std::vector<gpu::Buffer::Texel> kPairTexels{gpu::Buffer::Texel::Float2, gpu::Buffer::Texel::Float2,
-                                                  gpu::Buffer::Texel::Float2, gpu::Buffer::Texel::Uint2};
+const std::vector<Texel> kAdvectTexels{Texel::Float, Texel::Float, Texel::Float, Texel::Float, Texel::Uint};
 static_assert(kMaxDyeLayers <= 8, "the advection kernels' plane maps hold 8 planes of 4 bits (push.hpp kIdentityPlanes)");
 constexpr std::size_t kControlBytes = 2 * 4 * sizeof(std::uint32_t);   // the stop's words, per projection 4
 
@@ -257,13 +259,11 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
     if (velocity_) {
         // The MAC layout's divergence and gradient are the compact face differences; the
         // pressure solve between them is the same (docs/kernels.md "MAC layout").
-        using T = gpu::Buffer::Texel;
         if (mac())
             divergence_ = std::make_unique<gpu::Kernel>(ctx, "mac_divergence", sizeof(DivergencePush), kLocal, kLocal);
         else
             divergence_ = std::make_unique<gpu::Kernel>(ctx, "divergence", sizeof(GridHeader), kLocal, kLocal,
-                                                        std::vector<std::uint32_t>{},
-                                                        std::vector<T>{T::Float, T::Float, T::Uint});
+                                                        std::vector<std::uint32_t>{}, kStencilTexels);
         if (cfg.solver == Solver::Multigrid)
             multigrid_ = std::make_unique<Multigrid>(ctx, mask_, cfg.width, cfg.height, cfg.h(), solid_, solver_flags_);
         else {
@@ -272,7 +272,7 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
             const std::uint32_t red_black = cfg.solver == Solver::RedBlackGaussSeidel ? 1u : 0u;
             const std::uint32_t stops = cfg.pressure_tolerance > 0 ? 1u : 0u;
             const char* name = pairs_ ? "pressure_pairs" : "pressure";
-            const std::vector<gpu::Buffer::Texel>& texels = pairs_ ? kPairTexels : kSweepTexels;
+            const std::vector<Texel>& texels = pairs_ ? kPairTexels : kSweepTexels;
             auto sweep = [&](std::uint32_t stop, std::uint32_t check) {
                 return std::make_unique<gpu::Kernel>(ctx, name, sizeof(PressurePush), kLocal, kLocal,
                                                      std::vector<std::uint32_t>{red_black, stop, check}, texels);
@@ -286,8 +286,7 @@ GridFluid::GridFluid(gpu::Context& ctx, const GridConfig& cfg, float dt, const R
                                                                kLocal, kLocal);
         else
             subtract_gradient_ = std::make_unique<gpu::Kernel>(ctx, "subtract_gradient", sizeof(GridHeader), kLocal, kLocal,
-                                                               std::vector<std::uint32_t>{},
-                                                               std::vector<T>{T::Float, T::Float, T::Uint});
+                                                               std::vector<std::uint32_t>{}, kStencilTexels);
         if (cfg.pressure_tolerance > 0) {
             residual_partials_ = std::make_unique<gpu::Kernel>(ctx, "pressure_residual", sizeof(PressureResidualPush), kLocal, kLocal);
             residual_final_ = std::make_unique<gpu::Kernel>(ctx, "pressure_residual", sizeof(PressureResidualPush), 256, 1);
@@ -348,10 +347,8 @@ GridFluid::Field GridFluid::make_field(int planes, bool diffuses, const std::vec
         // Stam's semi-Lagrangian bilinear Euler advect (advect.comp): the default and the reference mode.
         const bool stam = !mac() && g.scheme == Scheme{} && cfg_.backtrace == Backtrace::Euler;
         if (stam) {
-            using T = gpu::Buffer::Texel;
             g.advect = std::make_unique<gpu::Kernel>(ctx_, "advect", sizeof(AdvectPush), kLocal, kLocal,
-                                                     std::vector<std::uint32_t>{n},
-                                                     std::vector<T>{T::Float, T::Float, T::Float, T::Uint});
+                                                     std::vector<std::uint32_t>{n}, kSweepTexels);
             continue;
         }
         std::vector<AdvectStage> used{kForward};
@@ -692,7 +689,8 @@ void GridFluid::record_diffuse(gpu::Recorder& rec, Field& f, const std::array<fl
             const gpu::Kernel& kernel = k == iterations - 1 ? *f.diffuse_last : *f.diffuse;
             rec.texels(kernel, {&f.buffers[std::size_t(out)], &f.buffers[std::size_t(in)], &x0_buffer, &flags});
             p.parity = kJacobi;
-            rec.dispatch(kernel, jacobi_size()[0], jacobi_size()[1], p);
+            const auto [tx, ty] = jacobi_size();
+            rec.dispatch(kernel, tx, ty, p);
             in = out;
             out = out == s1 ? s2 : s1;   // the buffer that is neither x0 nor the one just written
         }
